@@ -1,0 +1,76 @@
+"""Ground truth by policy iteration, equation 2 of the paper (SPEC section 2).
+
+Value iteration is kept beside it as an independent cross-check: both must
+agree to 1e-8, and every non-terminal state must have V* > 0 (the paper's
+second assumption), which is checked here rather than assumed.
+"""
+import numpy as np
+
+EVAL_TOL = 1e-10  # policy evaluation stops when max |V_new - V| < EVAL_TOL
+TIE_TOL = 1e-9  # two action values within TIE_TOL count as a tie
+AGREE_TOL = 1e-8  # PI and VI must agree to this
+
+
+def backup(V, nxt, reward, gamma):
+    """r^a_ss' + gamma V(s') for every (s, a); outcomes have value 0."""
+    v_next = np.where(nxt >= 0, V[np.maximum(nxt, 0)], 0.0)
+    return reward + gamma * v_next
+
+
+def policy_evaluation(policy, nxt, reward, gamma, V):
+    """Equation 2, top: V(s) <- r + gamma V(s') under the current policy."""
+    rows = np.arange(len(policy))
+    nxt_pi, r_pi = nxt[rows, policy], reward[rows, policy]
+    while True:
+        V_new = r_pi + gamma * np.where(nxt_pi >= 0, V[np.maximum(nxt_pi, 0)], 0.0)
+        change = np.max(np.abs(V_new - V))
+        V = V_new
+        if change < EVAL_TOL:
+            return V
+
+
+def policy_improvement(policy, Q):
+    """Equation 2, bottom: greedy action, the lowest index among the best,
+    but the current action is kept when it is among the best."""
+    best = Q >= Q.max(axis=1, keepdims=True) - TIE_TOL
+    keep = best[np.arange(len(policy)), policy]
+    return np.where(keep, policy, np.argmax(best, axis=1)).astype(np.int64)
+
+
+def policy_iteration(nxt, reward, gamma):
+    S = nxt.shape[0]
+    policy = np.zeros(S, dtype=np.int64)
+    V = np.zeros(S)
+    while True:
+        V = policy_evaluation(policy, nxt, reward, gamma, V)
+        new_policy = policy_improvement(policy, backup(V, nxt, reward, gamma))
+        if np.array_equal(new_policy, policy):
+            return V, policy
+        policy = new_policy
+
+
+def value_iteration(nxt, reward, gamma, tol=1e-12):
+    V = np.zeros(nxt.shape[0])
+    while True:
+        V_new = backup(V, nxt, reward, gamma).max(axis=1)
+        if np.max(np.abs(V_new - V)) < tol:
+            return V_new
+        V = V_new
+
+
+def solve(task, gamma):
+    """V*, Q*, pi* of the task, checked against value iteration."""
+    if not 0 < gamma < 1:
+        raise ValueError(f"gamma must lie in (0, 1), got {gamma!r}")
+    V, policy = policy_iteration(task.next, task.reward, gamma)
+    Q = backup(V, task.next, task.reward, gamma)
+    V_vi = value_iteration(task.next, task.reward, gamma)
+    gap = np.max(np.abs(V - V_vi))
+    if gap > AGREE_TOL:
+        raise RuntimeError(f"policy iteration and value iteration differ by {gap:.3g}")
+    bad = np.flatnonzero(~task.terminal & ~(V > 0))
+    if bad.size:
+        raise RuntimeError(
+            f"{bad.size} non-terminal states have V* <= 0 (first: state {bad[0]}): "
+            "the paper's second assumption fails for this task")
+    return {"V": V, "Q": Q, "policy": policy}

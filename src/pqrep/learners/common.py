@@ -1,0 +1,136 @@
+"""Pieces every learner kernel shares: the random stream, the behaviour policy
+of the two regimes (SPEC 3.4), the start state, the counted write of a Q value.
+
+All are numba functions on plain arrays.  The random stream is splitmix64 on
+a one-element uint64 array, so a run's whole state lives in arrays that the
+caller owns, and a run cut into chunks draws exactly the same numbers.
+"""
+import numpy as np
+from numba import njit
+
+from pqrep.task import ACTIONS
+
+SELF, DIRECTED = 0, 1  # regimes
+STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
+N_COUNTERS = 3
+N_ACTIONS = len(ACTIONS)  # a compile-time constant: numba unrolls the action loops
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+_S30, _S27, _S31, _S11 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11)
+_TO_UNIT = 1.0 / 9007199254740992.0  # 2**-53
+
+
+@njit(cache=True, inline="always")
+def uniform(rng):
+    """Next float in [0, 1) of the splitmix64 stream held in rng[0]."""
+    rng[0] += _GOLDEN
+    z = rng[0]
+    z = (z ^ (z >> _S30)) * _MIX1
+    z = (z ^ (z >> _S27)) * _MIX2
+    z = z ^ (z >> _S31)
+    return np.float64(z >> _S11) * _TO_UNIT
+
+
+@njit(cache=True, inline="always")
+def randint(rng, n):
+    """Uniform integer in [0, n)."""
+    k = np.int64(uniform(rng) * n)
+    return min(k, n - 1)
+
+
+@njit(cache=True, inline="always")
+def value(Q, s):
+    """V(s) = max_a Q(s, a); outcome codes (s < 0) have value 0."""
+    if s < 0:
+        return 0.0
+    v = Q[s, 0]
+    for a in range(1, N_ACTIONS):
+        if Q[s, a] > v:
+            v = Q[s, a]
+    return v
+
+
+@njit(cache=True, inline="always")
+def greedy_lowest(Q, s):
+    """The greedy action, ties to the lowest index.  Selects, not branches:
+    on values that look random a branch per action costs more than the rest."""
+    best, v = 0, Q[s, 0]
+    for a in range(1, N_ACTIONS):
+        q = Q[s, a]
+        best = a if q > v else best
+        v = q if q > v else v
+    return best
+
+
+@njit(cache=True, inline="always")
+def greedy_random(Q, s, rng):
+    """The greedy action, ties broken uniformly at random (a draw only when
+    there is a tie)."""
+    best = greedy_lowest(Q, s)
+    v = Q[s, best]
+    n_ties = 0
+    for a in range(N_ACTIONS):
+        n_ties += Q[s, a] == v
+    if n_ties == 1:
+        return best
+    k = randint(rng, n_ties)
+    for a in range(best, N_ACTIONS):
+        if Q[s, a] == v:
+            if k == 0:
+                return a
+            k -= 1
+    return best  # not reached
+
+
+@njit(cache=True, inline="always")
+def behaviour_action(Q, s, regime, epsilon, teacher, rng):
+    """SPEC 3.4: with probability 1 - epsilon the greedy action (the learner's
+    own in `self`, the teacher's pi*(s) in `directed`), otherwise one of the
+    other three actions uniformly."""
+    if regime == SELF:
+        g = greedy_random(Q, s, rng)
+    else:
+        g = teacher[s]
+    if uniform(rng) < 1.0 - epsilon:
+        return g
+    k = randint(rng, N_ACTIONS - 1)
+    return k + (k >= g)
+
+
+@njit(cache=True, inline="always")
+def start_state(nonterminal, rng):
+    return nonterminal[randint(rng, nonterminal.shape[0])]
+
+
+@njit(cache=True, inline="always")
+def write(Q, s, a, new, positive, counters):
+    """Every write of a Q value is a backup; one that lowers a value whose
+    Q* > 0 is also counted as a decrease (section 2.2: they should not occur)."""
+    if new < Q[s, a] and positive[s, a]:
+        counters[DECREASES] += 1
+    Q[s, a] = new
+    counters[BACKUPS] += 1
+
+
+@njit(cache=True, inline="always")
+def episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps):
+    """Start state and length cap of episode ep: scripted when a script is given."""
+    if script_starts.shape[0] > 0:
+        return script_starts[ep], script_offsets[ep + 1] - script_offsets[ep]
+    return start_state(nonterminal, rng), max_steps
+
+
+@njit(cache=True, inline="always")
+def next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets):
+    """Action for step t of episode ep: the script's, or the behaviour policy's."""
+    if script_offsets.shape[0] > 0:
+        return script_actions[script_offsets[ep] + t]
+    return behaviour_action(Q, s, regime, epsilon, teacher, rng)
+
+
+def no_script():
+    """Empty script arrays: the kernels then draw from the behaviour policy."""
+    empty = np.zeros(0, dtype=np.int64)
+    return empty, empty, empty

@@ -1,0 +1,201 @@
+"""PQ-learning, section 2.2 of the paper (figures 1-3; SPEC 3.1).
+
+At every real step: the one-step Q-learning update (eq. 1), the experience is
+remembered as a predecessor of the next state, then a FIFO queue of
+(state, action) pairs is worked off, each pop doing spatial propagation (fig. 1)
+and temporal propagation (fig. 2) and queueing what temporal propagation changed.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from pqrep.learners.common import (N_COUNTERS, STEPS, episode_start,
+                                   next_action, value, write)
+
+
+# --- the experience model: every distinct (s, a, r) -> s' ever seen ----------
+# One linked list of predecessors per state, in order of first sight.
+
+def new_model(n_states, capacity):
+    return {
+        "pred_head": np.full(n_states, -1, dtype=np.int64),
+        "pred_tail": np.full(n_states, -1, dtype=np.int64),
+        "pred_link": np.full(capacity, -1, dtype=np.int64),
+        "pred_s": np.zeros(capacity, dtype=np.int64),
+        "pred_a": np.zeros(capacity, dtype=np.int64),
+        "pred_r": np.zeros(capacity, dtype=np.float64),
+        "n_experiences": np.zeros(1, dtype=np.int64),
+    }
+
+
+@njit(cache=True, inline="always")
+def remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp):
+    """Add (s, a, r) to the predecessors of s2 once."""
+    k = head[s2]
+    while k >= 0:
+        if ps[k] == s and pa[k] == a and pr[k] == r:
+            return
+        k = link[k]
+    k = n_exp[0]
+    if k >= ps.shape[0]:
+        raise RuntimeError("PQ experience model is full")
+    ps[k], pa[k], pr[k] = s, a, r
+    if head[s2] < 0:
+        head[s2] = k
+    else:
+        link[tail[s2]] = k
+    tail[s2] = k
+    n_exp[0] = k + 1
+
+
+# --- figure 1: spatial propagation ------------------------------------------
+
+def neighbour_offsets(beta, n_d, n_theta):
+    """(di, dj, reducing_factor) of every neighbour n != u with
+    reducing factor 1 - min(1, beta * dist) > 0, dist in bins."""
+    r = min(int(math.ceil(1.0 / beta)), max(n_d, n_theta))
+    di, dj, rho = [], [], []
+    for i in range(-r, r + 1):
+        for j in range(-r, r + 1):
+            if i == 0 and j == 0:
+                continue
+            f = reducing_factor(beta, math.sqrt(i * i + j * j))
+            if f > 0:
+                di.append(i), dj.append(j), rho.append(f)
+    return (np.array(di, dtype=np.int64), np.array(dj, dtype=np.int64),
+            np.array(rho, dtype=np.float64))
+
+
+def reducing_factor(beta, dist):
+    return 1.0 - min(1.0, beta * dist)
+
+
+@njit(cache=True, inline="always")
+def spatial_propagation(Q, u, b, n_theta, terminal, di, dj, rho, threshold,
+                        positive, counters, rose, n_rose):
+    """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0.
+    States whose V rose by more than threshold are appended to `rose`."""
+    n_d = Q.shape[0] // n_theta
+    iu, ju = u // n_theta, u % n_theta
+    q = Q[u, b]
+    for k in range(di.shape[0]):
+        i, j = iu + di[k], ju + dj[k]
+        if i < 0 or i >= n_d or j < 0 or j >= n_theta:
+            continue
+        n = i * n_theta + j
+        if terminal[n] or Q[n, b] < 0:  # negative values are never promoted
+            continue
+        promoted = rho[k] * q
+        if promoted > Q[n, b]:
+            v_before = value(Q, n)
+            write(Q, n, b, promoted, positive, counters)
+            if value(Q, n) - v_before > threshold:
+                rose[n_rose] = n
+                n_rose += 1
+    return n_rose
+
+
+# --- figure 2: temporal propagation -----------------------------------------
+
+@njit(cache=True, inline="always")
+def temporal_propagation(Q, m, alpha, gamma, threshold, head, link, ps, pa, pr,
+                         positive, counters, queue, q_head, q_len):
+    """Replay every remembered predecessor (p, c, r) of m against the new V(m);
+    queue (p, c) when its value moved by more than threshold."""
+    k = head[m]
+    while k >= 0:
+        p, c = ps[k], pa[k]
+        old, v_before = Q[p, c], value(Q, p)
+        write(Q, p, c, old + alpha * (pr[k] + gamma * value(Q, m) - old), positive, counters)
+        if abs(Q[p, c] - old) > threshold:
+            q_len = push(queue, q_head, q_len, p, c, value(Q, p) - v_before > threshold)
+        k = link[k]
+    return q_len
+
+
+@njit(cache=True, inline="always")
+def push(queue, q_head, q_len, s, a, v_rose):
+    cap = queue.shape[0]
+    if q_len >= cap:
+        raise RuntimeError("PQ propagation queue overflowed")
+    slot = (q_head + q_len) % cap
+    queue[slot, 0], queue[slot, 1], queue[slot, 2] = s, a, v_rose
+    return q_len + 1
+
+
+# --- figure 3: one real step ------------------------------------------------
+
+@njit(cache=True, inline="always")
+def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
+              n_theta, terminal, di, dj, rho, head, tail, link, ps, pa, pr, n_exp,
+              positive, counters, queue, rose):
+    # 1. one-step Q-learning, eq. 1
+    v_before = value(Q, s)
+    write(Q, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]), positive, counters)
+    # 2. remember the experience
+    if s2 >= 0:
+        remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp)
+    # 3. the propagation queue
+    q_head, q_len = 0, push(queue, 0, 0, s, a, value(Q, s) - v_before > threshold)
+    while q_len > 0:
+        u, b, u_rose = queue[q_head, 0], queue[q_head, 1], queue[q_head, 2]
+        q_head, q_len = (q_head + 1) % queue.shape[0], q_len - 1
+        n_rose = 0
+        if u_rose:
+            rose[0] = u
+            n_rose = 1
+        if spatial:
+            n_rose = spatial_propagation(Q, u, b, n_theta, terminal, di, dj, rho,
+                                         threshold, positive, counters, rose, n_rose)
+        if temporal:
+            for k in range(n_rose):
+                q_len = temporal_propagation(Q, rose[k], alpha, gamma, threshold,
+                                             head, link, ps, pa, pr, positive,
+                                             counters, queue, q_head, q_len)
+
+
+@njit(cache=True)
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, n_theta,
+                 regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
+                 di, dj, rho, head, tail, link, ps, pa, pr, n_exp, Q, positive,
+                 counters, rng, queue, rose, script_starts, script_actions, script_offsets):
+    tally = np.zeros(N_COUNTERS, dtype=np.int64)  # local: cheaper to write than `counters`
+    for ep in range(n_episodes):
+        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        for t in range(length):
+            a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng,
+                            script_actions, script_offsets)
+            s2, r = nxt[s, a], reward[s, a]
+            tally[STEPS] += 1
+            pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
+                      n_theta, terminal, di, dj, rho, head, tail, link, ps, pa, pr,
+                      n_exp, positive, tally, queue, rose)
+            if s2 < 0 or terminal[s2]:
+                break
+            s = s2
+    counters += tally
+
+
+class PQ:
+    """The arrays of one PQ learner; `episodes` advances it."""
+
+    name = "pq"
+
+    def __init__(self, task, params):
+        S, A = task.next.shape
+        grid = task.grid
+        self.task, self.p = task, params
+        self.di, self.dj, self.rho = neighbour_offsets(params["beta"], grid.n_d, grid.n_theta)
+        self.model = new_model(S, S * A)
+        self.queue = np.zeros((8 * S * A + 1024, 3), dtype=np.int64)
+        self.rose = np.zeros(self.di.shape[0] + 1, dtype=np.int64)
+
+    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+        t, p, m = self.task, self.p, self.model
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps,
+                     t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
+                     p["threshold"], p["spatial"], p["temporal"], self.di, self.dj, self.rho,
+                     m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],
+                     m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
+                     self.queue, self.rose, *script)

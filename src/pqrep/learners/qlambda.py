@@ -1,0 +1,105 @@
+"""Watkins's Q(lambda), the paper's baseline (reference [4]; SPEC 3.2).
+
+Sutton & Barto (1998), figure 7.14, with replacing traces (section 7.8: the
+trace of the taken pair is set to 1 and those of the state's other actions to 0).
+Options: accumulating traces (e <- e + 1), and `naive` (traces never cut after
+an exploratory action, Peng-style credit without the correction).
+"""
+import numpy as np
+from numba import njit
+
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS,
+                                   episode_start, greedy_lowest, next_action,
+                                   value)
+
+REPLACING, ACCUMULATING = 0, 1
+TRACES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
+
+
+@njit(cache=True, inline="always")
+def clear_traces(e, traced, in_trace, n_traced):
+    for k in range(n_traced):
+        x = traced[k]
+        for b in range(N_ACTIONS):
+            e[x, b] = 0.0
+        in_trace[x] = False
+    return 0
+
+
+@njit(cache=True)
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
+                 regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
+                 Q, positive, counters, rng, e, traced, in_trace,
+                 script_starts, script_actions, script_offsets):
+    steps, backups, decreases = 0, 0, 0  # kept local: array counters cost 30 ns a write
+    for ep in range(n_episodes):
+        n_traced = 0
+        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        a = next_action(Q, s, ep, 0, regime, epsilon, teacher, rng, script_actions, script_offsets)
+        for t in range(length):
+            # take action a, observe r, s'
+            s2, r = nxt[s, a], reward[s, a]
+            steps += 1
+            done = s2 < 0 or terminal[s2] or t + 1 == length
+            # choose a' from s'; a* <- argmax_b Q(s', b), a' if it ties
+            a2, a_star = -1, -1
+            if not done:
+                a2 = next_action(Q, s2, ep, t + 1, regime, epsilon, teacher, rng,
+                                 script_actions, script_offsets)
+                a_star = a2 if Q[s2, a2] == value(Q, s2) else greedy_lowest(Q, s2)
+            # delta <- r + gamma Q(s', a*) - Q(s, a), and Q(s', a*) = V(s')
+            delta = r + gamma * value(Q, s2) - Q[s, a]
+            if trace == REPLACING:
+                for b in range(N_ACTIONS):
+                    e[s, b] = 0.0
+                e[s, a] = 1.0
+            else:
+                e[s, a] += 1.0
+            if not in_trace[s]:
+                in_trace[s] = True
+                traced[n_traced] = s
+                n_traced += 1
+            # for all traced (s, a): Q <- Q + alpha delta e
+            for k in range(n_traced):
+                x = traced[k]
+                for b in range(N_ACTIONS):
+                    if e[x, b] != 0.0:  # a counted write, as common.write
+                        new = Q[x, b] + alpha * delta * e[x, b]
+                        decreases += new < Q[x, b] and positive[x, b]
+                        Q[x, b] = new
+                        backups += 1
+            if done:
+                clear_traces(e, traced, in_trace, n_traced)
+                break
+            # traces decay after a greedy action, are cut after an exploratory one
+            if naive or a2 == a_star:
+                for k in range(n_traced):
+                    for b in range(N_ACTIONS):
+                        e[traced[k], b] *= gamma * lam
+            else:
+                n_traced = clear_traces(e, traced, in_trace, n_traced)
+            s, a = s2, a2
+    counters[STEPS] += steps
+    counters[BACKUPS] += backups
+    counters[DECREASES] += decreases
+
+
+class QLambda:
+    """The arrays of one Q(lambda) learner; `episodes` advances it."""
+
+    name = "qlambda"
+
+    def __init__(self, task, params):
+        S, A = task.next.shape
+        self.task, self.p = task, params
+        self.trace = TRACES[params["trace"]]
+        self.e = np.zeros((S, A), dtype=np.float64)
+        self.traced = np.zeros(S, dtype=np.int64)
+        self.in_trace = np.zeros(S, dtype=bool)
+
+    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+        t, p = self.task, self.p
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps,
+                     regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
+                     self.trace, p["naive"], Q, positive, counters, rng,
+                     self.e, self.traced, self.in_trace, *script)

@@ -1,0 +1,64 @@
+"""PQ-learning, figures 1-3 of the paper, in plain Python."""
+import math
+
+
+def pq_twin(task, p, starts, actions, positive):
+    S, A = task.next.shape
+    n_theta = task.grid.n_theta
+    Q = [[0.0] * A for _ in range(S)]
+    predecessors = [[] for _ in range(S)]  # distinct (s, a, r) seen before s'
+    count = {"steps": 0, "backups": 0, "decreases": 0}
+
+    def V(s):
+        return 0.0 if s < 0 else max(Q[s])
+
+    def write(s, a, new):
+        if new < Q[s][a] and positive[s][a]:
+            count["decreases"] += 1
+        Q[s][a] = new
+        count["backups"] += 1
+
+    def spatial_propagation(u, b):  # figure 1
+        rose = []
+        for n in range(S):
+            if n == u or task.terminal[n]:
+                continue
+            dist = math.sqrt((n // n_theta - u // n_theta) ** 2 + (n % n_theta - u % n_theta) ** 2)
+            reducing_factor = 1.0 - min(1.0, p["beta"] * dist)
+            if reducing_factor <= 0 or Q[n][b] < 0:
+                continue
+            if reducing_factor * Q[u][b] > Q[n][b]:
+                before = V(n)
+                write(n, b, reducing_factor * Q[u][b])
+                if V(n) - before > p["threshold"]:
+                    rose.append(n)
+        return rose
+
+    def temporal_propagation(m, queue):  # figure 2
+        for (s, a, r) in predecessors[m]:
+            old, before = Q[s][a], V(s)
+            write(s, a, old + p["alpha"] * (r + p["gamma"] * V(m) - old))
+            if abs(Q[s][a] - old) > p["threshold"]:
+                queue.append((s, a, V(s) - before > p["threshold"]))
+
+    for s, acts in zip(starts, actions):  # figure 3
+        for a in acts:
+            s2, r = int(task.next[s, a]), float(task.reward[s, a])
+            count["steps"] += 1
+            before = V(s)
+            write(s, a, Q[s][a] + p["alpha"] * (r + p["gamma"] * V(s2) - Q[s][a]))
+            if s2 >= 0 and (s, a, r) not in predecessors[s2]:
+                predecessors[s2].append((s, a, r))
+            queue = [(s, a, V(s) - before > p["threshold"])]
+            while queue:
+                u, b, u_rose = queue.pop(0)
+                rose = [u] if u_rose else []
+                if p["spatial"]:
+                    rose += spatial_propagation(u, b)
+                if p["temporal"]:
+                    for m in rose:
+                        temporal_propagation(m, queue)
+            if s2 < 0 or task.terminal[s2]:
+                break
+            s = s2
+    return Q, count

@@ -1,0 +1,41 @@
+"""Watkins's Q(lambda), Sutton & Barto (1998) figure 7.14, in plain Python."""
+
+
+def qlambda_twin(task, p, starts, actions, positive):
+    S, A = task.next.shape
+    Q = [[0.0] * A for _ in range(S)]
+    count = {"steps": 0, "backups": 0, "decreases": 0}
+
+    for s, acts in zip(starts, actions):
+        e = {}  # (s, a) -> trace; absent means 0
+        a = acts[0]
+        for t in range(len(acts)):
+            s2, r = int(task.next[s, a]), float(task.reward[s, a])  # take a, observe r, s'
+            count["steps"] += 1
+            done = s2 < 0 or task.terminal[s2] or t + 1 == len(acts)
+            v2 = 0.0 if s2 < 0 else max(Q[s2])
+            if not done:
+                a2 = acts[t + 1]  # choose a' from s'
+                a_star = a2 if Q[s2][a2] == v2 else Q[s2].index(v2)
+            delta = r + p["gamma"] * v2 - Q[s][a]
+            if p["trace"] == "replacing":  # section 7.8: other actions of s to 0
+                for b in range(A):
+                    e.pop((s, b), None)
+                e[(s, a)] = 1.0
+            else:
+                e[(s, a)] = e.get((s, a), 0.0) + 1.0
+            for (x, b), trace in e.items():
+                if trace != 0.0:
+                    new = Q[x][b] + p["alpha"] * delta * trace
+                    if new < Q[x][b] and positive[x][b]:
+                        count["decreases"] += 1
+                    Q[x][b] = new
+                    count["backups"] += 1
+            if done:
+                break
+            if p["naive"] or a2 == a_star:
+                e = {k: v * (p["gamma"] * p["lambda"]) for k, v in e.items()}
+            else:
+                e = {}
+            s, a = s2, a2
+    return Q, count

@@ -1,0 +1,24 @@
+"""Scripted experience for the kernel-vs-twin tests."""
+import numpy as np
+
+
+def scripted_experience(task, truth, n_episodes, length, seed, teacher_share=0.6):
+    """Episodes that follow pi* with probability teacher_share, otherwise a
+    random action, cut to the steps they really take (so that the twins and the
+    kernels consume exactly the same list)."""
+    rng = np.random.default_rng(seed)
+    nonterminal = task.nonterminal
+    starts, actions = [], []
+    for _ in range(n_episodes):
+        s = int(rng.choice(nonterminal))
+        starts.append(s)
+        acts = []
+        for _ in range(length):
+            a = int(truth["policy"][s]) if rng.random() < teacher_share else int(rng.integers(4))
+            acts.append(a)
+            s2 = task.next[s, a]
+            if s2 < 0 or task.terminal[s2]:
+                break
+            s = int(s2)
+        actions.append(acts)
+    return starts, actions

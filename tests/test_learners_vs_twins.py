@@ -1,0 +1,70 @@
+"""Every kernel against its plain-Python twin on the same scripted experience."""
+import numpy as np
+import pytest
+
+from pqrep.learners.common import BACKUPS, DECREASES, STEPS
+from pqrep.run import run_script
+from pqrep.twins.pq import pq_twin
+from pqrep.twins.qlambda import qlambda_twin
+from pqrep import params as P
+
+from scripts import scripted_experience
+
+PQ_CASES = [
+    ("pq", {}), ("pq", {"beta": 0.5}), ("pq", {"beta": 0.1, "alpha": 1.0}),
+    ("pq_sp", {}), ("pq_tp", {}),
+]
+QL_CASES = [
+    ("qlambda", {}), ("qlambda", {"trace": "accumulating"}), ("qlambda", {"naive": True}),
+    ("qlambda", {"lambda": 0.0}),
+]
+
+
+def compare(task, truth, algo, given, twin, starts, actions):
+    p = P.learner_params(algo, given)
+    Q, counters = run_script(task, truth, algo, given, starts, actions)
+    Q_twin, count = twin(task, p, starts, actions, (truth["Q"] > 0).tolist())
+    assert np.max(np.abs(Q - np.array(Q_twin))) <= 1e-12
+    assert counters[STEPS] == count["steps"] == sum(len(a) for a in actions)
+    assert counters[BACKUPS] == count["backups"]
+    assert counters[DECREASES] == count["decreases"]
+    return Q, counters
+
+
+@pytest.mark.parametrize("algo, given", PQ_CASES)
+def test_pq_kernel_equals_twin_small_grid(small_task, small_truth, algo, given):
+    starts, actions = scripted_experience(small_task, small_truth, 40, 30, seed=1)
+    Q, counters = compare(small_task, small_truth, algo, given, pq_twin, starts, actions)
+    assert (Q > 0).any() and counters[BACKUPS] > counters[STEPS]  # it did propagate
+
+
+@pytest.mark.parametrize("algo, given", QL_CASES)
+def test_qlambda_kernel_equals_twin_small_grid(small_task, small_truth, algo, given):
+    starts, actions = scripted_experience(small_task, small_truth, 60, 40, seed=2)
+    Q, _ = compare(small_task, small_truth, algo, given, qlambda_twin, starts, actions)
+    assert (Q > 0).any()
+
+
+def test_pq_kernel_equals_twin_paper_grid(paper_task, paper_truth):
+    # start near the goal so that successes happen and propagation runs
+    near = [s for s in paper_task.nonterminal if s // 100 < 12 and abs(s % 100 - 50) < 6]
+    rng = np.random.default_rng(3)
+    starts = [int(rng.choice(near)) for _ in range(4)]
+    actions = []
+    for s in starts:
+        acts = []
+        for _ in range(6):
+            a = int(paper_truth["policy"][s])
+            acts.append(a)
+            s2 = paper_task.next[s, a]
+            if s2 < 0 or paper_task.terminal[s2]:
+                break
+            s = int(s2)
+        actions.append(acts)
+    Q, counters = compare(paper_task, paper_truth, "pq", {}, pq_twin, starts, actions)
+    assert (Q > 0).sum() > 50
+
+
+def test_qlambda_kernel_equals_twin_paper_grid(paper_task, paper_truth):
+    starts, actions = scripted_experience(paper_task, paper_truth, 200, 60, seed=4, teacher_share=0.8)
+    compare(paper_task, paper_truth, "qlambda", {}, qlambda_twin, starts, actions)

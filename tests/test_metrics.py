@@ -1,0 +1,61 @@
+import math
+
+import numpy as np
+import pytest
+
+from pqrep.metrics import metrics
+
+
+def hand_case():
+    # 4 states, the last terminal; Q* and V* by hand
+    Q_true = np.array([[100.0, 50.0, -1000.0, 95.0],
+                       [200.0, 200.0, 10.0, -1000.0],
+                       [80.0, 40.0, 20.0, 10.0],
+                       [0.0, 0.0, 0.0, 0.0]])
+    V_true = Q_true.max(axis=1)
+    terminal = np.array([False, False, False, True])
+    Qh = np.array([[10.0, 50.0, -500.0, 0.0],   # learned, greedy fwd60: 50 < 90% of 100
+                   [150.0, 100.0, 0.0, 0.0],    # learned, greedy fwd30: optimal
+                   [0.0, 0.0, 0.0, 0.0],        # not learned
+                   [0.0, 0.0, 0.0, 0.0]])
+    return Qh, Q_true, V_true, terminal
+
+
+def test_metrics_hand_case():
+    m = metrics(*hand_case())
+    assert m["pct_learned"] == pytest.approx(2 / 3)
+    # learned states 0, 1; actions with Q* > 0: (0: 0, 1, 3), (1: 0, 1, 2)
+    errs = [90 / 100, 0 / 50, 95 / 95, 50 / 200, 100 / 200, 10 / 10]
+    assert m["value_error"] == pytest.approx(np.mean(errs), abs=1e-15)
+    errs_all = errs + [1.0, 1.0, 1.0, 1.0]  # state 2: all four Q* > 0, Qh = 0
+    assert m["value_error_all"] == pytest.approx(np.mean(errs_all), abs=1e-15)
+    assert m["acc_optimal"] == 0.5  # state 1 only
+    assert m["acc_semi"] == 0.5
+
+
+def test_semi_optimal_threshold():
+    Qh, Q_true, V_true, terminal = hand_case()
+    Qh[0] = [0.0, 0.0, 0.0, 1.0]  # greedy right: Q* 95 >= 0.9 * 100, not optimal
+    m = metrics(Qh, Q_true, V_true, terminal)
+    assert m["acc_optimal"] == 0.5 and m["acc_semi"] == 1.0
+
+
+def test_ties_go_to_the_lowest_action():
+    Qh, Q_true, V_true, terminal = hand_case()
+    Qh[1] = [0.0, 0.0, 5.0, 5.0]  # tie between left and right: left chosen (Q* 10)
+    m = metrics(Qh, Q_true, V_true, terminal)
+    assert m["acc_semi"] == 0.0
+
+
+def test_nothing_learned_gives_nan_not_zero():
+    Qh, Q_true, V_true, terminal = hand_case()
+    m = metrics(np.zeros_like(Qh), Q_true, V_true, terminal)
+    assert m["pct_learned"] == 0.0
+    assert math.isnan(m["value_error"]) and math.isnan(m["acc_optimal"])
+    assert m["value_error_all"] == 1.0
+
+
+def test_ground_truth_scores_perfectly(paper_task, paper_truth):
+    m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal)
+    assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
+                 "acc_optimal": 1.0, "acc_semi": 1.0}

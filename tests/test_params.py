@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+
+from pqrep import params as P
+from pqrep.learners.common import randint, uniform
+from pqrep.run import run
+
+
+@pytest.mark.parametrize("algo, given, field", [
+    ("pq", {"gamma": 1.0}, "gamma"), ("pq", {"gamma": 0}, "gamma"), ("pq", {"gamma": "high"}, "gamma"),
+    ("pq", {"alpha": 0}, "alpha"), ("qlambda", {"alpha": 1.5}, "alpha"),
+    ("pq", {"beta": 0}, "beta"), ("pq", {"beta": -1}, "beta"), ("pq", {"threshold": 0}, "threshold"),
+    ("pq", {"spatial": "yes"}, "spatial"), ("qlambda", {"lambda": 1.1}, "lambda"),
+    ("qlambda", {"trace": "dutch"}, "trace"), ("qlambda", {"naive": 1}, "naive"),
+    ("pq", {"betta": 0.2}, "betta"), ("qlambda", {"beta": 0.2}, "beta"),
+    ("sarsa", {}, "sarsa"),
+])
+def test_bad_learner_params(algo, given, field):
+    with pytest.raises(ValueError, match=field):
+        P.learner_params(algo, given)
+
+
+@pytest.mark.parametrize("regime, eps, field", [
+    ("self", -0.1, "epsilon"), ("self", 1.2, "epsilon"), ("teacher", 0.4, "teacher"),
+])
+def test_bad_regime(regime, eps, field):
+    with pytest.raises(ValueError, match=field):
+        P.regime_params(regime, eps)
+
+
+@pytest.mark.parametrize("ck", [[], [0, 10], [20, 10], [10, 10], [1.5]])
+def test_bad_checkpoints(ck):
+    with pytest.raises(ValueError, match="checkpoints"):
+        P.checkpoints(ck)
+
+
+def test_run_checks_before_numba(small_task, small_truth):
+    with pytest.raises(ValueError, match="seed"):
+        run(small_task, small_truth, "pq", {}, "self", 0.8, -1, [10])
+    with pytest.raises(ValueError, match="epsilon"):
+        run(small_task, small_truth, "pq", {}, "self", 2, 0, [10])
+
+
+def test_pq_sp_and_pq_tp_fix_their_switch():
+    assert P.learner_params("pq_sp", {"temporal": True})["temporal"] is False
+    assert P.learner_params("pq_tp", {})["spatial"] is False
+
+
+def splitmix64(state):
+    mask = (1 << 64) - 1
+    state = (state + 0x9E3779B97F4A7C15) & mask
+    z = state
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+    return state, z ^ (z >> 31)
+
+
+def test_random_stream_is_splitmix64():
+    # the published first output of splitmix64 seeded with 0
+    assert splitmix64(0)[1] == 0xE220A8397B1DCDAF
+    rng = np.zeros(1, dtype=np.uint64)
+    state = 0
+    for _ in range(1000):
+        state, z = splitmix64(state)
+        assert uniform(rng) == (z >> 11) * 2.0 ** -53
+    counts = np.bincount([randint(rng, 3) for _ in range(30_000)], minlength=3)
+    assert counts.min() > 9_500
