@@ -6,17 +6,25 @@ import numpy as np
 import pytest
 
 from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS
-from pqrep.learners.pq import neighbour_offsets, spatial_propagation
+from pqrep.learners.pq import reach, spatial_propagation
 from pqrep.run import run, run_script
 from pqrep.task import make_task
 
 
+def neighbour_offsets(beta, n_d, n_theta):
+    """(di, dj, reducing factor) of the neighbours that `reach` tabulates."""
+    rho, _ = reach(beta, n_d, n_theta)
+    R = rho.shape[0] // 2
+    di, dj = np.nonzero(rho > 0)
+    return di - R, dj - R, rho[di, dj]
+
+
 def sp_once(Q, u, b, beta, task, threshold=1e-3):
-    di, dj, rho = neighbour_offsets(beta, task.grid.n_d, task.grid.n_theta)
+    rho, half_width = reach(beta, task.grid.n_d, task.grid.n_theta)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    rose = np.zeros(di.size + 1, dtype=np.int64)
+    rose = np.zeros(rho.size + 1, dtype=np.int64)
     positive = np.ones_like(Q, dtype=bool)
-    n = spatial_propagation(Q, u, b, task.grid.n_theta, task.terminal, di, dj, rho,
+    n = spatial_propagation(Q, u, b, task.grid.n_theta, task.terminal, rho, half_width,
                             threshold, positive, counters, rose, 0)
     return rose[:n], counters
 
@@ -29,6 +37,8 @@ def test_offsets_of_beta_0_2():
     assert di.size == 68
     k = np.flatnonzero((di == 3) & (dj == 4))
     assert k.size == 0  # distance 5: reducing factor 0, not a neighbour
+    _, half_width = reach(0.2, 100, 100)
+    assert half_width.tolist() == [0, 2, 3, 4, 4, 4, 4, 4, 3, 2, 0]
 
 
 def test_spatial_propagation_hand_built():

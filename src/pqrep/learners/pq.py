@@ -51,20 +51,19 @@ def remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp):
 
 # --- figure 1: spatial propagation ------------------------------------------
 
-def neighbour_offsets(beta, n_d, n_theta):
-    """(di, dj, reducing_factor) of every neighbour n != u with
-    reducing factor 1 - min(1, beta * dist) > 0, dist in bins."""
-    r = min(int(math.ceil(1.0 / beta)), max(n_d, n_theta))
-    di, dj, rho = [], [], []
-    for i in range(-r, r + 1):
-        for j in range(-r, r + 1):
-            if i == 0 and j == 0:
-                continue
-            f = reducing_factor(beta, math.sqrt(i * i + j * j))
-            if f > 0:
-                di.append(i), dj.append(j), rho.append(f)
-    return (np.array(di, dtype=np.int64), np.array(dj, dtype=np.int64),
-            np.array(rho, dtype=np.float64))
+def reach(beta, n_d, n_theta):
+    """Reducing factors of the neighbourhood, as a table rho[R + di, R + dj]
+    over offsets in bins, and the half width of each row di: every n != u with
+    reducing factor 1 - min(1, beta * dist) > 0 (fig. 1)."""
+    R = min(int(math.ceil(1.0 / beta)), max(n_d, n_theta))
+    rho = np.zeros((2 * R + 1, 2 * R + 1))
+    for di in range(-R, R + 1):
+        for dj in range(-R, R + 1):
+            if di or dj:
+                rho[R + di, R + dj] = max(0.0, reducing_factor(beta, math.sqrt(di * di + dj * dj)))
+    half_width = np.array([max([abs(dj) for dj in range(-R, R + 1) if rho[R + di, R + dj] > 0],
+                               default=0) for di in range(-R, R + 1)], dtype=np.int64)
+    return rho, half_width
 
 
 def reducing_factor(beta, dist):
@@ -72,27 +71,28 @@ def reducing_factor(beta, dist):
 
 
 @njit(cache=True, inline="always")
-def spatial_propagation(Q, u, b, n_theta, terminal, di, dj, rho, threshold,
+def spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width, threshold,
                         positive, counters, rose, n_rose):
-    """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0.
-    States whose V rose by more than threshold are appended to `rose`."""
-    n_d = Q.shape[0] // n_theta
-    iu, ju = u // n_theta, u % n_theta
+    """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
+    neighbours taken row by row.  States whose V rose by more than threshold
+    are appended to `rose`."""
     q = Q[u, b]
-    for k in range(di.shape[0]):
-        i, j = iu + di[k], ju + dj[k]
-        if i < 0 or i >= n_d or j < 0 or j >= n_theta:
-            continue
-        n = i * n_theta + j
-        if terminal[n] or Q[n, b] < 0:  # negative values are never promoted
-            continue
-        promoted = rho[k] * q
-        if promoted > Q[n, b]:
-            v_before = value(Q, n)
-            write(Q, n, b, promoted, positive, counters)
-            if value(Q, n) - v_before > threshold:
-                rose[n_rose] = n
-                n_rose += 1
+    if q <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
+        return n_rose
+    n_d, R = Q.shape[0] // n_theta, half_width.shape[0] // 2
+    iu, ju = u // n_theta, u % n_theta
+    for i in range(max(iu - R, 0), min(iu + R + 1, n_d)):
+        w = half_width[R + i - iu]
+        for j in range(max(ju - w, 0), min(ju + w + 1, n_theta)):
+            f = rho[R + i - iu, R + j - ju]
+            n = i * n_theta + j
+            # the centre and the corners of the row's box have f = 0
+            if f * q > Q[n, b] and Q[n, b] >= 0 and not terminal[n]:
+                v_before = value(Q, n)
+                write(Q, n, b, f * q, positive, counters)
+                if value(Q, n) - v_before > threshold:
+                    rose[n_rose] = n
+                    n_rose += 1
     return n_rose
 
 
@@ -128,7 +128,7 @@ def push(queue, q_head, q_len, s, a, v_rose):
 
 @njit(cache=True, inline="always")
 def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-              n_theta, terminal, di, dj, rho, head, tail, link, ps, pa, pr, n_exp,
+              n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr, n_exp,
               positive, counters, queue, rose):
     # 1. one-step Q-learning, eq. 1
     v_before = value(Q, s)
@@ -146,7 +146,7 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
             rose[0] = u
             n_rose = 1
         if spatial:
-            n_rose = spatial_propagation(Q, u, b, n_theta, terminal, di, dj, rho,
+            n_rose = spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width,
                                          threshold, positive, counters, rose, n_rose)
         if temporal:
             for k in range(n_rose):
@@ -158,7 +158,7 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
 @njit(cache=True)
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
-                 di, dj, rho, head, tail, link, ps, pa, pr, n_exp, Q, positive,
+                 rho, half_width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
                  counters, rng, queue, rose, script_starts, script_actions, script_offsets):
     tally = np.zeros(N_COUNTERS, dtype=np.int64)  # local: cheaper to write than `counters`
     for ep in range(n_episodes):
@@ -169,7 +169,7 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, n_th
             s2, r = nxt[s, a], reward[s, a]
             tally[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-                      n_theta, terminal, di, dj, rho, head, tail, link, ps, pa, pr,
+                      n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr,
                       n_exp, positive, tally, queue, rose)
             if s2 < 0 or terminal[s2]:
                 break
@@ -186,16 +186,16 @@ class PQ:
         S, A = task.next.shape
         grid = task.grid
         self.task, self.p = task, params
-        self.di, self.dj, self.rho = neighbour_offsets(params["beta"], grid.n_d, grid.n_theta)
+        self.rho, self.half_width = reach(params["beta"], grid.n_d, grid.n_theta)
         self.model = new_model(S, S * A)
         self.queue = np.zeros((8 * S * A + 1024, 3), dtype=np.int64)
-        self.rose = np.zeros(self.di.shape[0] + 1, dtype=np.int64)
+        self.rose = np.zeros(self.rho.size + 1, dtype=np.int64)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
         run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps,
                      t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
-                     p["threshold"], p["spatial"], p["temporal"], self.di, self.dj, self.rho,
+                     p["threshold"], p["spatial"], p["temporal"], self.rho, self.half_width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],
                      m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
                      self.queue, self.rose, *script)
