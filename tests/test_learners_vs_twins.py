@@ -8,7 +8,7 @@ from pqrep.twins.pq import pq_twin
 from pqrep.twins.qlambda import qlambda_twin
 from pqrep import params as P
 
-from scripts import scripted_experience
+from pqrep.twins.scripts import scripted_experience
 
 PQ_CASES = [
     ("pq", {}), ("pq", {"beta": 0.5}), ("pq", {"beta": 0.1, "alpha": 1.0}),

@@ -67,21 +67,24 @@ def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
     return out
 
 
+def script_arrays(starts, actions):
+    """The flat arrays the kernels read a script from (see common.episode_start)."""
+    if any(len(acts) == 0 for acts in actions):
+        raise ValueError("every scripted episode needs at least one action")
+    offsets = np.concatenate([[0], np.cumsum([len(x) for x in actions])]).astype(np.int64)
+    flat = np.fromiter((a for acts in actions for a in acts), dtype=np.int64, count=offsets[-1])
+    return np.asarray(starts, dtype=np.int64), flat, offsets
+
+
 def run_script(task, truth, algo, learner_params, starts, actions):
     """Drive a learner by scripted experience: episode e starts at starts[e]
     and takes actions[e] (a list) until the list ends or the episode does.
     Returns the final Q and counters; used to test kernels against twins."""
-    p = P.learner_params(algo, learner_params)
-    learner = make_learner(algo, task, p)
+    learner = make_learner(algo, task, P.learner_params(algo, learner_params))
+    script = script_arrays(starts, actions)
     S, A = task.next.shape
-    if any(len(acts) == 0 for acts in actions):
-        raise ValueError("every scripted episode needs at least one action")
     Q = np.zeros((S, A))
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    offsets = np.concatenate([[0], np.cumsum([len(x) for x in actions])]).astype(np.int64)
-    script = (np.asarray(starts, dtype=np.int64),
-              np.concatenate([np.asarray(x, dtype=np.int64) for x in actions]),
-              offsets)
     rng = np.zeros(1, dtype=np.uint64)
     teacher = np.zeros(S, dtype=np.int64)
     learner.episodes(len(starts), Q, truth["Q"] > 0, counters, rng, 0, 0.0, teacher, script)

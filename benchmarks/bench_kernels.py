@@ -1,0 +1,91 @@
+"""Speed of the PQ and Q(lambda) kernels on the paper's configuration
+(self-learning, 5,120 episodes, seed 0), and against their plain-Python twins
+on the same scripted work, in one invocation.
+
+    .venv/bin/python benchmarks/bench_kernels.py [--repeats 5]
+
+Prints medians over the repeats.  Targets (issue 2): PQ <= 20 ns per backup,
+Q(lambda) >= 20 million steps per second, each kernel >= 100x its twin.
+"""
+import argparse
+import os
+import statistics
+import time
+from pathlib import Path
+
+os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(__file__).resolve().parents[1] / ".numba_cache"))
+
+import numpy as np  # noqa: E402
+
+from pqrep import params as P  # noqa: E402
+from pqrep.ground_truth import solve  # noqa: E402
+from pqrep.learners.common import BACKUPS, N_COUNTERS, STEPS, no_script  # noqa: E402
+from pqrep.run import make_learner, script_arrays  # noqa: E402
+from pqrep.task import make_task  # noqa: E402
+from pqrep.twins.pq import pq_twin  # noqa: E402
+from pqrep.twins.qlambda import qlambda_twin  # noqa: E402
+from pqrep.twins.scripts import scripted_experience  # noqa: E402
+
+EPISODES = 5120
+
+
+def kernel_run(task, truth, algo, regime, epsilon):
+    """One timed run of EPISODES episodes in a single kernel call."""
+    learner = make_learner(algo, task, P.learner_params(algo, {}))
+    S, A = task.next.shape
+    Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
+    rng = np.zeros(1, dtype=np.uint64)
+    regime_code, _ = P.regime_params(regime, epsilon)
+    args = (Q, truth["Q"] > 0, counters, rng, regime_code, epsilon, truth["policy"], no_script())
+    learner.episodes(0, *args)  # compile / load from cache
+    t0 = time.perf_counter()
+    learner.episodes(EPISODES, *args)
+    return time.perf_counter() - t0, counters
+
+
+def twin_ratio(task, truth, algo, twin, n_episodes, teacher_share):
+    """Kernel and twin on the same scripted episodes; only the learning is timed."""
+    starts, actions = scripted_experience(task, truth, n_episodes, 200, 0, teacher_share)
+    p = P.learner_params(algo, {})
+    S, A = task.next.shape
+    positive = truth["Q"] > 0
+    script = script_arrays(starts, actions)
+    times = []
+    for _ in range(2):  # the first call compiles or loads from cache
+        learner = make_learner(algo, task, p)
+        Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
+        t0 = time.perf_counter()
+        learner.episodes(len(starts), Q, positive, counters, np.zeros(1, dtype=np.uint64), 0, 0.0,
+                         truth["policy"], script)
+        times.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    Q_twin, _ = twin(task, p, starts, actions, positive.tolist())
+    t_twin = time.perf_counter() - t0
+    assert np.max(np.abs(Q - np.array(Q_twin))) <= 1e-12
+    return t_twin / times[-1], times[-1], t_twin, counters
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5)
+    args = ap.parse_args()
+    task = make_task(5, 1)
+    truth = solve(task, 0.9)
+    print(f"paper configuration: {task.grid.n_states} states, {EPISODES} episodes, seed 0, "
+          f"median of {args.repeats}")
+    for algo, regime, eps in [("pq", "self", 0.8), ("qlambda", "self", 0.8),
+                              ("pq", "directed", 0.4), ("qlambda", "directed", 0.4)]:
+        runs = [kernel_run(task, truth, algo, regime, eps) for _ in range(args.repeats)]
+        secs = statistics.median(r[0] for r in runs)
+        c = runs[0][1]
+        print(f"{algo:8s} {regime:8s} {secs * 1e3:8.2f} ms  {EPISODES / secs:10.0f} episodes/s  "
+              f"{c[STEPS] / secs / 1e6:7.2f} M steps/s  {secs / c[BACKUPS] * 1e9:7.1f} ns/backup  "
+              f"({c[STEPS]} steps, {c[BACKUPS]} backups)")
+    for algo, twin, n, share in [("pq", pq_twin, 40, 0.8), ("qlambda", qlambda_twin, 5000, 0.2)]:
+        ratio, tk, tt, c = twin_ratio(task, truth, algo, twin, n, share)
+        print(f"{algo:8s} vs twin on {n} scripted episodes ({c[STEPS]} steps, {c[BACKUPS]} backups): "
+              f"kernel {tk * 1e3:.2f} ms, twin {tt * 1e3:.0f} ms, ratio {ratio:.0f}x")
+
+
+if __name__ == "__main__":
+    main()
