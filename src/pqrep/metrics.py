@@ -32,3 +32,16 @@ def metrics(Qh, Q_true, V_true, terminal):
         "acc_optimal": _share(q_chosen >= v - OPTIMAL_TOL),
         "acc_semi": _share(q_chosen >= SEMI_OPTIMAL * v),
     }
+
+
+COUNTERS = ("steps", "backups", "decreases", "cpu_seconds")
+RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
+
+
+def run_rows(run, Q_true, V_true, terminal):
+    """One row per checkpoint of a run's snapshots: its counters and metrics."""
+    rows = []
+    for k, episode in enumerate(run["episodes"]):
+        m = metrics(run["Q"][k], Q_true, V_true, terminal)
+        rows.append([int(episode), *(run[c][k].item() for c in COUNTERS), *(m[c] for c in METRICS)])
+    return rows

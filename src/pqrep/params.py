@@ -1,7 +1,8 @@
 """Checks of every parameter where it enters the library: a ValueError that
 names the parameter, never a numba crash or a silently wrong result."""
 from pqrep.learners import ALGOS, DEFAULTS
-from pqrep.learners.qlambda import TRACES
+
+TRACES = ("replacing", "accumulating")
 
 REGIMES = ("self", "directed")
 
@@ -23,8 +24,8 @@ def learner_params(algo, given):
     what the algo fixes (pq_sp, pq_tp); unknown keys are refused."""
     if algo not in ALGOS:
         raise ValueError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
-    cls, fixed = ALGOS[algo]
-    p = dict(DEFAULTS[cls])
+    family, fixed = ALGOS[algo]
+    p = dict(DEFAULTS[family])
     unknown = sorted(set(given) - set(p))
     if unknown:
         raise ValueError(f"unknown parameter {unknown[0]!r} for algorithm {algo!r}")

@@ -5,15 +5,14 @@ import time
 import numpy as np
 
 from pqrep import params as P
-from pqrep.learners import ALGOS
+from pqrep.learners import learner_class
 from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS, STEPS, no_script
 
 PROGRESS_CHUNK = 256  # episodes between progress reports
 
 
 def make_learner(algo, task, learner_params):
-    cls, _ = ALGOS[algo]
-    return cls(task, learner_params)
+    return learner_class(algo)(task, learner_params)
 
 
 def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,

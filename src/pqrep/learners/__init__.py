@@ -1,19 +1,31 @@
-"""The learners, one file each, and the names the config and artefacts use."""
-from pqrep.learners.pq import PQ
-from pqrep.learners.qlambda import QLambda
+"""The learners, one file each, and the names the config and artefacts use.
 
-# algo name -> (learner, parameters it fixes)
+Importing this module does not import numba: the Snakefile reads it to plan.
+"""
+import importlib
+
+# algo name -> (learner family: the file pqrep/learners/<family>.py and the
+# config block learners.<family>, parameters the algo fixes)
 ALGOS = {
-    "pq": (PQ, {}),
-    "pq_sp": (PQ, {"temporal": False}),  # spatial propagation only
-    "pq_tp": (PQ, {"spatial": False}),  # temporal propagation only
-    "qlambda": (QLambda, {}),
+    "pq": ("pq", {}),
+    "pq_sp": ("pq", {"temporal": False}),  # spatial propagation only
+    "pq_tp": ("pq", {"spatial": False}),  # temporal propagation only
+    "qlambda": ("qlambda", {}),
 }
 
 # SPEC section 3; config/config.yaml repeats them
 DEFAULTS = {
-    PQ: {"alpha": 0.5, "gamma": 0.9, "beta": 0.2, "threshold": 1e-3,
-         "spatial": True, "temporal": True},
-    QLambda: {"alpha": 0.5, "gamma": 0.9, "lambda": 0.9, "trace": "replacing",
-              "naive": False},
+    "pq": {"alpha": 0.5, "gamma": 0.9, "beta": 0.2, "threshold": 1e-3,
+           "spatial": True, "temporal": True},
+    "qlambda": {"alpha": 0.5, "gamma": 0.9, "lambda": 0.9, "trace": "replacing",
+                "naive": False},
 }
+
+
+def family(algo):
+    return ALGOS[algo][0]
+
+
+def learner_class(algo):
+    """The class `Learner` of pqrep/learners/<family>.py."""
+    return importlib.import_module(f"pqrep.learners.{family(algo)}").Learner

@@ -100,7 +100,7 @@ def spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width, threshold,
 
 @njit(cache=True, inline="always")
 def temporal_propagation(Q, m, alpha, gamma, threshold, head, link, ps, pa, pr,
-                         positive, counters, queue, q_head, q_len):
+                         positive, counters, queue, q_head, q_tail):
     """Replay every remembered predecessor (p, c, r) of m against the new V(m);
     queue (p, c) when its value moved by more than threshold."""
     k = head[m]
@@ -109,19 +109,21 @@ def temporal_propagation(Q, m, alpha, gamma, threshold, head, link, ps, pa, pr,
         old, v_before = Q[p, c], value(Q, p)
         write(Q, p, c, old + alpha * (pr[k] + gamma * value(Q, m) - old), positive, counters)
         if abs(Q[p, c] - old) > threshold:
-            q_len = push(queue, q_head, q_len, p, c, value(Q, p) - v_before > threshold)
+            q_tail = push(queue, q_head, q_tail, p, c, value(Q, p) - v_before > threshold)
         k = link[k]
-    return q_len
+    return q_tail
 
 
 @njit(cache=True, inline="always")
-def push(queue, q_head, q_len, s, a, v_rose):
-    cap = queue.shape[0]
-    if q_len >= cap:
+def push(queue, q_head, q_tail, s, a, v_rose):
+    """Append to the FIFO queue, a ring buffer of 2**k slots indexed by
+    ever-growing head and tail counters."""
+    mask = queue.shape[0] - 1
+    if q_tail - q_head > mask:
         raise RuntimeError("PQ propagation queue overflowed")
-    slot = (q_head + q_len) % cap
+    slot = q_tail & mask
     queue[slot, 0], queue[slot, 1], queue[slot, 2] = s, a, v_rose
-    return q_len + 1
+    return q_tail + 1
 
 
 # --- figure 3: one real step ------------------------------------------------
@@ -137,10 +139,11 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
     if s2 >= 0:
         remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp)
     # 3. the propagation queue
-    q_head, q_len = 0, push(queue, 0, 0, s, a, value(Q, s) - v_before > threshold)
-    while q_len > 0:
-        u, b, u_rose = queue[q_head, 0], queue[q_head, 1], queue[q_head, 2]
-        q_head, q_len = (q_head + 1) % queue.shape[0], q_len - 1
+    q_head, q_tail = 0, push(queue, 0, 0, s, a, value(Q, s) - v_before > threshold)
+    while q_head < q_tail:
+        slot = q_head & (queue.shape[0] - 1)
+        u, b, u_rose = queue[slot, 0], queue[slot, 1], queue[slot, 2]
+        q_head += 1
         n_rose = 0
         if u_rose:
             rose[0] = u
@@ -150,9 +153,9 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
                                          threshold, positive, counters, rose, n_rose)
         if temporal:
             for k in range(n_rose):
-                q_len = temporal_propagation(Q, rose[k], alpha, gamma, threshold,
+                q_tail = temporal_propagation(Q, rose[k], alpha, gamma, threshold,
                                              head, link, ps, pa, pr, positive,
-                                             counters, queue, q_head, q_len)
+                                             counters, queue, q_head, q_tail)
 
 
 @njit(cache=True)
@@ -177,10 +180,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, n_th
     counters += tally
 
 
-class PQ:
+class Learner:
     """The arrays of one PQ learner; `episodes` advances it."""
-
-    name = "pq"
 
     def __init__(self, task, params):
         S, A = task.next.shape
@@ -188,7 +189,9 @@ class PQ:
         self.task, self.p = task, params
         self.rho, self.half_width = reach(params["beta"], grid.n_d, grid.n_theta)
         self.model = new_model(S, S * A)
-        self.queue = np.zeros((8 * S * A + 1024, 3), dtype=np.int64)
+        # 2**k >= 8 S A slots: far more than a step has ever queued at once;
+        # an overflow raises rather than loses work
+        self.queue = np.zeros((1 << int(8 * S * A + 1024).bit_length(), 3), dtype=np.int64)
         self.rose = np.zeros(self.rho.size + 1, dtype=np.int64)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):

@@ -13,7 +13,7 @@ from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS,
                                    value)
 
 REPLACING, ACCUMULATING = 0, 1
-TRACES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
+TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
 
 
 @njit(cache=True, inline="always")
@@ -84,15 +84,13 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
     counters[DECREASES] += decreases
 
 
-class QLambda:
+class Learner:
     """The arrays of one Q(lambda) learner; `episodes` advances it."""
-
-    name = "qlambda"
 
     def __init__(self, task, params):
         S, A = task.next.shape
         self.task, self.p = task, params
-        self.trace = TRACES[params["trace"]]
+        self.trace = TRACE_CODES[params["trace"]]
         self.e = np.zeros((S, A), dtype=np.float64)
         self.traced = np.zeros(S, dtype=np.int64)
         self.in_trace = np.zeros(S, dtype=bool)

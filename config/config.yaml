@@ -1,0 +1,64 @@
+# The full replication of PQ-learning (Zhu & Levinson).  Every parameter of
+# ../shared/SPEC.md; "(paper)" marks the paper's own values, the others are
+# our choices, each explained in docs/REPLICATION.md.  Validated against
+# workflow/schemas/config.schema.yaml at the start of every run.
+
+task:
+  d_bin: 5          # cm (paper: 5 cm resolution); must divide 500
+  theta_bin: 1      # degrees (paper: 1 degree); must divide 100
+  max_steps: 1000   # an episode is cut after this many steps
+
+gamma: 0.9          # discount rate, ground truth and learners
+
+learners:
+  pq:               # also the parameters of pq_sp and pq_tp
+    alpha: 0.5
+    beta: 0.2       # reducing factor 1 - min(1, beta * distance in bins)
+    threshold: 0.001
+    spatial: true
+    temporal: true
+  qlambda:
+    alpha: 0.5
+    lambda: 0.9
+    trace: replacing  # replacing | accumulating
+    naive: false      # true: traces never cut after exploratory actions
+
+regimes:
+  self:
+    epsilon: 0.8    # (paper)
+  directed:
+    epsilon: 0.4    # (paper)
+
+run:
+  algos: [pq, qlambda]
+  regimes: [self, directed]
+  seeds: [0, 1, 2, 3, 4]            # (paper: five repeated experiments)
+  episodes: 5120
+  checkpoints: [10, 20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+
+maps:               # figure 6
+  seed: 0
+  self_episode: 5120    # (paper, 6a)
+  directed_episode: 160 # (paper, 6b)
+
+bootstrap:          # the 95% interval over seeds in summary.csv
+  confidence: 0.95
+  resamples: 10000
+  method: percentile
+  seed: 0
+
+# Each family becomes one comparison figure and table; each variant in it
+# overrides parameters by dotted path and gets its own ground truth, runs and
+# rows in the tables.  Add a family here to add an ablation: no code to edit.
+ablations:
+  beta:
+    algos: [pq]
+    variants:
+      beta_0.1: {learners.pq.beta: 0.1}
+      beta_0.2: {learners.pq.beta: 0.2}
+      beta_0.33: {learners.pq.beta: 0.33}
+      beta_0.5: {learners.pq.beta: 0.5}
+  switches:
+    algos: [pq, pq_sp, pq_tp]
+    variants:
+      switches: {}

@@ -1,0 +1,23 @@
+# A tiny replication for the test suite: a 20 x 20 grid, 80 episodes, two
+# seeds, one ablation family.  Run with: snakemake --config file=config/test.yaml
+task:
+  d_bin: 25
+  theta_bin: 5
+  max_steps: 200
+run:
+  seeds: [0, 1]
+  episodes: 80
+  checkpoints: [10, 20, 40, 80]
+maps:
+  seed: 0
+  self_episode: 80
+  directed_episode: 20
+bootstrap:
+  resamples: 1000
+ablations:
+  beta:
+    algos: [pq]
+    regimes: [directed]
+    variants:
+      beta_0.1: {learners.pq.beta: 0.1}
+      beta_0.5: {learners.pq.beta: 0.5}

@@ -1,0 +1,167 @@
+"""The replication's configuration: read safely, validated against the schema
+(defaults filled in), then checked for what a schema cannot say, and expanded
+into variants: `paper` (the config itself) and one per declared ablation.
+
+Every problem is a ConfigError whose one-line message names the field.
+"""
+import copy
+import re
+from pathlib import Path
+
+import yaml
+from jsonschema import Draft202012Validator, validators
+
+from pqrep import params as P
+from pqrep.learners import family
+from pqrep.task import make_grid
+
+SCHEMA_PATH = Path(__file__).parent / "schemas" / "config.schema.yaml"
+PAPER = "paper"
+SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path component
+VARIANT_KEYS = ("task", "gamma", "learners", "regimes", "run")  # what ablations may override
+
+
+class ConfigError(ValueError):
+    pass
+
+
+def _with_defaults(cls):
+    check_properties = cls.VALIDATORS["properties"]
+
+    def fill(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for key, sub in properties.items():
+                if "default" in sub:
+                    instance.setdefault(key, copy.deepcopy(sub["default"]))
+        yield from check_properties(validator, properties, instance, schema)
+
+    return validators.extend(cls, {"properties": fill})
+
+
+_Validator = _with_defaults(Draft202012Validator)
+
+
+def schema():
+    return yaml.safe_load(SCHEMA_PATH.read_text())
+
+
+def _dotted(parts):
+    return ".".join(str(p) for p in parts) or "config"
+
+
+def _message(error):
+    where = _dotted(error.absolute_path)
+    if error.validator == "additionalProperties":
+        extra = sorted(set(error.instance) - set(error.schema.get("properties", {})))
+        return f"{_dotted([*error.absolute_path, extra[0]])}: unknown key"
+    return f"{where}: {error.message}"
+
+
+def _validate_schema(cfg, prefix=""):
+    errors = sorted(_Validator(schema()).iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
+    if errors:
+        raise ConfigError(prefix + _message(errors[0]))
+
+
+def load(path):
+    """Read a YAML config safely (nothing in it is run) and validate it."""
+    try:
+        raw = yaml.safe_load(Path(path).read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such config file") from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path}: not valid YAML ({str(e).splitlines()[0]})") from None
+    return validate(raw if raw is not None else {})
+
+
+def validate(raw):
+    """The config with defaults filled in; raises ConfigError naming the field."""
+    if not isinstance(raw, dict):
+        raise ConfigError("config: must be a mapping of keys to values")
+    cfg = copy.deepcopy(raw)
+    _validate_schema(cfg)
+    _check_variant(cfg)
+    _check_maps(cfg)
+    variants(cfg)  # checks every ablation
+    return cfg
+
+
+def _check_variant(v, prefix=""):
+    try:
+        make_grid(v["task"]["d_bin"], v["task"]["theta_bin"])
+    except ValueError as e:
+        raise ConfigError(f"{prefix}task.{e}") from None
+    run = v["run"]
+    ck = run["checkpoints"]
+    if any(b <= a for a, b in zip(ck, ck[1:])):
+        raise ConfigError(f"{prefix}run.checkpoints: must increase, got {ck}")
+    if ck[-1] > run["episodes"]:
+        raise ConfigError(f"{prefix}run.checkpoints: {ck[-1]} is beyond run.episodes ({run['episodes']})")
+    for algo in run["algos"]:
+        try:
+            P.learner_params(algo, learner_params(v, algo))
+        except ValueError as e:
+            raise ConfigError(f"{prefix}learners.{family(algo)}: {e}") from None
+
+
+def _check_maps(cfg):
+    m, run = cfg["maps"], cfg["run"]
+    if m["seed"] not in run["seeds"]:
+        raise ConfigError(f"maps.seed: {m['seed']} is not among run.seeds {run['seeds']}")
+    for regime in run["regimes"]:
+        if m[f"{regime}_episode"] not in run["checkpoints"]:
+            raise ConfigError(f"maps.{regime}_episode: {m[f'{regime}_episode']} is not a checkpoint")
+
+
+def _override(base, dotted, value, where):
+    keys = dotted.split(".")
+    if keys[0] not in VARIANT_KEYS:
+        raise ConfigError(f"{where}: unknown parameter {dotted!r} (an ablation may set "
+                          f"{', '.join(VARIANT_KEYS)})")
+    node = base
+    for k in keys[:-1]:
+        if not isinstance(node.get(k), dict):
+            raise ConfigError(f"{where}: unknown parameter {dotted!r}")
+        node = node[k]
+    if keys[-1] not in node:
+        raise ConfigError(f"{where}: unknown parameter {dotted!r}")
+    node[keys[-1]] = value
+
+
+def variants(cfg):
+    """name -> variant: the paper's and one per ablation variant.  A variant holds
+    task, gamma, learners, regimes, run (algos, regimes, seeds, episodes,
+    checkpoints) and `family`, the ablation family it belongs to (None: paper)."""
+    base = {k: copy.deepcopy(cfg[k]) for k in VARIANT_KEYS}
+    out = {PAPER: {**base, "family": None}}
+    for fam, spec in cfg["ablations"].items():
+        if not SAFE_NAME.match(fam):
+            raise ConfigError(f"ablations.{fam}: not a safe name (letters, digits, _ . + -)")
+        for name, overrides in spec["variants"].items():
+            where = f"ablations.{fam}.variants.{name}"
+            if not SAFE_NAME.match(name):
+                raise ConfigError(f"{where}: not a safe name (letters, digits, _ . + -)")
+            if name in out:
+                raise ConfigError(f"{where}: the variant name {name!r} is used twice")
+            v = copy.deepcopy(base)
+            for k in ("algos", "regimes"):
+                if k in spec:
+                    v["run"][k] = list(spec[k])
+            for dotted, value in overrides.items():
+                _override(v, str(dotted), value, where)
+            _validate_schema({**v, "maps": cfg["maps"]}, prefix=f"{where}: ")
+            _check_variant(v, prefix=f"{where}: ")
+            out[name] = {**v, "family": fam}
+    return out
+
+
+def learner_params(variant, algo):
+    """The parameters of `algo` in a variant: its family's block and gamma."""
+    return {**variant["learners"][family(algo)], "gamma": variant["gamma"]}
+
+
+def runs(variant_name, variant):
+    """(variant, regime, algo, seed) of every learning run of a variant."""
+    r = variant["run"]
+    return [(variant_name, regime, algo, seed)
+            for regime in r["regimes"] for algo in r["algos"] for seed in r["seeds"]]

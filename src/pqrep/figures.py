@@ -1,0 +1,140 @@
+"""The paper's figures, drawn from the tables and snapshots only (never from
+learning).  Curves: the mean over seeds with its confidence band and faint
+per-seed lines, episodes on a log2 axis.  Maps: figure 6's gray-level grid."""
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from pqrep.io import save_bytes  # noqa: E402
+from pqrep.task import ACTIONS  # noqa: E402
+
+LABELS = {"pq": "PQ", "qlambda": "Q(λ)", "pq_sp": "PQ, spatial only", "pq_tp": "PQ, temporal only",
+          "q": "Q", "dyna_q": "Dyna-Q", "psweep": "prioritized sweeping"}
+COLORS = {"pq": "tab:red", "qlambda": "tab:blue", "pq_sp": "tab:orange", "pq_tp": "tab:purple",
+          "q": "tab:gray", "dyna_q": "tab:green", "psweep": "tab:brown"}
+METRIC_LABELS = {
+    "pct_learned": "states learned (%)",
+    "value_error": "averaged value error (%)",
+    "value_error_all": "averaged value error, all states (%)",
+    "acc_optimal": "prediction accuracy (%)",
+    "acc_semi": "prediction accuracy (%)",
+}
+PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi"}
+ACTION_TITLES = {"fwd30": "forward 30 cm", "fwd60": "forward 60 cm", "left": "turn left",
+                 "right": "turn right"}
+
+
+def _scale(metric):
+    return 100.0 if metric in PERCENT else 1.0
+
+
+def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-"):
+    """Mean over seeds, its confidence band, and each seed faintly."""
+    s = summary[(summary.variant == variant) & (summary.regime == regime)
+                & (summary.algo == algo) & (summary.metric == metric)].sort_values("episode")
+    if s.empty:
+        raise ValueError(f"summary has no rows for {variant}/{regime}/{algo}/{metric}")
+    k = _scale(metric)
+    runs = long[(long.variant == variant) & (long.regime == regime)
+                & (long.algo == algo) & (long.metric == metric)]
+    for _, r in runs.groupby("seed"):
+        r = r.sort_values("episode")
+        ax.plot(r.episode, k * r.value, color=color, linestyle=linestyle, alpha=0.2, lw=0.7)
+    ax.fill_between(s.episode, k * s.ci_low, k * s.ci_high, color=color, alpha=0.2, lw=0)
+    ax.plot(s.episode, k * s["mean"], color=color, linestyle=linestyle, marker="o", ms=3,
+            lw=1.5, label=label)
+
+
+def log2_episodes(ax, xlabel="learning episodes"):
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel(xlabel)
+    ax.grid(True, which="major", alpha=0.3)
+
+
+def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
+    """One axes: a curve per (algo, metric); several metrics get line styles."""
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    styles = ["-", "--", ":", "-."]
+    for m, metric in enumerate(metrics):
+        for algo in algos:
+            label = LABELS.get(algo, algo)
+            if len(metrics) > 1:
+                label += ", " + ("optimal" if metric == "acc_optimal" else
+                                 "semi-optimal" if metric == "acc_semi" else metric)
+            curve(ax, summary, long, variant, regime, algo, metric, label,
+                  COLORS.get(algo), styles[m % len(styles)])
+    log2_episodes(ax)
+    ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def maps_figure(rows, n_d, n_theta, title):
+    """Figure 6: rows (label, Q table), columns the four actions; x the head
+    angle -50..50 left to right, y the distance 0..500 top to bottom; values
+    linearly scaled to gray 0..255 on one shared scale, negative values black."""
+    vmax = max(float(np.max(Q)) for _, Q in rows)
+    vmax = vmax if vmax > 0 else 1.0
+    fig, axes = plt.subplots(len(rows), len(ACTIONS), figsize=(2.2 * len(ACTIONS), 2.3 * len(rows)),
+                             squeeze=False)
+    for r, (label, Q) in enumerate(rows):
+        for a, action in enumerate(ACTIONS):
+            gray = np.round(255 * np.clip(Q[:, a], 0, None) / vmax).reshape(n_d, n_theta)
+            ax = axes[r, a]
+            ax.imshow(gray, cmap="gray", vmin=0, vmax=255, extent=(-50, 50, 500, 0),
+                      aspect="auto", interpolation="nearest")
+            if r == 0:
+                ax.set_title(ACTION_TITLES[action], fontsize=9)
+            if a == 0:
+                ax.set_ylabel(f"{label}\ndistance (cm)", fontsize=8)
+            else:
+                ax.set_yticklabels([])
+            if r == len(rows) - 1:
+                ax.set_xlabel("head angle (deg)", fontsize=8)
+            else:
+                ax.set_xticklabels([])
+            ax.tick_params(labelsize=7)
+    fig.suptitle(f"{title} (gray 0..255 = value 0..{vmax:.0f})", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def ablation_figure(summary, long, variants, regimes, algos, metrics, title):
+    """A family of variants side by side: rows metrics, columns regimes."""
+    fig, axes = plt.subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
+                             squeeze=False)
+    cmap = plt.get_cmap("viridis")
+    styles = ["-", "--", ":", "-."]
+    for c, regime in enumerate(regimes):
+        for r, metric in enumerate(metrics):
+            ax = axes[r, c]
+            for v, variant in enumerate(variants):
+                for a, algo in enumerate(algos):
+                    color = cmap(v / max(1, len(variants) - 1)) if len(variants) > 1 else COLORS.get(algo)
+                    curve(ax, summary, long, variant, regime, algo, metric,
+                          f"{variant} {LABELS.get(algo, algo)}", color, styles[a % len(styles)])
+            log2_episodes(ax)
+            ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+            ax.set_title(f"{regime}", fontsize=9)
+            ax.legend(fontsize=6)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def save(fig, png, pdf=None):
+    """PNG and PDF, byte-stable (no dates in the metadata), written atomically."""
+    for path, fmt, meta in ((png, "png", {"Software": None}),
+                            (pdf, "pdf", {"CreationDate": None, "Producer": None, "Creator": None})):
+        if path is None:
+            continue
+        buf = io.BytesIO()
+        fig.savefig(buf, format=fmt, dpi=150, metadata=meta)
+        save_bytes(path, buf.getvalue())
+    plt.close(fig)

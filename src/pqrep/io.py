@@ -1,0 +1,99 @@
+"""Reading and writing artefacts: atomically (a temporary name, then rename),
+byte-stably (no time stamps inside .npz), and with errors that name the file."""
+import io
+import json
+import os
+import tempfile
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+_EPOCH = (1980, 1, 1, 0, 0, 0)  # fixed date of every member of an .npz
+
+
+class ArtefactError(Exception):
+    """A missing, truncated or corrupt artefact; the message names the file."""
+
+
+def _atomic(path, write):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_npz(path, arrays):
+    """Like np.savez, but atomic and byte-identical for identical arrays."""
+    def write(f):
+        with zipfile.ZipFile(f, "w", compression=zipfile.ZIP_STORED) as z:
+            for name in sorted(arrays):
+                buf = io.BytesIO()
+                np.lib.format.write_array(buf, np.ascontiguousarray(arrays[name]), allow_pickle=False)
+                z.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=_EPOCH), buf.getvalue())
+    _atomic(path, write)
+
+
+def load_npz(path, keys=()):
+    """All arrays of an .npz; `keys` must be present.  No pickles are loaded."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise ArtefactError(f"{path}: missing") from None
+    except Exception as e:  # a zip or .npy that does not parse
+        raise ArtefactError(f"{path}: corrupt or truncated ({type(e).__name__}: {e})") from None
+    missing = [k for k in keys if k not in arrays]
+    if missing:
+        raise ArtefactError(f"{path}: lacks array {missing[0]!r}")
+    return arrays
+
+
+def save_bytes(path, data):
+    _atomic(path, lambda f: f.write(data))
+
+
+def save_text(path, text):
+    save_bytes(path, text.encode())
+
+
+def save_json(path, obj):
+    save_text(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
+
+
+def save_csv(path, frame):
+    save_text(path, frame.to_csv(index=False, lineterminator="\n"))
+
+
+def _cell(x):
+    if isinstance(x, float):
+        return "" if x != x else repr(x)  # NaN as an empty cell, like pandas
+    return str(x)
+
+
+def save_rows(path, columns, rows):
+    """A CSV of plain rows, without pandas (whose import costs a job 0.5 s)."""
+    lines = [",".join(columns)] + [",".join(_cell(x) for x in row) for row in rows]
+    save_text(path, "\n".join(lines) + "\n")
+
+
+def load_csv(path, columns=()):
+    import pandas as pd
+    try:
+        frame = pd.read_csv(path)
+    except FileNotFoundError:
+        raise ArtefactError(f"{path}: missing") from None
+    except Exception as e:
+        raise ArtefactError(f"{path}: corrupt or truncated ({type(e).__name__}: {e})") from None
+    missing = [c for c in columns if c not in frame.columns]
+    if missing:
+        raise ArtefactError(f"{path}: lacks column {missing[0]!r}")
+    return frame

@@ -1,0 +1,133 @@
+# The configuration of a replication (config/config.yaml).  Validated at the
+# start of every workflow run and by the `pqrep` console script; the defaults
+# below are filled in.  Every value is explained in docs/REPLICATION.md.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+type: object
+additionalProperties: false
+properties:
+  task:
+    description: the robot task of SPEC section 1
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      d_bin: {type: number, exclusiveMinimum: 0, default: 5, description: "distance bin in cm; must divide 500"}
+      theta_bin: {type: number, exclusiveMinimum: 0, default: 1, description: "angle bin in degrees; must divide 100"}
+      max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
+  gamma: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "discount rate, ground truth and learners"}
+  learners:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      pq:
+        description: PQ-learning (SPEC 3.1); also used by pq_sp and pq_tp
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          beta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "distance factor of the reducing factor, per bin"}
+          threshold: {type: number, exclusiveMinimum: 0, default: 0.001}
+          spatial: {type: boolean, default: true}
+          temporal: {type: boolean, default: true}
+      qlambda:
+        description: Watkins's Q(lambda) (SPEC 3.2)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          lambda: {type: number, minimum: 0, maximum: 1, default: 0.9}
+          trace: {enum: [replacing, accumulating], default: replacing}
+          naive: {type: boolean, default: false}
+  regimes:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      self:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          epsilon: {type: number, minimum: 0, maximum: 1, default: 0.8}
+      directed:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          epsilon: {type: number, minimum: 0, maximum: 1, default: 0.4}
+  run:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      algos:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [pq, pq_sp, pq_tp, qlambda]}
+        default: [pq, qlambda]
+      regimes:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [self, directed]}
+        default: [self, directed]
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [0, 1, 2, 3, 4]
+      episodes: {type: integer, minimum: 1, default: 5120}
+      checkpoints:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        default: [10, 20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+  maps:
+    description: figure 6, drawn from one seed's snapshots
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seed: {type: integer, minimum: 0, default: 0}
+      self_episode: {type: integer, minimum: 1, default: 5120}
+      directed_episode: {type: integer, minimum: 1, default: 160}
+  bootstrap:
+    description: the 95% confidence interval over seeds (scipy.stats.bootstrap)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
+      resamples: {type: integer, minimum: 100, default: 10000}
+      method: {enum: [percentile, basic, BCa], default: percentile}
+      seed: {type: integer, minimum: 0, default: 0}
+  ablations:
+    description: "families of variants; each variant overrides parameters by dotted path"
+    type: object
+    default: {}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [variants]
+      properties:
+        algos:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [pq, pq_sp, pq_tp, qlambda]}
+        regimes:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [self, directed]}
+        variants:
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object

@@ -1,0 +1,107 @@
+"""The whole workflow on config/test.yaml in a temporary folder; the artefacts
+of SPEC section 7 are checked, not just the exit code."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from pqrep import config as C
+from pqrep.aggregate import LONG_COLUMNS, LONG_METRICS, SUMMARY_COLUMNS, SUMMARY_METRICS
+from pqrep.metrics import RUN_COLUMNS
+
+from workflow_helpers import ROOT, TEST_CONFIG, snakemake
+
+FIGURES = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]
+
+
+@pytest.fixture(scope="module")
+def done(tmp_path_factory):
+    work = tmp_path_factory.mktemp("replication")
+    snakemake(work, "--cores", "2")
+    snakemake(work, "--report", "results/report.html")
+    return work
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return C.load(TEST_CONFIG)
+
+
+def all_runs(cfg):
+    return [r for name, v in C.variants(cfg).items() for r in C.runs(name, v)]
+
+
+def test_ground_truth_artefacts(done, cfg):
+    S = (500 // cfg["task"]["d_bin"]) * (100 // cfg["task"]["theta_bin"])
+    for name in C.variants(cfg):
+        with np.load(done / f"results/ground_truth/{name}.npz") as z:
+            assert z["next"].dtype == np.int64 and z["next"].shape == (S, 4)
+            assert z["reward"].dtype == np.float64 and z["reward"].shape == (S, 4)
+            assert z["terminal"].dtype == bool and z["terminal"].shape == (S,)
+            assert z["V"].shape == (S,) and z["Q"].shape == (S, 4) and z["policy"].dtype == np.int64
+            assert (z["V"][~z["terminal"]] > 0).all()
+            assert z["next"].min() >= -2
+
+
+def test_run_artefacts(done, cfg):
+    runs = all_runs(cfg)
+    assert len(runs) == 12  # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds
+    K = len(cfg["run"]["checkpoints"])
+    for variant, regime, algo, seed in runs:
+        base = done / f"results/runs/{variant}/{regime}/{algo}/seed{seed}"
+        with np.load(f"{base}.npz") as z:
+            assert z["episodes"].tolist() == cfg["run"]["checkpoints"]
+            assert z["Q"].shape == (K, 400, 4) and z["Q"].dtype == np.float64
+            for key in ("steps", "backups", "decreases"):
+                assert z[key].dtype == np.int64 and z[key].shape == (K,)
+                assert (np.diff(z[key]) >= 0).all()  # cumulative
+            assert z["cpu_seconds"].shape == (K,) and (np.diff(z["cpu_seconds"]) >= 0).all()
+            assert z["backups"][-1] >= z["steps"][-1] > 0
+        table = pd.read_csv(f"{base}.csv")
+        assert list(table.columns) == list(RUN_COLUMNS) and len(table) == K
+
+
+def test_tables(done, cfg):
+    runs = all_runs(cfg)
+    K = len(cfg["run"]["checkpoints"])
+    long = pd.read_csv(done / "results/tables/metrics.csv")
+    assert list(long.columns) == list(LONG_COLUMNS)
+    assert len(long) == len(runs) * K * len(LONG_METRICS)
+    summary = pd.read_csv(done / "results/tables/summary.csv")
+    assert list(summary.columns) == list(SUMMARY_COLUMNS)
+    groups = {(v, r, a) for v, r, a, _ in runs}
+    assert len(summary) == len(groups) * K * len(SUMMARY_METRICS)
+    # the summary's mean is the mean over seeds of metrics.csv
+    row = summary[(summary.variant == "paper") & (summary.regime == "directed") & (summary.algo == "pq")
+                  & (summary.episode == 80) & (summary.metric == "pct_learned")].iloc[0]
+    seeds = long[(long.variant == "paper") & (long.regime == "directed") & (long.algo == "pq")
+                 & (long.episode == 80) & (long.metric == "pct_learned")].value
+    assert row.n == 2 and row["mean"] == pytest.approx(seeds.mean(), abs=1e-15)
+    assert row.ci_low <= row["mean"] <= row.ci_high
+    # what the paper shows on a small scale too: under directions PQ learns more states
+    last = summary[(summary.variant == "paper") & (summary.regime == "directed")
+                   & (summary.episode == 80) & (summary.metric == "pct_learned")].set_index("algo")
+    assert last.loc["pq", "mean"] > last.loc["qlambda", "mean"]
+
+
+def test_figures_are_valid_png_and_pdf(done):
+    for name in FIGURES + ["ablation_beta"]:
+        png = (done / f"results/figures/{name}.png").read_bytes()
+        pdf = (done / f"results/figures/{name}.pdf").read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+        assert pdf[:5] == b"%PDF-" and pdf.rstrip().endswith(b"%%EOF")
+    assert len(pd.read_csv(done / "results/tables/ablation_beta.csv")) > 0
+
+
+def test_report(done):
+    html = (done / "results/report.html").read_text(errors="replace")
+    assert "fig4.png" in html and "summary.csv" in html
+
+
+def test_nothing_to_do_after_a_run(done):
+    p = snakemake(done, "-n")
+    assert "Nothing to be done" in p.stdout + p.stderr
+
+
+def test_lint_is_clean():
+    p = snakemake(ROOT, "--lint", check=False)
+    assert p.returncode == 0, p.stdout + p.stderr

@@ -1,0 +1,26 @@
+# Ablations declared in the config (ablations: <family>: variants: ...): each
+# variant has its own ground truth, runs and tables (the rules above, with its
+# name as the variant wildcard); each family gets a comparison figure and table.
+
+ABLATION_OUTPUTS = [f"results/{kind}/ablation_{fam}.{ext}" for fam in FAMILIES
+                    for kind, ext in (("figures", "png"), ("figures", "pdf"), ("tables", "csv"))]
+
+
+rule ablation_figure:
+    input:
+        **TABLES,
+    output:
+        png=report("results/figures/ablation_{family}.png", caption="../report/ablation.rst",
+                   category="Ablations"),
+        pdf="results/figures/ablation_{family}.pdf",
+        table=report("results/tables/ablation_{family}.csv", caption="../report/ablation_table.rst",
+                     category="Ablations"),
+    params:
+        spec=ablation_spec,
+        code=CODE["figures"],
+    log:
+        "logs/figures/ablation_{family}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/ablation.py"

@@ -1,0 +1,106 @@
+# Shared by the rules: paths, wildcard constraints, code hashes.
+import hashlib
+
+from pqrep.learners import ALGOS, family
+
+ENV = "../envs/pqrep.yaml"
+SRC = BASE / "src" / "pqrep"
+
+
+wildcard_constraints:
+    variant=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+    regime="|".join(["self", "directed"]),
+    algo="|".join(ALGOS),
+    seed=r"\d+",
+    family=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+
+
+def code(*files):
+    """sha256 of library files: a param of each computing rule, so that a change
+    to the code a job runs reruns that job (Snakemake does not see imports)."""
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.encode() + b"\0" + (SRC / f).read_bytes())
+    return h.hexdigest()[:16]
+
+
+CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
+CODE = {
+    "ground_truth": code(*CODE_TASK),
+    "learn": {algo: code(*CODE_TASK, "config.py", "params.py", "run.py", "learners/__init__.py",
+                         "learners/common.py", f"learners/{family(algo)}.py")
+              for algo in ALGOS},
+    "run_metrics": code("metrics.py", "aggregate.py", "io.py", "stages.py"),
+    "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
+    "figures": code("figures.py", "io.py"),
+}
+
+
+def run_path(variant, regime, algo, seed, ext="npz"):
+    return f"results/runs/{variant}/{regime}/{algo}/seed{seed}.{ext}"
+# Shared by the rules: paths, wildcard constraints, code hashes.
+import hashlib
+
+from pqrep.learners import ALGOS, family
+
+ENV = "../envs/pqrep.yaml"
+SRC = BASE / "src" / "pqrep"
+
+
+wildcard_constraints:
+    variant=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+    regime="|".join(["self", "directed"]),
+    algo="|".join(ALGOS),
+    seed=r"\d+",
+    family=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+
+
+def code(*files):
+    """sha256 of library files: a param of each computing rule, so that a change
+    to the code a job runs reruns that job (Snakemake does not see imports)."""
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.encode() + b"\0" + (SRC / f).read_bytes())
+    return h.hexdigest()[:16]
+
+
+CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
+CODE = {
+    "ground_truth": code(*CODE_TASK),
+    "learn": {algo: code(*CODE_TASK, "config.py", "params.py", "run.py", "learners/__init__.py",
+                         "learners/common.py", f"learners/{family(algo)}.py")
+              for algo in ALGOS},
+    "run_metrics": code("metrics.py", "aggregate.py", "io.py", "stages.py"),
+    "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
+    "figures": code("figures.py", "io.py"),
+}
+
+
+def run_path(variant, regime, algo, seed, ext="npz"):
+    return f"results/runs/{variant}/{regime}/{algo}/seed{seed}.{ext}"
+
+
+def learn_spec(w):
+    v = VARIANTS[w.variant]
+    return {
+        "variant": w.variant,
+        "regime": w.regime,
+        "algo": w.algo,
+        "seed": int(w.seed),
+        "task": v["task"],
+        "gamma": v["gamma"],
+        "learners": {family(w.algo): v["learners"][family(w.algo)]},
+        "epsilon": v["regimes"][w.regime]["epsilon"],
+        "episodes": v["run"]["episodes"],
+        "checkpoints": v["run"]["checkpoints"],
+    }
+
+
+ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
+
+
+def ablation_spec(w):
+    names = [n for n, v in VARIANTS.items() if v["family"] == w.family]
+    run = VARIANTS[names[0]]["run"]
+    return {"variants": names, "regimes": run["regimes"], "algos": run["algos"],
+            "metrics": ABLATION_METRICS, "title": f"Ablation {w.family}: {', '.join(names)}"}

@@ -1,0 +1,16 @@
+# SPEC section 2: policy iteration on the known transition table, per variant.
+
+
+rule ground_truth:
+    output:
+        "results/ground_truth/{variant}.npz",
+    params:
+        task=lambda w: VARIANTS[w.variant]["task"],
+        gamma=lambda w: VARIANTS[w.variant]["gamma"],
+        code=CODE["ground_truth"],
+    log:
+        "logs/ground_truth/{variant}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/ground_truth.py"

@@ -1,0 +1,21 @@
+# SPEC section 3: one learning run per (variant, regime, algo, seed).
+
+
+rule learn:
+    input:
+        truth="results/ground_truth/{variant}.npz",
+    output:
+        "results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
+    params:
+        spec=learn_spec,
+        code=lambda w: CODE["learn"][w.algo],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    log:
+        "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/learn.py"

@@ -1,0 +1,35 @@
+# SPEC section 4: metrics per run, then every run in long form and over seeds.
+
+
+rule run_metrics:
+    input:
+        run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
+        truth="results/ground_truth/{variant}.npz",
+    output:
+        "results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
+    params:
+        code=CODE["run_metrics"],
+    log:
+        "logs/run_metrics/{variant}/{regime}/{algo}/seed{seed}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/run_metrics.py"
+
+
+rule aggregate:
+    input:
+        [run_path(*run, ext="csv") for run in RUNS],
+    output:
+        metrics=report("results/tables/metrics.csv", category="Tables", caption="../report/metrics.rst"),
+        summary=report("results/tables/summary.csv", category="Tables", caption="../report/summary.rst"),
+    params:
+        runs=RUNS,
+        bootstrap=CFG["bootstrap"],
+        code=CODE["aggregate"],
+    log:
+        "logs/aggregate.log",
+    conda:
+        ENV
+    script:
+        "../scripts/aggregate.py"

@@ -1,0 +1,1 @@
+../../src/pqrep/schemas/config.schema.yaml
