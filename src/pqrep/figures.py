@@ -121,7 +121,7 @@ def ablation_figure(summary, long, variants, regimes, algos, metrics, title):
                           f"{variant} {LABELS.get(algo, algo)}", color, styles[a % len(styles)])
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
-            ax.set_title(f"{regime}", fontsize=9)
+            ax.set_title(f"{regime}: {metric}", fontsize=9)
             ax.legend(fontsize=6)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
