@@ -38,10 +38,24 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/ablations.smk"
 
 
+# every artefact with a provenance record (the manifest's contents)
+ARTEFACTS = (
+    [f"results/ground_truth/{v}.npz" for v in VARIANTS]
+    + [run_path(*run, ext=ext) for run in RUNS for ext in ("npz", "csv")]
+    + ["results/tables/metrics.csv", "results/tables/claims.csv"]
+    + [f for f in FIGURES + ABLATION_OUTPUTS if f.endswith(".png")]
+)
+
+
+include: "workflow/rules/audit.smk"
+
+
 rule all:
     input:
         "results/tables/metrics.csv",
         "results/tables/summary.csv",
+        "results/tables/claims.csv",
         FIGURES,
         ABLATION_OUTPUTS,
+        "results/manifest.json",
     default_target: True

@@ -29,3 +29,13 @@ def small_task():
 @pytest.fixture(scope="session")
 def small_truth(small_task):
     return solve(small_task, 0.9)
+
+
+@pytest.fixture(scope="session")
+def done(tmp_path_factory):
+    """The workflow run once on config/test.yaml in a temporary folder (and its report)."""
+    from workflow_helpers import snakemake
+    work = tmp_path_factory.mktemp("replication")
+    snakemake(work, "--cores", "2")
+    snakemake(work, "--report", "results/report.html")
+    return work

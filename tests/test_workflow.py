@@ -14,14 +14,6 @@ FIGURES = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]
 
 
 @pytest.fixture(scope="module")
-def done(tmp_path_factory):
-    work = tmp_path_factory.mktemp("replication")
-    snakemake(work, "--cores", "2")
-    snakemake(work, "--report", "results/report.html")
-    return work
-
-
-@pytest.fixture(scope="module")
 def cfg():
     return C.load(TEST_CONFIG)
 

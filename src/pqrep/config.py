@@ -165,3 +165,22 @@ def runs(variant_name, variant):
     r = variant["run"]
     return [(variant_name, regime, algo, seed)
             for regime in r["regimes"] for algo in r["algos"] for seed in r["seeds"]]
+
+
+def run_spec(variants_, variant, regime, algo, seed):
+    """Everything one learning run depends on: the learn rule's params, stored
+    in the run's .npz, and what `pqrep audit` compares with the config."""
+    v = variants_[variant]
+    fam = family(algo)
+    return {
+        "variant": variant,
+        "regime": regime,
+        "algo": algo,
+        "seed": int(seed),
+        "task": v["task"],
+        "gamma": v["gamma"],
+        "learners": {fam: v["learners"][fam]},
+        "epsilon": v["regimes"][regime]["epsilon"],
+        "episodes": v["run"]["episodes"],
+        "checkpoints": v["run"]["checkpoints"],
+    }

@@ -37,7 +37,7 @@ def save_npz(path, arrays):
         with zipfile.ZipFile(f, "w", compression=zipfile.ZIP_STORED) as z:
             for name in sorted(arrays):
                 buf = io.BytesIO()
-                np.lib.format.write_array(buf, np.ascontiguousarray(arrays[name]), allow_pickle=False)
+                np.lib.format.write_array(buf, np.require(arrays[name], requirements='C'), allow_pickle=False)
                 z.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=_EPOCH), buf.getvalue())
     _atomic(path, write)
 

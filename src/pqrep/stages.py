@@ -3,6 +3,7 @@ Snakemake scripts and the `pqrep` console script both call these.  Each reads
 only the artefacts of SPEC section 7 and writes its outputs atomically."""
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -21,11 +22,12 @@ def params_array(params):
     return np.array(json.dumps(params, sort_keys=True))
 
 
-def read_params(arrays, path):
+def read_params(path):
+    """The parameters an artefact (.npz) carries."""
     try:
-        return json.loads(str(arrays["params"]))
-    except (KeyError, ValueError):
-        raise io.ArtefactError(f"{path}: lacks its parameters") from None
+        return json.loads(io.load_npz(path, ("params",))["params"].item())
+    except ValueError:
+        raise io.ArtefactError(f"{path}: its parameters are not JSON") from None
 
 
 def ground_truth(out, task_params, gamma):
@@ -131,12 +133,28 @@ def ablation(summary_path, metrics_path, spec, png, pdf, table):
     io.save_csv(table, last.reset_index(drop=True))
 
 
+def claims(summary_path, out_csv, out_md):
+    from pqrep import aggregate
+    from pqrep import claims as K
+    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS))
+    io.save_csv(out_csv, table)
+    io.save_text(out_md, K.markdown(table))
+
+
+def manifest(record_paths, out, repo, config_file, cfg):
+    from pqrep.provenance import build_manifest
+    m = build_manifest(record_paths, repo, Path(repo) / "src" / "pqrep")
+    io.save_json(out, {"config_file": str(config_file), "config": cfg, **m})
+
+
 class script_context:
     """`with script_context(snakemake):` around a stage in a workflow script:
-    progress goes to the rule's log; a bad artefact or parameter ends the job
-    with one line naming it (in the log and on the terminal), no traceback."""
+    progress goes to the rule's log; on success the job's provenance record is
+    written (output `prov`); a bad artefact or parameter ends the job with one
+    line naming it (in the log and on the terminal), no traceback."""
 
     def __init__(self, smk):
+        self.smk = smk
         self.log_path = smk.log[0] if smk.log else None
 
     def __enter__(self):
@@ -149,6 +167,9 @@ class script_context:
         if self.log_path:
             sys.stderr.close()
             sys.stderr = self.terminal
+        if error is None and hasattr(self.smk.output, "prov"):
+            from pqrep.provenance import write_record
+            write_record(self.smk)
         if isinstance(error, (io.ArtefactError, ValueError, FloatingPointError)):
             line = f"pqrep: {error}"
             if self.log_path:

@@ -15,6 +15,7 @@ rule ablation_figure:
         pdf="results/figures/ablation_{family}.pdf",
         table=report("results/tables/ablation_{family}.csv", caption="../report/ablation_table.rst",
                      category="Ablations"),
+        prov=prov("results/figures/ablation_{family}.png"),
     params:
         spec=ablation_spec,
         code=CODE["figures"],

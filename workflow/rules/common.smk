@@ -2,6 +2,7 @@
 import hashlib
 
 from pqrep.learners import ALGOS, family
+from pqrep.provenance import provenance_path as prov
 
 ENV = "../envs/pqrep.yaml"
 SRC = BASE / "src" / "pqrep"
@@ -42,6 +43,7 @@ def run_path(variant, regime, algo, seed, ext="npz"):
 import hashlib
 
 from pqrep.learners import ALGOS, family
+from pqrep.provenance import provenance_path as prov
 
 ENV = "../envs/pqrep.yaml"
 SRC = BASE / "src" / "pqrep"
@@ -78,22 +80,6 @@ CODE = {
 
 def run_path(variant, regime, algo, seed, ext="npz"):
     return f"results/runs/{variant}/{regime}/{algo}/seed{seed}.{ext}"
-
-
-def learn_spec(w):
-    v = VARIANTS[w.variant]
-    return {
-        "variant": w.variant,
-        "regime": w.regime,
-        "algo": w.algo,
-        "seed": int(w.seed),
-        "task": v["task"],
-        "gamma": v["gamma"],
-        "learners": {family(w.algo): v["learners"][family(w.algo)]},
-        "epsilon": v["regimes"][w.regime]["epsilon"],
-        "episodes": v["run"]["episodes"],
-        "checkpoints": v["run"]["checkpoints"],
-    }
 
 
 ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]

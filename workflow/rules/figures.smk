@@ -37,6 +37,7 @@ for fig, (regime, metrics, title) in CURVES.items():
             png=report(f"results/figures/{fig}.png", caption=f"../report/{fig}.rst",
                        category="Figures of the paper"),
             pdf=f"results/figures/{fig}.pdf",
+            prov=prov(f"results/figures/{fig}.png"),
         params:
             spec={"variant": C.PAPER, "regime": regime, "metrics": metrics, "title": title,
                   "algos": PAPER_RUN["algos"], "n_seeds": len(PAPER_RUN["seeds"])},
@@ -65,6 +66,7 @@ for fig, (regime, episode, title) in MAPS.items():
             png=report(f"results/figures/{fig}.png", caption=f"../report/{fig}.rst",
                        category="Figures of the paper"),
             pdf=f"results/figures/{fig}.pdf",
+            prov=prov(f"results/figures/{fig}.png"),
         params:
             spec={"episode": episode, "title": f"{title} in {episode} episodes, seed {CFG['maps']['seed']}",
                   "labels": [{"qlambda": "Q(λ)", "pq": "PQ"}[a] for a in MAP_ALGOS],

@@ -3,7 +3,8 @@
 
 rule ground_truth:
     output:
-        "results/ground_truth/{variant}.npz",
+        truth="results/ground_truth/{variant}.npz",
+        prov=prov("results/ground_truth/{variant}.npz"),
     params:
         task=lambda w: VARIANTS[w.variant]["task"],
         gamma=lambda w: VARIANTS[w.variant]["gamma"],

@@ -5,9 +5,10 @@ rule learn:
     input:
         truth="results/ground_truth/{variant}.npz",
     output:
-        "results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
+        run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
+        prov=prov("results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"),
     params:
-        spec=learn_spec,
+        spec=lambda w: C.run_spec(VARIANTS, w.variant, w.regime, w.algo, w.seed),
         code=lambda w: CODE["learn"][w.algo],
     threads: 1
     resources:

@@ -6,7 +6,8 @@ rule run_metrics:
         run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
         truth="results/ground_truth/{variant}.npz",
     output:
-        "results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
+        table="results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
+        prov=prov("results/runs/{variant}/{regime}/{algo}/seed{seed}.csv"),
     params:
         code=CODE["run_metrics"],
     log:
@@ -23,6 +24,7 @@ rule aggregate:
     output:
         metrics=report("results/tables/metrics.csv", category="Tables", caption="../report/metrics.rst"),
         summary=report("results/tables/summary.csv", category="Tables", caption="../report/summary.rst"),
+        prov=prov("results/tables/metrics.csv"),
     params:
         runs=RUNS,
         bootstrap=CFG["bootstrap"],

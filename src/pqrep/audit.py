@@ -1,0 +1,210 @@
+"""`pqrep audit`: trust a results/ folder without rerunning it, by checking
+1. every artefact of the manifest against its sha256, and every file the
+   manifest does not know;
+2. every run's and ground truth's parameters against the config;
+3. every metric of metrics.csv, recomputed from the cached snapshots;
+4. summary.csv, recomputed from metrics.csv;
+5. (--rerun N, --run NAME) chosen runs, recomputed from scratch.
+It only reads results/: recomputed runs go to a temporary folder.
+"""
+import json
+import math
+import random
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from pqrep import config as C
+from pqrep import io
+from pqrep.provenance import fingerprint, sha256
+from pqrep.stages import read_params
+
+TOL = 1e-12
+NOT_ARTEFACTS = ("results/manifest.json", "results/report.html")  # made outside the DAG's records
+
+
+class Audit:
+    """The findings: per check, what was checked and what failed."""
+
+    def __init__(self):
+        self.checks = []  # (name, n_checked, failures)
+
+    def add(self, name, n, failures):
+        self.checks.append((name, n, failures))
+
+    @property
+    def ok(self):
+        return all(not f for _, _, f in self.checks)
+
+    def report(self, most=20):
+        lines = [f"{'check':34s} {'checked':>8s}  result"]
+        for name, n, failures in self.checks:
+            lines.append(f"{name:34s} {n:8d}  {'ok' if not failures else f'{len(failures)} FAILED'}")
+        for name, _, failures in self.checks:
+            for f in failures[:most]:
+                lines.append(f"  {name}: {f}")
+            if len(failures) > most:
+                lines.append(f"  {name}: ... and {len(failures) - most} more")
+        lines.append("audit: all checks hold" if self.ok else "audit: FAILED")
+        return "\n".join(lines)
+
+
+def check_files(root, manifest, audit):
+    failures = []
+    known = manifest["artefacts"]
+    for rel, entry in known.items():
+        path = root / rel
+        if not path.is_file():
+            failures.append(f"{rel}: missing")
+        elif sha256(path) != entry["sha256"]:
+            failures.append(f"{rel}: sha256 differs from the manifest")
+    on_disk = sorted(str(p.relative_to(root)) for p in (root / "results").rglob("*") if p.is_file())
+    for rel in on_disk:
+        if rel not in known and rel not in NOT_ARTEFACTS:
+            failures.append(f"{rel}: not in the manifest")
+    audit.add("files vs manifest sha256", len(known), failures)
+
+
+def _diff(a, b, prefix=""):
+    """Dotted keys where two JSON-like values differ."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            out += _diff(a.get(k), b.get(k), f"{prefix}{k}.")
+        return out
+    return [] if a == b else [f"{prefix[:-1]} is {a!r} in the run, {b!r} in the config"]
+
+
+def _stale(root, path, wanted):
+    rel = path.relative_to(root)
+    try:
+        return [f"{rel}: stale: {d}" for d in _diff(read_params(path), wanted)]
+    except io.ArtefactError as e:
+        return [str(e).replace(f"{root}/", "")]
+
+
+def check_params(root, cfg, audit):
+    variants = C.variants(cfg)
+    expected = {r for name, v in variants.items() for r in C.runs(name, v)}
+    failures, n = [], 0
+    for name, v in variants.items():
+        path = root / f"results/ground_truth/{name}.npz"
+        if path.is_file():
+            n += 1
+            failures += _stale(root, path, {"task": v["task"], "gamma": v["gamma"]})
+    for variant, regime, algo, seed in sorted(expected):
+        rel = f"results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"
+        if not (root / rel).is_file():
+            failures.append(f"{rel}: missing (the config asks for it)")
+            continue
+        n += 1
+        failures += _stale(root, root / rel, C.run_spec(variants, variant, regime, algo, seed))
+    for p in sorted((root / "results/runs").glob("*/*/*/seed*.npz")):
+        variant, regime, algo = p.parts[-4:-1]
+        if (variant, regime, algo, int(p.stem[4:])) not in expected:
+            failures.append(f"{p.relative_to(root)}: not asked for by the config")
+    audit.add("parameters vs config", n, failures)
+    return expected
+
+
+def _close(a, b):
+    if isinstance(a, float) and math.isnan(a) or isinstance(b, float) and math.isnan(b):
+        return isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)
+    return abs(float(a) - float(b)) <= TOL
+
+
+def check_metrics(root, audit):
+    from pqrep.aggregate import LONG_COLUMNS
+    from pqrep.metrics import metrics
+    from pqrep.stages import RUN_KEYS, TRUTH_KEYS
+    long = io.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
+    failures, n = [], 0
+    truths = {}
+    for (variant, regime, algo, seed), rows in long.groupby(["variant", "regime", "algo", "seed"]):
+        rel = f"results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"
+        try:
+            if variant not in truths:
+                truths[variant] = io.load_npz(root / f"results/ground_truth/{variant}.npz", TRUTH_KEYS)
+            run = io.load_npz(root / rel, RUN_KEYS)
+        except io.ArtefactError as e:
+            failures.append(str(e).replace(str(root) + "/", ""))
+            continue
+        t = truths[variant]
+        for k, episode in enumerate(run["episodes"]):
+            m = metrics(run["Q"][k], t["Q"], t["V"], t["terminal"])
+            m["decreases"] = run["decreases"][k]
+            at = rows[rows.episode == episode]
+            for column in ("steps", "backups", "cpu_seconds"):
+                if not at[column].eq(run[column][k]).all():
+                    failures.append(f"metrics.csv: {rel} episode {episode}: {column} differs from the run")
+            for r in at.itertuples():
+                n += 1
+                if r.metric not in m or not _close(r.value, m[r.metric]):
+                    failures.append(f"metrics.csv: {variant}/{regime}/{algo}/seed{seed} episode "
+                                    f"{episode} {r.metric} = {r.value!r}, recomputed {m.get(r.metric)!r}")
+    audit.add("metrics.csv vs snapshots", n, failures)
+    return long
+
+
+def check_summary(root, long, cfg, audit):
+    from pqrep.aggregate import SUMMARY_COLUMNS, summary
+    b = cfg["bootstrap"]
+    cached = io.load_csv(root / "results/tables/summary.csv", SUMMARY_COLUMNS)
+    fresh = summary(long, b["confidence"], b["resamples"], b["method"], b["seed"])
+    keys = ["variant", "regime", "algo", "episode", "metric"]
+    merged = cached.merge(fresh, on=keys, how="outer", suffixes=("", "_fresh"), indicator="side")
+    failures = []
+    for r in merged.to_dict("records"):
+        where = f"summary.csv: {r['variant']}/{r['regime']}/{r['algo']} episode {r['episode']} {r['metric']}"
+        if r["side"] != "both":
+            failures.append(f"{where}: {'only in the file' if r['side'] == 'left_only' else 'missing'}")
+            continue
+        for col in ("n", "mean", "std", "ci_low", "ci_high"):
+            if not _close(r[col], r[col + "_fresh"]):
+                failures.append(f"{where}: {col} = {r[col]!r}, recomputed {r[col + '_fresh']!r}")
+    audit.add("summary.csv vs metrics.csv", len(merged), failures)
+
+
+def check_reruns(root, cfg, expected, n_random, named, seed, audit):
+    from pqrep.stages import learn
+    variants = C.variants(cfg)
+    chosen = [tuple(x.split("/")) for x in named]
+    chosen = [(v, r, a, int(s.removeprefix("seed"))) for v, r, a, s in chosen]
+    pool = sorted(set(expected) - set(chosen))
+    chosen += random.Random(seed).sample(pool, min(n_random, len(pool)))
+    failures = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for variant, regime, algo, s in chosen:
+            rel = f"results/runs/{variant}/{regime}/{algo}/seed{s}.npz"
+            if (variant, regime, algo, s) not in expected:
+                failures.append(f"{rel}: not a run of the config")
+                continue
+            out = Path(tmp) / "run.npz"
+            learn(root / f"results/ground_truth/{variant}.npz", out,
+                  C.run_spec(variants, variant, regime, algo, s), log=open("/dev/null", "w"))
+            if fingerprint(out) != fingerprint(root / rel):
+                failures.append(f"{rel}: rerun from scratch differs from the cached run")
+    audit.add("runs recomputed from scratch", len(chosen), failures)
+
+
+def run_audit(results, config_path=None, rerun=0, runs=(), seed=0):
+    """Audit a results/ folder; returns an Audit (its .ok and .report())."""
+    results = Path(results).resolve()
+    root = results.parent
+    audit = Audit()
+    manifest_path = results / "manifest.json"
+    try:
+        manifest = json.loads(manifest_path.read_text())
+    except FileNotFoundError:
+        raise io.ArtefactError(f"{manifest_path}: missing (run the workflow first)") from None
+    except ValueError:
+        raise io.ArtefactError(f"{manifest_path}: corrupt (not JSON)") from None
+    cfg = C.load(config_path or manifest["config_file"])
+    check_files(root, manifest, audit)
+    expected = check_params(root, cfg, audit)
+    long = check_metrics(root, audit)
+    check_summary(root, long, cfg, audit)
+    if rerun or runs:
+        check_reruns(root, cfg, expected, rerun, runs, seed, audit)
+    return audit

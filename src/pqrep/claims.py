@@ -1,0 +1,157 @@
+"""The paper's claims (SPEC section 6) beside what we measured.
+
+Each claim is a function of summary.csv (the paper variant) that returns the
+episode it is judged at, the measured figures and a verdict, decided by the
+rule written in its row: "holds", "partly" or "does not hold" ("not measured"
+when the config did not run what the claim needs).
+"""
+import math
+
+import pandas as pd
+
+from pqrep.config import PAPER
+
+HOLDS, PARTLY, FAILS, UNMEASURED = "holds", "partly", "does not hold", "not measured"
+COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule")
+
+
+def stat(summary, regime, algo, metric, episode):
+    """(mean, ci_low, ci_high, n) of one summary row, or None."""
+    r = summary[(summary.variant == PAPER) & (summary.regime == regime) & (summary.algo == algo)
+                & (summary.metric == metric) & (summary.episode == episode)]
+    if r.empty or r.iloc[0].n == 0:
+        return None
+    r = r.iloc[0]
+    return float(r["mean"]), float(r.ci_low), float(r.ci_high), int(r.n)
+
+
+def checkpoints(summary):
+    return sorted(summary[summary.variant == PAPER].episode.unique())
+
+
+def first_at_least(summary, episode):
+    later = [e for e in checkpoints(summary) if e >= episode]
+    return later[0] if later else None
+
+
+def last_at_most(summary, episode):
+    earlier = [e for e in checkpoints(summary) if e <= episode]
+    return earlier[-1] if earlier else None
+
+
+def pct(s, label=""):
+    mean, lo, hi, n = s
+    ci = "" if math.isnan(lo) else f" [{100 * lo:.1f}, {100 * hi:.1f}]"
+    return f"{label}{100 * mean:.1f}%{ci} (n={n})"
+
+
+def claim_1(summary):
+    rule = ("holds if PQ's mean share of learned states is >= 50% at the first checkpoint "
+            ">= 100 episodes; partly if it is by 4x that many episodes; else does not hold")
+    e = first_at_least(summary, 100)
+    s = stat(summary, "self", "pq", "pct_learned", e) if e else None
+    if s is None:
+        return e, "", UNMEASURED, rule
+    if s[0] >= 0.5:
+        return e, pct(s, "PQ "), HOLDS, rule
+    later = [x for x in checkpoints(summary) if e < x <= 4 * e]
+    reached = [x for x in later if (stat(summary, "self", "pq", "pct_learned", x) or (0,))[0] >= 0.5]
+    measured = pct(s, "PQ ") + (f"; >= 50% at {reached[0]}" if reached else "")
+    return e, measured, PARTLY if reached else FAILS, rule
+
+
+def claim_2(summary):
+    rule = ("holds if Q(lambda)'s mean share of learned states at the first checkpoint >= 1000 "
+            "episodes is within 35-65%; partly if within 20-80%; else does not hold")
+    e = first_at_least(summary, 1000)
+    s = stat(summary, "self", "qlambda", "pct_learned", e) if e else None
+    if s is None:
+        return e, "", UNMEASURED, rule
+    verdict = HOLDS if 0.35 <= s[0] <= 0.65 else PARTLY if 0.2 <= s[0] <= 0.8 else FAILS
+    return e, pct(s, "Q(lambda) "), verdict, rule
+
+
+def claim_3(summary):
+    rule = ("at the first checkpoint >= 5000 episodes: holds if PQ's mean value error is < 8% "
+            "and Q(lambda)'s within 30-50%; partly if one of the two; else does not hold")
+    e = first_at_least(summary, 5000)
+    pq = stat(summary, "self", "pq", "value_error", e) if e else None
+    ql = stat(summary, "self", "qlambda", "value_error", e) if e else None
+    if pq is None or ql is None:
+        return e, "", UNMEASURED, rule
+    ok = [pq[0] < 0.08, 0.30 <= ql[0] <= 0.50]
+    return e, pct(pq, "PQ ") + "; " + pct(ql, "Q(lambda) "), _count(ok), rule
+
+
+def claim_4(summary):
+    rule = ("at the last checkpoint: holds if PQ's 95% CI lies above Q(lambda)'s for both the "
+            "optimal and the semi-optimal accuracy; partly if for one; else does not hold")
+    e = checkpoints(summary)[-1] if checkpoints(summary) else None
+    parts, ok = [], []
+    for metric in ("acc_optimal", "acc_semi"):
+        pq = stat(summary, "self", "pq", metric, e) if e else None
+        ql = stat(summary, "self", "qlambda", metric, e) if e else None
+        if pq is None or ql is None:
+            return e, "", UNMEASURED, rule
+        ok.append(pq[1] > ql[2])
+        parts.append(f"{metric}: " + pct(pq, "PQ ") + " vs " + pct(ql, "Q(lambda) "))
+    return e, "; ".join(parts), _count(ok), rule
+
+
+def claim_5(summary):
+    rule = ("directed, at the last checkpoint <= 100 episodes: holds if PQ's mean semi-optimal "
+            "accuracy is >= 90% and its mean value error <= 20%; partly if one; else does not hold")
+    e = last_at_most(summary, 100)
+    acc = stat(summary, "directed", "pq", "acc_semi", e) if e else None
+    err = stat(summary, "directed", "pq", "value_error", e) if e else None
+    if acc is None or err is None:
+        return e, "", UNMEASURED, rule
+    measured = pct(acc, "semi-optimal accuracy ") + "; " + pct(err, "value error ")
+    return e, measured, _count([acc[0] >= 0.9, err[0] <= 0.2]), rule
+
+
+def claim_6(summary):
+    rule = ("at the last checkpoint, both regimes: holds if no write ever lowered a value with "
+            "Q* > 0; partly if such writes are < 1% of all backups; else does not hold")
+    e = checkpoints(summary)[-1] if checkpoints(summary) else None
+    dec = [stat(summary, r, "pq", "decreases", e) for r in ("self", "directed")] if e else [None]
+    back = [stat(summary, r, "pq", "backups", e) for r in ("self", "directed")] if e else [None]
+    dec, back = [d for d in dec if d], [b for b in back if b]
+    if not dec or not back:
+        return e, "", UNMEASURED, rule
+    d, b = sum(x[0] for x in dec), sum(x[0] for x in back)
+    measured = f"mean {d:.0f} decreases in {b:.0f} backups ({100 * d / b:.3f}%)"
+    return e, measured, HOLDS if d == 0 else PARTLY if d < 0.01 * b else FAILS, rule
+
+
+def _count(ok):
+    return HOLDS if all(ok) else PARTLY if any(ok) else FAILS
+
+
+CLAIMS = [
+    (1, "fig4", "Self-learning: PQ has learned most states after about 100 episodes", claim_1),
+    (2, "fig4", "Self-learning: Q(lambda) has learned only about half the states after 1000 episodes", claim_2),
+    (3, "fig5", "Self-learning, 5000 episodes: PQ value error below 8%, Q(lambda) around 40%", claim_3),
+    (4, "fig7", "Self-learning: PQ beats Q(lambda) on optimal and on semi-optimal accuracy", claim_4),
+    (5, "fig8-10", "Directed: PQ reaches high accuracy and low value error within tens of episodes", claim_5),
+    (6, "section 2.2", "PQ's Q values of non-failed actions rise monotonically toward the optimum", claim_6),
+]
+
+
+def table(summary):
+    rows = []
+    for cid, figure, words, judge in CLAIMS:
+        episode, measured, verdict, rule = judge(summary)
+        rows.append({"id": cid, "figure": figure, "claim": words,
+                     "episode": "" if episode is None else int(episode),
+                     "measured": measured, "verdict": verdict, "rule": rule})
+    return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def markdown(claims):
+    lines = ["| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in claims.itertuples():
+        lines.append(f"| {r.id} | {r.figure} | {r.claim} | {r.episode} | {r.measured} | "
+                     f"**{r.verdict}** | {r.rule} |")
+    return "\n".join(lines) + "\n"

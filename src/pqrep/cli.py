@@ -1,0 +1,61 @@
+"""The `pqrep` console script.
+
+    pqrep validate [CONFIG]            check a config; print the variants and runs it makes
+    pqrep audit [RESULTS] [--config CONFIG] [--rerun N] [--run VARIANT/REGIME/ALGO/seedK]
+
+Bad input gets one line naming the field or file, and exit status 2; a failed
+audit exits 1.
+"""
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from pqrep import config as C
+from pqrep.io import ArtefactError
+
+
+def validate(args):
+    cfg = C.load(args.config)
+    variants = C.variants(cfg)
+    n_runs = sum(len(C.runs(name, v)) for name, v in variants.items())
+    print(f"{args.config}: valid; {len(variants)} variants ({', '.join(variants)}), {n_runs} runs")
+    return 0
+
+
+def audit(args):
+    from pqrep.audit import run_audit
+    result = run_audit(args.results, args.config, args.rerun, args.run, args.seed)
+    print(result.report())
+    return 0 if result.ok else 1
+
+
+def parser():
+    p = argparse.ArgumentParser(prog="pqrep", description="PQ-learning replication tools")
+    sub = p.add_subparsers(dest="command", required=True)
+    v = sub.add_parser("validate", help="check a config file")
+    v.add_argument("config", nargs="?", default="config/config.yaml")
+    v.set_defaults(func=validate)
+    a = sub.add_parser("audit", help="check a results/ folder from its cached outputs")
+    a.add_argument("results", nargs="?", default="results")
+    a.add_argument("--config", help="the config to compare with (default: the one the manifest names)")
+    a.add_argument("--rerun", type=int, default=0, metavar="N", help="recompute N runs picked at random")
+    a.add_argument("--run", action="append", default=[], metavar="VARIANT/REGIME/ALGO/seedK",
+                   help="recompute this run (repeatable)")
+    a.add_argument("--seed", type=int, default=0, help="seed of the random pick of --rerun")
+    a.set_defaults(func=audit)
+    return p
+
+
+def main(argv=None):
+    os.environ.setdefault("NUMBA_CACHE_DIR", str(Path.home() / ".cache" / "pqrep-numba"))
+    args = parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (C.ConfigError, ArtefactError) as e:
+        print(f"pqrep: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,136 @@
+"""Provenance: what made each artefact, and the manifest of them all.
+
+Every workflow job writes a provenance record (its rule, wildcards, parameters
+and the fingerprints of its inputs) beside its outputs, under
+results/provenance/.  The manifest rule gathers them into results/manifest.json
+with each artefact's sha256, size and fingerprint, the package versions and the
+code's git revision.
+
+Two hashes per file: `sha256` of the bytes, and `fingerprint`, the sha256 of
+its content without the CPU-time measurements (the `cpu_seconds` array of a
+run, the `cpu_seconds` column and rows of the tables), which are the only
+things that differ between two runs of the same config.
+"""
+import hashlib
+import io as _io
+import json
+import platform
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from pqrep import io
+
+TIMING = "cpu_seconds"
+PACKAGES = ("numpy", "numba", "pandas", "matplotlib", "scipy", "snakemake")
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def fingerprint(path):
+    """sha256 of the content without CPU-time measurements (see the module doc)."""
+    path = Path(path)
+    if path.suffix == ".npz":
+        arrays = io.load_npz(path)
+        h = hashlib.sha256()
+        for name in sorted(arrays):
+            if name != TIMING:
+                a = np.ascontiguousarray(arrays[name])
+                h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
+                h.update(a.tobytes())
+        return h.hexdigest()
+    if path.suffix == ".csv":
+        lines = path.read_text().splitlines()
+        header = lines[0].split(",")
+        if TIMING in header:
+            return hashlib.sha256(_csv_without_timing(lines, header).encode()).hexdigest()
+    return sha256(path)
+
+
+def _csv_without_timing(lines, header):
+    col = header.index(TIMING)
+    metric = header.index("metric") if "metric" in header else None
+    kept = []
+    for line in lines:
+        cells = line.split(",")
+        if metric is not None and cells[metric] == TIMING:
+            continue
+        kept.append(",".join(cells[:col] + cells[col + 1:]))
+    return "\n".join(kept)
+
+
+def provenance_path(artefact):
+    """results/x/y.npz -> results/provenance/x/y.npz.json"""
+    p = Path(artefact)
+    return str(Path("results", "provenance", *p.parts[1:])) + ".json"
+
+
+def _plain(x):
+    """Snakemake's Namedlist and friends as plain JSON values."""
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (str, int, float, bool)) or x is None:
+        return x
+    return str(x)
+
+
+def record(rule, wildcards, params, inputs, outputs):
+    """One job's provenance record."""
+    return {"rule": rule, "wildcards": _plain(wildcards), "params": _plain(params),
+            "inputs": {str(p): fingerprint(p) for p in inputs}, "outputs": [str(p) for p in outputs]}
+
+
+def write_record(smk):
+    """Called by a workflow script after its stage succeeded."""
+    outputs = [p for p in smk.output if p != smk.output.prov]
+    rec = record(smk.rule, dict(smk.wildcards.items()), dict(smk.params.items()),
+                 list(smk.input), outputs)
+    io.save_json(smk.output.prov, rec)
+
+
+def versions():
+    from importlib.metadata import version
+    return {"python": platform.python_version(), **{p: version(p) for p in PACKAGES}}
+
+
+def git_state(repo):
+    def git(*args):
+        p = subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True)
+        return p.stdout.strip() if p.returncode == 0 else None
+    rev = git("rev-parse", "HEAD")
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return {"revision": rev, "dirty": bool(status) if status is not None else None}
+
+
+def source_hash(src):
+    h = hashlib.sha256()
+    for f in sorted(Path(src).rglob("*.py")) + sorted(Path(src).rglob("*.yaml")):
+        h.update(str(f.relative_to(src)).encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()
+
+
+def build_manifest(record_paths, repo, src):
+    """The manifest of every artefact named by the provenance records.  Refuses
+    records whose input fingerprints no longer match the files (stale DAG)."""
+    artefacts = {}
+    for rp in sorted(record_paths):
+        rec = json.loads(Path(rp).read_text())
+        for path, fp in rec["inputs"].items():
+            if path.startswith("results/") and fingerprint(path) != fp:
+                raise io.ArtefactError(f"{path}: changed after {rp} recorded it")
+        for path in rec["outputs"] + [rp]:
+            artefacts[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
+                               "fingerprint": fingerprint(path), "rule": rec["rule"],
+                               "wildcards": rec["wildcards"], "params": rec["params"],
+                               "inputs": rec["inputs"], "provenance": rp}
+    return {"versions": versions(), "git": git_state(repo), "source_sha256": source_hash(src),
+            "artefacts": dict(sorted(artefacts.items()))}

@@ -1,0 +1,108 @@
+"""`pqrep audit` on a finished test run, and on copies of it with one fault each."""
+import json
+import shutil
+
+import pytest
+import yaml
+
+from pqrep.audit import run_audit
+from pqrep.cli import main
+
+from workflow_helpers import TEST_CONFIG
+
+
+@pytest.fixture
+def copy(done, tmp_path):
+    """A copy of the finished run's results/ that a test may damage."""
+    shutil.copytree(done / "results", tmp_path / "results")
+    return tmp_path
+
+
+def failures(audit):
+    return [f for _, _, fs in audit.checks for f in fs]
+
+
+def test_audit_passes_on_a_fresh_run(done, capsys):
+    audit = run_audit(done / "results", rerun=2)
+    assert audit.ok, audit.report()
+    names = [name for name, _, _ in audit.checks]
+    assert names == ["files vs manifest sha256", "parameters vs config", "metrics.csv vs snapshots",
+                     "summary.csv vs metrics.csv", "runs recomputed from scratch"]
+    checked = dict((name, n) for name, n, _ in audit.checks)
+    assert checked["metrics.csv vs snapshots"] == 12 * 4 * 6  # runs x checkpoints x metrics
+    assert checked["runs recomputed from scratch"] == 2
+    assert main(["audit", str(done / "results")]) == 0
+    assert "audit: all checks hold" in capsys.readouterr().out
+
+
+def test_audit_never_writes(done):
+    before = {p: p.stat().st_mtime_ns for p in (done / "results").rglob("*")}
+    run_audit(done / "results", rerun=1)
+    assert {p: p.stat().st_mtime_ns for p in (done / "results").rglob("*")} == before
+
+
+def test_flipped_byte_in_a_run(copy):
+    path = copy / "results/runs/paper/self/pq/seed1.npz"
+    data = bytearray(path.read_bytes())
+    data[len(data) // 2] ^= 0x01
+    path.write_bytes(bytes(data))
+    audit = run_audit(copy / "results")
+    assert not audit.ok
+    assert any(f.startswith("results/runs/paper/self/pq/seed1.npz: sha256") for f in failures(audit))
+
+
+def test_edited_row_of_metrics_csv(copy):
+    path = copy / "results/tables/metrics.csv"
+    lines = path.read_text().splitlines()
+    k = next(i for i, line in enumerate(lines) if ",pct_learned," in line and line.startswith("paper,directed,pq,0,40,"))
+    cells = lines[k].split(",")
+    cells[-1] = str(float(cells[-1]) + 0.01)
+    lines[k] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    fs = failures(run_audit(copy / "results"))
+    assert any(f.startswith("results/tables/metrics.csv: sha256") for f in fs)
+    assert any("paper/directed/pq/seed0 episode 40 pct_learned" in f for f in fs)
+    assert any(f.startswith("summary.csv: paper/directed/pq episode 40 pct_learned") for f in fs)
+
+
+def test_deleted_file(copy):
+    (copy / "results/figures/fig5.pdf").unlink()
+    fs = failures(run_audit(copy / "results"))
+    assert "results/figures/fig5.pdf: missing" in fs
+
+
+def test_unknown_file(copy):
+    (copy / "results/figures/extra.png").write_bytes(b"\x89PNG")
+    fs = failures(run_audit(copy / "results"))
+    assert fs == ["results/figures/extra.png: not in the manifest"]
+
+
+def test_beta_changed_after_the_run(copy):
+    cfg = yaml.safe_load(TEST_CONFIG.read_text())
+    cfg.setdefault("learners", {}).setdefault("pq", {})["beta"] = 0.3
+    changed = copy / "changed.yaml"
+    changed.write_text(yaml.safe_dump(cfg))
+    fs = failures(run_audit(copy / "results", config_path=changed))
+    stale = [f for f in fs if "stale" in f]
+    # every pq run of the paper variant (2 regimes x 2 seeds); the beta variants set beta themselves
+    assert len(stale) == 4
+    assert "results/runs/paper/self/pq/seed0.npz: stale: learners.pq.beta is 0.2 in the run, 0.3 in the config" in stale
+
+
+def test_missing_manifest_is_one_line(tmp_path, capsys):
+    (tmp_path / "results").mkdir()
+    assert main(["audit", str(tmp_path / "results")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "manifest.json: missing" in err
+
+
+def test_manifest_entries(done):
+    m = json.loads((done / "results/manifest.json").read_text())
+    entry = m["artefacts"]["results/runs/paper/directed/qlambda/seed1.npz"]
+    assert entry["rule"] == "learn"
+    assert entry["wildcards"] == {"variant": "paper", "regime": "directed", "algo": "qlambda", "seed": "1"}
+    assert entry["params"]["spec"]["learners"]["qlambda"]["lambda"] == 0.9
+    assert list(entry["inputs"]) == ["results/ground_truth/paper.npz"]
+    assert set(m["versions"]) >= {"python", "numpy", "numba", "pandas", "matplotlib", "snakemake"}
+    assert len(m["git"]["revision"]) == 40 and isinstance(m["git"]["dirty"], bool)
+    assert m["config"]["run"]["seeds"] == [0, 1]

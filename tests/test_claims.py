@@ -1,0 +1,90 @@
+"""The claims table: one row per claim, verdicts that follow from the numbers."""
+import pandas as pd
+import pytest
+
+from pqrep import claims as K
+from pqrep.aggregate import SUMMARY_COLUMNS
+
+EPISODES = [10, 20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+
+
+def summary(values):
+    """A hand-made summary.csv: values[(regime, algo, metric)] = {episode: mean}; CI = mean -+ 0.01."""
+    rows = []
+    for (regime, algo, metric), by_episode in values.items():
+        for e in EPISODES:
+            m = by_episode.get(e, by_episode.get("all"))
+            if m is None:
+                continue
+            rows.append({"variant": "paper", "regime": regime, "algo": algo, "episode": e,
+                         "metric": metric, "n": 5, "mean": m, "std": 0.01,
+                         "ci_low": m - 0.01, "ci_high": m + 0.01})
+    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+
+
+def verdict(cid, values):
+    t = K.table(summary(values))
+    assert len(t) == 6 and t.id.tolist() == [1, 2, 3, 4, 5, 6]
+    return t.set_index("id").loc[cid, "verdict"]
+
+
+@pytest.mark.parametrize("by_episode, expected", [
+    ({160: 0.9}, K.HOLDS), ({160: 0.3, 320: 0.6}, K.PARTLY), ({160: 0.3, 320: 0.4, 640: 0.45}, K.FAILS),
+])
+def test_claim_1(by_episode, expected):
+    assert verdict(1, {("self", "pq", "pct_learned"): by_episode}) == expected
+
+
+@pytest.mark.parametrize("share, expected", [(0.5, K.HOLDS), (0.25, K.PARTLY), (0.05, K.FAILS)])
+def test_claim_2(share, expected):
+    assert verdict(2, {("self", "qlambda", "pct_learned"): {1280: share}}) == expected
+
+
+@pytest.mark.parametrize("pq, ql, expected", [(0.05, 0.4, K.HOLDS), (0.05, 0.9, K.PARTLY),
+                                              (0.5, 0.9, K.FAILS)])
+def test_claim_3(pq, ql, expected):
+    assert verdict(3, {("self", "pq", "value_error"): {5120: pq},
+                       ("self", "qlambda", "value_error"): {5120: ql}}) == expected
+
+
+@pytest.mark.parametrize("opt, semi, expected", [((0.9, 0.7), (0.95, 0.8), K.HOLDS),
+                                                 ((0.9, 0.7), (0.85, 0.85), K.PARTLY),
+                                                 ((0.7, 0.7), (0.8, 0.85), K.FAILS)])
+def test_claim_4(opt, semi, expected):
+    assert verdict(4, {("self", "pq", "acc_optimal"): {5120: opt[0]},
+                       ("self", "qlambda", "acc_optimal"): {5120: opt[1]},
+                       ("self", "pq", "acc_semi"): {5120: semi[0]},
+                       ("self", "qlambda", "acc_semi"): {5120: semi[1]}}) == expected
+
+
+@pytest.mark.parametrize("acc, err, expected", [(0.95, 0.1, K.HOLDS), (0.95, 0.5, K.PARTLY),
+                                                (0.5, 0.5, K.FAILS)])
+def test_claim_5(acc, err, expected):
+    assert verdict(5, {("directed", "pq", "acc_semi"): {80: acc},
+                       ("directed", "pq", "value_error"): {80: err}}) == expected
+
+
+@pytest.mark.parametrize("dec, expected", [(0.0, K.HOLDS), (50.0, K.PARTLY), (5000.0, K.FAILS)])
+def test_claim_6(dec, expected):
+    values = {(r, "pq", m): {5120: v} for r in ("self", "directed")
+              for m, v in (("decreases", dec), ("backups", 100_000.0))}
+    assert verdict(6, values) == expected
+
+
+def test_unmeasured_when_the_run_is_missing():
+    assert verdict(3, {("self", "pq", "value_error"): {5120: 0.05}}) == K.UNMEASURED
+
+
+def test_measured_text_and_markdown():
+    t = K.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}))
+    row = t.set_index("id").loc[1]
+    assert row.episode == 160 and row.measured == "PQ 90.0% [89.0, 91.0] (n=5)"
+    md = K.markdown(t)
+    assert md.count("\n") == 8 and "**holds**" in md
+
+
+def test_claims_of_the_test_run(done):
+    t = pd.read_csv(done / "results/tables/claims.csv")
+    assert t.id.tolist() == [1, 2, 3, 4, 5, 6]
+    assert set(t.verdict) <= {K.HOLDS, K.PARTLY, K.FAILS, K.UNMEASURED}
+    assert (done / "results/tables/claims.md").read_text().startswith("| # |")

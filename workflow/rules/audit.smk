@@ -1,0 +1,53 @@
+# SPEC section 6 and 7: the claims table, the manifest of every artefact, and
+# `pqrep audit` as a rule (`snakemake audit`; not part of `all`).
+
+
+rule claims:
+    input:
+        summary="results/tables/summary.csv",
+    output:
+        csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Claims"),
+        md="results/tables/claims.md",
+        prov=prov("results/tables/claims.csv"),
+    params:
+        code=code("claims.py", "config.py", "stages.py"),
+    log:
+        "logs/claims.log",
+    conda:
+        ENV
+    script:
+        "../scripts/claims.py"
+
+
+rule manifest:
+    input:
+        prov=[prov(p) for p in ARTEFACTS],
+    output:
+        "results/manifest.json",
+    params:
+        repo=str(BASE),
+        config_file=str(CONFIG_FILE.resolve()),
+        config=CFG,
+        code=code("provenance.py", "stages.py"),
+    log:
+        "logs/manifest.log",
+    conda:
+        ENV
+    script:
+        "../scripts/manifest.py"
+
+
+rule audit:
+    input:
+        "results/manifest.json",
+    output:
+        "logs/audit.txt",
+    params:
+        config_file=str(CONFIG_FILE.resolve()),
+        rerun=config.get("audit_rerun", 2),
+    log:
+        "logs/audit.log",
+    conda:
+        ENV
+    script:
+        "../scripts/audit.py"
