@@ -17,6 +17,8 @@ BASE = Path(workflow.basedir)
 sys.path.insert(0, str(BASE / "src"))
 os.environ.setdefault("NUMBA_CACHE_DIR", str(BASE / ".numba_cache"))
 os.environ.setdefault("SOURCE_DATE_EPOCH", "0")  # byte-stable figures
+# jobs import pqrep from this checkout, whatever else is installed
+os.environ.update(PYTHONPATH=str(BASE / "src"))
 
 from pqrep import config as C  # noqa: E402
 
@@ -48,6 +50,13 @@ ARTEFACTS = (
 
 
 include: "workflow/rules/audit.smk"
+
+
+onstart:
+    # a job killed while writing leaves only a hidden temporary file (outputs
+    # are renamed into place when complete); sweep them before new jobs start
+    for partial in Path("results").rglob(".*.tmp"):
+        partial.unlink()
 
 
 rule all:

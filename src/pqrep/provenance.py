@@ -48,21 +48,22 @@ def fingerprint(path):
         return h.hexdigest()
     if path.suffix == ".csv":
         lines = path.read_text().splitlines()
-        header = lines[0].split(",")
-        if TIMING in header:
+        header = lines[0].split(",") if lines else []
+        if TIMING in header or "metric" in header:
             return hashlib.sha256(_csv_without_timing(lines, header).encode()).hexdigest()
     return sha256(path)
 
 
 def _csv_without_timing(lines, header):
-    col = header.index(TIMING)
+    """The table without the cpu_seconds column and the rows of metric cpu_seconds."""
+    col = header.index(TIMING) if TIMING in header else None
     metric = header.index("metric") if "metric" in header else None
     kept = []
     for line in lines:
         cells = line.split(",")
-        if metric is not None and cells[metric] == TIMING:
+        if metric is not None and len(cells) > metric and cells[metric] == TIMING:
             continue
-        kept.append(",".join(cells[:col] + cells[col + 1:]))
+        kept.append(",".join(cells if col is None else cells[:col] + cells[col + 1:]))
     return "\n".join(kept)
 
 

@@ -38,6 +38,11 @@ def ground_truth(out, task_params, gamma):
                       **truth, "params": params_array({"task": task_params, "gamma": gamma})})
 
 
+def snapshot_episodes(run):
+    """The episodes a run keeps a snapshot at: the checkpoints and its last."""
+    return sorted(set(run["checkpoints"]) | {run["episodes"]})
+
+
 def load_truth(path, task_params):
     """The ground truth and the task it belongs to; refuses a stale or foreign file."""
     truth = io.load_npz(path, TRUTH_KEYS)
@@ -55,7 +60,7 @@ def learn(truth_path, out, spec, log=None):
     task, truth = load_truth(truth_path, spec["task"])
     algo = spec["algo"]
     params = {**spec["learners"][family(algo)], "gamma": spec["gamma"]}
-    checkpoints = sorted(set(spec["checkpoints"]) | {spec["episodes"]})
+    checkpoints = snapshot_episodes(spec)
     name = f"{spec['variant']}/{spec['regime']}/{algo}/seed{spec['seed']}"
 
     def progress(done, total, counters):
@@ -79,11 +84,22 @@ def run_metrics(run_path, truth_path, out):
     io.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"]))
 
 
-def aggregate_tables(runs, out_metrics, out_summary, bootstrap):
-    """`runs`: (variant, regime, algo, seed, csv path) of every run."""
+def load_run_table(path, episodes):
+    """A run's metrics table; refuses one that is truncated or not of this config."""
+    from pqrep.metrics import COUNTERS, RUN_COLUMNS
+    table = io.load_csv(path, RUN_COLUMNS)
+    complete = table[["episode", *COUNTERS, "pct_learned", "value_error_all"]].notna().all(axis=None)
+    if not complete or table.episode.tolist() != list(episodes):
+        raise io.ArtefactError(f"{path}: truncated or corrupt (expected one complete row for each "
+                               f"of the episodes {list(episodes)})")
+    return table
+
+
+def aggregate_tables(runs, out_metrics, out_summary, bootstrap, episodes):
+    """`runs`: (variant, regime, algo, seed, csv path) of every run;
+    `episodes`: variant -> the checkpoints every run of it must have."""
     from pqrep import aggregate
-    from pqrep.metrics import RUN_COLUMNS
-    tables = [(v, r, a, s, io.load_csv(path, RUN_COLUMNS)) for v, r, a, s, path in runs]
+    tables = [(v, r, a, s, load_run_table(path, episodes[v])) for v, r, a, s, path in runs]
     long = aggregate.long_table(tables)
     io.save_csv(out_metrics, long)
     io.save_csv(out_summary, aggregate.summary(long, bootstrap["confidence"], bootstrap["resamples"],

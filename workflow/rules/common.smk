@@ -3,6 +3,7 @@ import hashlib
 
 from pqrep.learners import ALGOS, family
 from pqrep.provenance import provenance_path as prov
+from pqrep.stages import snapshot_episodes
 
 ENV = "../envs/pqrep.yaml"
 SRC = BASE / "src" / "pqrep"
@@ -28,48 +29,7 @@ def code(*files):
 CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
 CODE = {
     "ground_truth": code(*CODE_TASK),
-    "learn": {algo: code(*CODE_TASK, "config.py", "params.py", "run.py", "learners/__init__.py",
-                         "learners/common.py", f"learners/{family(algo)}.py")
-              for algo in ALGOS},
-    "run_metrics": code("metrics.py", "aggregate.py", "io.py", "stages.py"),
-    "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
-    "figures": code("figures.py", "io.py"),
-}
-
-
-def run_path(variant, regime, algo, seed, ext="npz"):
-    return f"results/runs/{variant}/{regime}/{algo}/seed{seed}.{ext}"
-# Shared by the rules: paths, wildcard constraints, code hashes.
-import hashlib
-
-from pqrep.learners import ALGOS, family
-from pqrep.provenance import provenance_path as prov
-
-ENV = "../envs/pqrep.yaml"
-SRC = BASE / "src" / "pqrep"
-
-
-wildcard_constraints:
-    variant=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
-    regime="|".join(["self", "directed"]),
-    algo="|".join(ALGOS),
-    seed=r"\d+",
-    family=r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
-
-
-def code(*files):
-    """sha256 of library files: a param of each computing rule, so that a change
-    to the code a job runs reruns that job (Snakemake does not see imports)."""
-    h = hashlib.sha256()
-    for f in files:
-        h.update(f.encode() + b"\0" + (SRC / f).read_bytes())
-    return h.hexdigest()[:16]
-
-
-CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
-CODE = {
-    "ground_truth": code(*CODE_TASK),
-    "learn": {algo: code(*CODE_TASK, "config.py", "params.py", "run.py", "learners/__init__.py",
+    "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py",
                          "learners/common.py", f"learners/{family(algo)}.py")
               for algo in ALGOS},
     "run_metrics": code("metrics.py", "aggregate.py", "io.py", "stages.py"),

@@ -28,6 +28,7 @@ rule aggregate:
     params:
         runs=RUNS,
         bootstrap=CFG["bootstrap"],
+        episodes={name: snapshot_episodes(v["run"]) for name, v in VARIANTS.items()},
         code=CODE["aggregate"],
     log:
         "logs/aggregate.log",

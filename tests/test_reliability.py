@@ -1,0 +1,220 @@
+"""Bad input, interruption, corruption, determinism and safety (issue 5)."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from pqrep import io
+from pqrep.cli import main
+from pqrep.run import run
+from pqrep.stages import run_metrics
+
+from workflow_helpers import ROOT, SNAKEMAKE, TEST_CONFIG, snakemake
+
+TEST = yaml.safe_load(TEST_CONFIG.read_text())
+
+# (name, config text, what the one-line message must name)
+BAD = [
+    ("wrong type", "gamma: high\n", "gamma"),
+    ("gamma above 1", "gamma: 1.5\n", "gamma"),
+    ("negative epsilon", "regimes: {self: {epsilon: -0.1}}\n", "regimes.self.epsilon"),
+    ("beta 0", "learners: {pq: {beta: 0}}\n", "learners.pq.beta"),
+    ("typo", "learners: {pq: {betta: 0.2}}\n", "learners.pq.betta"),
+    ("unknown top key", "gama: 0.9\n", "gama"),
+    ("unknown algorithm", "run: {algos: [pq, sarsa]}\n", "run.algos"),
+    ("unknown regime", "run: {regimes: [self, teacher]}\n", "run.regimes"),
+    ("empty seeds", "run: {seeds: []}\n", "run.seeds"),
+    ("duplicate seeds", "run: {seeds: [0, 0]}\n", "run.seeds"),
+    ("ablation overrides unknown", "ablations: {x: {variants: {x1: {learners.pq.betta: 1}}}}\n",
+     "learners.pq.betta"),
+    ("two ablations one name", "ablations:\n  x: {variants: {a: {}}}\n  x: {variants: {b: {}}}\n", "'x'"),
+    ("two variants one name", "ablations: {x: {variants: {a: {}}}, y: {variants: {a: {}}}}\n", "'a'"),
+    ("variant named ../x", "ablations: {x: {variants: {'../x': {}}}}\n", "../x"),
+    ("variant named a/b", "ablations: {x: {variants: {'a/b': {}}}}\n", "a/b"),
+    ("variant with a space", "ablations: {x: {variants: {'a b': {}}}}\n", "a b"),
+    ("family named ..", "ablations: {'..': {variants: {a: {}}}}\n", "ablations.."),
+    ("resolution", "task: {d_bin: 3}\n", "d_bin"),
+    ("theta resolution", "task: {theta_bin: 0.7}\n", "theta_bin"),
+    ("checkpoint beyond episodes", "run: {episodes: 100, checkpoints: [10, 200]}\n", "run.checkpoints"),
+    ("decreasing checkpoints", "run: {checkpoints: [20, 10]}\n", "run.checkpoints"),
+    ("ablation value out of range", "ablations: {x: {variants: {a: {gamma: 2}}}}\n", "gamma"),
+    ("not a mapping", "- 1\n- 2\n", "mapping"),
+    ("python tag", "gamma: !!python/object/apply:os.system ['true']\n", "python/object"),
+]
+
+
+@pytest.mark.parametrize("name, text, field", BAD, ids=[b[0] for b in BAD])
+def test_bad_config_console_script(tmp_path, capsys, name, text, field):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    assert main(["validate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and field in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("name, text, field", BAD, ids=[b[0] for b in BAD])
+def test_bad_config_stops_the_workflow_before_any_job(tmp_path, name, text, field):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    work = tmp_path / "work"
+    p = snakemake(work, "--cores", "1", config=bad, check=False)
+    assert p.returncode != 0
+    assert "Traceback" not in p.stderr + p.stdout
+    lines = [line for line in p.stderr.splitlines() if line.startswith("pqrep:")]
+    assert len(lines) == 1 and lines[0].startswith("pqrep: config error: ") and field in lines[0]
+    assert not (work / "results").exists()
+
+
+def test_yte_templates_are_not_run(tmp_path):
+    marker = tmp_path / "pwned"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f'__use_yte__: true\ngamma: ?f"{{__import__(\'os\').system(\'touch {marker}\')}}"\n')
+    p = snakemake(tmp_path / "work", "-n", config=bad, check=False)
+    assert p.returncode != 0 and "__use_yte__: unknown key" in p.stderr
+    assert not marker.exists()
+
+
+def manifest_fingerprints(work):
+    m = json.loads((work / "results/manifest.json").read_text())
+    return {path: e["fingerprint"] for path, e in m["artefacts"].items()}
+
+
+def test_sigkill_mid_learning_then_rerun_gives_the_same_results(done, tmp_path):
+    work = tmp_path / "killed"
+    work.mkdir()
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(work), "--cores", "2",
+           "--config", f"file={TEST_CONFIG}"]
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache")}
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True, env=env)
+    deadline = time.time() + 300
+    while time.time() < deadline and not list(work.glob("results/runs/*/*/*/seed*.npz")):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    made = list(work.glob("results/runs/*/*/*/seed*.npz"))
+    assert 0 < len(made) < 12, "the kill came too late to interrupt the learning jobs"
+    assert not (work / "results/manifest.json").exists()
+    snakemake(work, "--unlock")
+    snakemake(work, "--cores", "2")
+    assert not list(work.rglob("results/**/.*.tmp"))
+    assert manifest_fingerprints(work) == manifest_fingerprints(done)
+    assert main(["audit", str(work / "results")]) == 0
+
+
+@pytest.fixture
+def workdir_copy(done, tmp_path):
+    work = tmp_path / "copy"
+    shutil.copytree(done, work, symlinks=True)
+    return work
+
+
+def touch_newer(path):
+    t = time.time() + 5
+    os.utime(path, (t, t))
+
+
+def test_truncated_npz_fails_its_stage_and_names_the_file(workdir_copy):
+    work = workdir_copy
+    path = work / "results/runs/paper/self/pq/seed0.npz"
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    touch_newer(path)
+    before = (work / "results/tables/metrics.csv").read_bytes()
+    p = snakemake(work, "--cores", "2", check=False)
+    assert p.returncode != 0
+    out = p.stdout + p.stderr
+    assert "pqrep: results/runs/paper/self/pq/seed0.npz: corrupt or truncated" in out
+    assert "Traceback" not in out
+    assert (work / "results/tables/metrics.csv").read_bytes() == before  # nothing downstream rewritten
+    assert not (work / "results/runs/paper/self/pq/seed0.csv").exists()  # the failed job's output is removed
+
+
+def test_truncated_csv_fails_aggregation_and_names_the_file(workdir_copy):
+    work = workdir_copy
+    path = work / "results/runs/paper/directed/qlambda/seed1.csv"
+    text = path.read_text()
+    path.write_text(text[: len(text) // 2])
+    touch_newer(path)
+    p = snakemake(work, "--cores", "2", check=False)
+    assert p.returncode != 0
+    assert "pqrep: results/runs/paper/directed/qlambda/seed1.csv: truncated or corrupt" in p.stdout + p.stderr
+    for table in ("metrics.csv", "summary.csv", "claims.csv"):
+        assert not (work / "results/tables" / table).exists() or table == "claims.csv"
+    assert not (work / "results/manifest.json").exists() or \
+        json.loads((work / "results/manifest.json").read_text())  # never half-written
+
+
+def test_nan_in_a_snapshot_fails_loudly(small_task, small_truth, tmp_path):
+    truth = tmp_path / "truth.npz"
+    io.save_npz(truth, {"next": small_task.next, "reward": small_task.reward,
+                        "terminal": small_task.terminal, **small_truth})
+    Q = np.zeros((1, 400, 4))
+    Q[0, 7, 2] = np.nan
+    bad = tmp_path / "run.npz"
+    io.save_npz(bad, {"episodes": np.array([10]), "Q": Q, "steps": np.array([1]),
+                      "backups": np.array([1]), "decreases": np.array([0]), "cpu_seconds": np.array([0.0])})
+    with pytest.raises(io.ArtefactError, match="run.npz: Q holds NaN or infinity"):
+        run_metrics(bad, truth, tmp_path / "out.csv")
+    assert not (tmp_path / "out.csv").exists()
+
+
+def test_a_learner_that_produces_infinity_stops_the_run(small_task, small_truth, monkeypatch):
+    from pqrep.learners.qlambda import Learner
+    real = Learner.episodes
+
+    def poisoned(self, n, Q, *args):
+        real(self, n, Q, *args)
+        if n:
+            Q[3, 1] = np.inf
+    monkeypatch.setattr(Learner, "episodes", poisoned)
+    with pytest.raises(FloatingPointError, match="after episode 10"):
+        run(small_task, small_truth, "qlambda", {}, "self", 0.8, 0, [10, 20])
+
+
+def test_atomic_write_leaves_nothing_on_failure(tmp_path):
+    target = tmp_path / "a.npz"
+    io.save_npz(target, {"x": np.arange(3)})
+    before = target.read_bytes()
+    with pytest.raises(ValueError):
+        io.save_npz(target, {"x": np.array([object()], dtype=object)})  # refused: no pickles
+    assert target.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["a.npz"]
+
+
+def test_cores_1_and_cores_2_give_the_same_results(done, tmp_path):
+    work = tmp_path / "one_core"
+    snakemake(work, "--cores", "1")
+    a, b = manifest_fingerprints(work), manifest_fingerprints(done)
+    assert a == b and len(a) > 80
+    # every file without CPU times is byte-identical, figures included
+    ma = json.loads((work / "results/manifest.json").read_text())["artefacts"]
+    same = [p for p, e in ma.items() if e["sha256"] == e["fingerprint"]]
+    assert any(p.endswith(".png") for p in same) and any(p.endswith(".pdf") for p in ma)
+    for p in same:
+        assert (work / p).read_bytes() == (done / p).read_bytes(), p
+    for p in ma:
+        if p.endswith(".pdf"):
+            assert (work / p).read_bytes() == (done / p).read_bytes(), p
+
+
+def test_two_fresh_clones_give_the_same_results(tmp_path):
+    if subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True).returncode:
+        pytest.skip("not a git checkout")
+    prints = []
+    for name in ("a", "b"):
+        clone = tmp_path / name
+        subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+        cmd = [SNAKEMAKE, "-s", str(clone / "Snakefile"), "--directory", str(clone), "--cores", "2",
+               "--config", f"file={clone / 'config/test.yaml'}"]
+        p = subprocess.run(cmd, capture_output=True, text=True,
+                           env={**os.environ, "NUMBA_CACHE_DIR": str(clone / ".numba_cache")})
+        assert p.returncode == 0, p.stderr[-3000:]
+        prints.append(manifest_fingerprints(clone))
+    assert prints[0] == prints[1]
