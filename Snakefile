@@ -40,10 +40,10 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/ablations.smk"
 
 
-# every artefact with a provenance record (the manifest's contents)
+# every artefact with a provenance record (with the ground truths, which carry
+# their own parameters, the manifest's contents)
 ARTEFACTS = (
-    [f"results/ground_truth/{v}.npz" for v in VARIANTS]
-    + [run_path(*run, ext=ext) for run in RUNS for ext in ("npz", "csv")]
+    [run_path(*run, ext=ext) for run in RUNS for ext in ("npz", "csv")]
     + ["results/tables/metrics.csv", "results/tables/claims.csv"]
     + [f for f in FIGURES + ABLATION_OUTPUTS if f.endswith(".png")]
 )
@@ -68,3 +68,4 @@ rule all:
         ABLATION_OUTPUTS,
         "results/manifest.json",
     default_target: True
+    localrule: True

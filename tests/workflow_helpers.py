@@ -10,8 +10,8 @@ TEST_CONFIG = ROOT / "config" / "test.yaml"
 
 
 def snakemake(workdir, *args, config=TEST_CONFIG, check=True, timeout=900):
-    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
-           "--config", f"file={config}", *args]
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir), *args,
+           "--config", f"file={config}"]
     env = {**os.environ, "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache")}
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
     if check and p.returncode != 0:

@@ -119,10 +119,17 @@ def source_hash(src):
     return h.hexdigest()
 
 
-def build_manifest(record_paths, repo, src):
-    """The manifest of every artefact named by the provenance records.  Refuses
-    records whose input fingerprints no longer match the files (stale DAG)."""
+def build_manifest(record_paths, truth_paths, repo, src):
+    """The manifest of every artefact named by the provenance records, and of
+    the ground truths (whose .npz holds their parameters).  Refuses records whose
+    input fingerprints no longer match the files (stale DAG)."""
     artefacts = {}
+    for path in sorted(truth_paths):
+        params = json.loads(io.load_npz(path, ("params",))["params"].item())
+        artefacts[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
+                           "fingerprint": fingerprint(path), "rule": "ground_truth",
+                           "wildcards": {"variant": Path(path).stem}, "params": params,
+                           "inputs": {}, "provenance": path}
     for rp in sorted(record_paths):
         rec = json.loads(Path(rp).read_text())
         for path, fp in rec["inputs"].items():

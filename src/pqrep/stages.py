@@ -30,12 +30,13 @@ def read_params(path):
         raise io.ArtefactError(f"{path}: its parameters are not JSON") from None
 
 
-def ground_truth(out, task_params, gamma):
+def ground_truth(out, params):
+    """`params`: task, gamma (and code, the hash of the code that made it)."""
     from pqrep.ground_truth import solve
-    task = make_task(**task_params)
-    truth = solve(task, gamma)
+    task = make_task(**params["task"])
+    truth = solve(task, params["gamma"])
     io.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
-                      **truth, "params": params_array({"task": task_params, "gamma": gamma})})
+                      **truth, "params": params_array(params)})
 
 
 def snapshot_episodes(run):
@@ -157,9 +158,9 @@ def claims(summary_path, out_csv, out_md):
     io.save_text(out_md, K.markdown(table))
 
 
-def manifest(record_paths, out, repo, config_file, cfg):
+def manifest(record_paths, truth_paths, out, repo, config_file, cfg):
     from pqrep.provenance import build_manifest
-    m = build_manifest(record_paths, repo, Path(repo) / "src" / "pqrep")
+    m = build_manifest(record_paths, truth_paths, repo, Path(repo) / "src" / "pqrep")
     io.save_json(out, {"config_file": str(config_file), "config": cfg, **m})
 
 

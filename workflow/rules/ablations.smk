@@ -7,6 +7,8 @@ ABLATION_OUTPUTS = [f"results/{kind}/ablation_{fam}.{ext}" for fam in FAMILIES
 
 
 rule ablation_figure:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
     input:
         **TABLES,
     output:

@@ -3,6 +3,8 @@
 
 
 rule claims:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
     input:
         summary="results/tables/summary.csv",
     output:
@@ -20,8 +22,11 @@ rule claims:
 
 
 rule manifest:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
     input:
         prov=[prov(p) for p in ARTEFACTS],
+        truth=[f"results/ground_truth/{v}.npz" for v in VARIANTS],
     output:
         "results/manifest.json",
     params:
@@ -38,6 +43,8 @@ rule manifest:
 
 
 rule audit:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
     input:
         "results/manifest.json",
     output:

@@ -31,6 +31,7 @@ for fig, (regime, metrics, title) in CURVES.items():
     rule:
         name:
             fig
+        localrule: True
         input:
             **TABLES,
         output:
@@ -59,6 +60,7 @@ for fig, (regime, episode, title) in MAPS.items():
     rule:
         name:
             fig
+        localrule: True
         input:
             truth=f"results/ground_truth/{C.PAPER}.npz",
             runs=[run_path(C.PAPER, regime, a, CFG["maps"]["seed"]) for a in MAP_ALGOS],

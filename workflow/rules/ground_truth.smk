@@ -1,14 +1,18 @@
 # SPEC section 2: policy iteration on the known transition table, per variant.
+# Cacheable between workflows (`--cache`, SNAKEMAKE_OUTPUT_CACHE): the key is
+# the task, gamma and code, not the variant's name, so every sweep on one
+# machine or cluster computes each ground truth once.  Its .npz carries its
+# own parameters, so it needs no separate provenance record.
 
 
 rule ground_truth:
     output:
-        truth="results/ground_truth/{variant}.npz",
-        prov=prov("results/ground_truth/{variant}.npz"),
+        "results/ground_truth/{variant}.npz",
     params:
         task=lambda w: VARIANTS[w.variant]["task"],
         gamma=lambda w: VARIANTS[w.variant]["gamma"],
         code=CODE["ground_truth"],
+    cache: "omit-software"
     log:
         "logs/ground_truth/{variant}.log",
     conda:

@@ -19,6 +19,8 @@ rule run_metrics:
 
 
 rule aggregate:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
     input:
         [run_path(*run, ext="csv") for run in RUNS],
     output:

@@ -1,0 +1,36 @@
+# SLURM, through Snakemake's own executor plugin (pip install -e '.[cluster]').
+#   snakemake --profile profiles/slurm
+# Replace the two placeholders below with your site's values.
+executor: slurm
+jobs: 100                    # at most this many jobs queued or running at once
+latency-wait: 60             # shared file systems can be slow to show new files
+rerun-incomplete: true
+printshellcmds: true
+# between-workflow cache of the ground truths: add --cache and set
+# SNAKEMAKE_OUTPUT_CACHE to a folder every node can read (see README)
+
+# Sized from this workflow's measurements on the paper's configuration
+# (10,000 states, 5,120 episodes; 2-core machine): a learn job peaks at 180 MB
+# resident and runs 1-2 s (numba start-up included); a ground truth 0.1 s and
+# 120 MB; run metrics 0.3 s.  The margins cover 16x finer grids (issue 7's
+# scale study: the PQ queue and snapshots grow with the number of states).
+default-resources:
+  slurm_partition: "CHANGE-ME-partition"
+  slurm_account: "CHANGE-ME-account"
+  runtime: 10                # minutes
+  mem_mb: 1000
+  cpus_per_task: 1
+
+set-resources:
+  learn:
+    runtime: 30
+    mem_mb: 4000
+    cpus_per_task: 1
+  ground_truth:
+    runtime: 10
+    mem_mb: 2000
+  run_metrics:
+    runtime: 10
+    mem_mb: 2000
+# aggregate, figures, claims, manifest and audit are `localrule: True` in the
+# workflow: they run on the submitting node and never wait in the queue.

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# A stand-in for sbatch, for tests: run the jobscript (the last argument) as its
+# own process in the background, record it in $FAKE_CLUSTER_DIR/submitted.log,
+# and print a job id.
+set -euo pipefail
+jobscript="${@: -1}"
+dir="${FAKE_CLUSTER_DIR:?set FAKE_CLUSTER_DIR}"
+mkdir -p "$dir"
+id="job$(date +%s%N)$$"
+target=$(grep -o -- "--target-jobs [^ ]*" "$jobscript" | head -n 1 || true)
+echo "$id $target" >> "$dir/submitted.log"
+setsid bash -c 'bash "$1" > "$2/$3.out" 2>&1; echo $? > "$2/$3.rc"' _ "$jobscript" "$dir" "$id" \
+    < /dev/null > /dev/null 2>&1 &
+echo "$id"

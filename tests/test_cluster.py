@@ -1,0 +1,59 @@
+"""The workflow through Snakemake's executor plugins, with no cluster here: the
+cluster-generic executor with a fake submit command, a dry run of the SLURM
+profile, and the between-workflow cache of the ground truth."""
+import json
+import os
+import re
+
+from workflow_helpers import ROOT, snakemake
+
+CLUSTER = ROOT / "tests" / "cluster"
+
+
+def fingerprints(work):
+    m = json.loads((work / "results/manifest.json").read_text())
+    return {path: e["fingerprint"] for path, e in m["artefacts"].items()}
+
+
+def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatch):
+    fake = tmp_path / "cluster"
+    monkeypatch.setenv("FAKE_CLUSTER_DIR", str(fake))
+    work = tmp_path / "work"
+    snakemake(work, "--executor", "cluster-generic",
+              "--cluster-generic-submit-cmd", str(CLUSTER / "fake_submit.sh"),
+              "--cluster-generic-status-cmd", str(CLUSTER / "fake_status.sh"),
+              "--jobs", "4", "--seconds-between-status-checks", "1")
+    submitted = (fake / "submitted.log").read_text().splitlines()
+    rules = [re.search(r"--target-jobs '(\w+):", line).group(1) for line in submitted]
+    # every computing job went through the submit command; the light rules stayed local
+    assert sorted(set(rules)) == ["ground_truth", "learn", "run_metrics"]
+    assert rules.count("ground_truth") == 3 and rules.count("learn") == 12
+    assert rules.count("run_metrics") == 12
+    assert all((fake / f"{line.split()[0]}.rc").read_text().strip() == "0" for line in submitted)
+    assert fingerprints(work) == fingerprints(done)
+
+
+def test_slurm_profile_plans_without_a_cluster(tmp_path):
+    p = snakemake(tmp_path / "work", "-n", "--profile", str(ROOT / "profiles/slurm"))
+    out = p.stdout + p.stderr
+    assert "learn" in out and "This was a dry-run" in out
+    assert re.search(r"total\s+40", out)
+
+
+def test_ground_truth_is_computed_once_between_workflows(tmp_path, monkeypatch):
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    monkeypatch.setenv("SNAKEMAKE_OUTPUT_CACHE", str(cache))
+    targets = [f"results/ground_truth/{v}.npz" for v in ("paper", "beta_0.1", "beta_0.5")]
+    first, second = tmp_path / "first", tmp_path / "second"
+    p = snakemake(first, targets[0], "--cores", "1", "--cache", "ground_truth")
+    assert "Moving output file results/ground_truth/paper.npz to cache" in p.stdout + p.stderr
+    plan = snakemake(second, *targets, "-n", "--cache", "ground_truth")
+    assert (plan.stdout + plan.stderr).count("will be obtained from global between-workflow cache") == 3
+    p = snakemake(second, *targets, "--cores", "1", "--cache", "ground_truth")
+    out = p.stdout + p.stderr
+    # the three variants share task and gamma: computed once, in the first workflow
+    assert "to cache" not in out and out.count("from cache") == 3
+    for t in targets:
+        assert (second / t).read_bytes() == (first / targets[0]).read_bytes()
+    assert len(os.listdir(cache)) == 1
