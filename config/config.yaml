@@ -47,18 +47,19 @@ bootstrap:          # the 95% interval over seeds in summary.csv
   method: percentile
   seed: 0
 
-# Each family becomes one comparison figure and table; each variant in it
-# overrides parameters by dotted path and gets its own ground truth, runs and
-# rows in the tables.  Add a family here to add an ablation: no code to edit.
+# Each family becomes one comparison figure and table, drawn beside the paper
+# variant's own runs of the same learners (so beta 0.2, the paper's value, and
+# PQ with both propagations are not run twice).  Each variant overrides
+# parameters by dotted path and gets its own ground truth, runs and rows in the
+# tables.  Add a family here to add an ablation: no code to edit.
 ablations:
   beta:
     algos: [pq]
     variants:
       beta_0.1: {learners.pq.beta: 0.1}
-      beta_0.2: {learners.pq.beta: 0.2}
       beta_0.33: {learners.pq.beta: 0.33}
       beta_0.5: {learners.pq.beta: 0.5}
   switches:
-    algos: [pq, pq_sp, pq_tp]
+    algos: [pq_sp, pq_tp]
     variants:
       switches: {}

@@ -76,10 +76,15 @@ def _diff(a, b, prefix=""):
     return [] if a == b else [f"{prefix[:-1]} is {a!r} in the run, {b!r} in the config"]
 
 
-def _stale(root, path, wanted):
+def _stale(root, path, wanted, keys=None):
+    """Differences between the parameters a file carries and the config's
+    (only `keys` of them when given: a ground truth also records its code hash)."""
     rel = path.relative_to(root)
     try:
-        return [f"{rel}: stale: {d}" for d in _diff(read_params(path), wanted)]
+        got = read_params(path)
+        if keys:
+            got = {k: got.get(k) for k in keys}
+        return [f"{rel}: stale: {d}" for d in _diff(got, wanted)]
     except io.ArtefactError as e:
         return [str(e).replace(f"{root}/", "")]
 
@@ -92,7 +97,7 @@ def check_params(root, cfg, audit):
         path = root / f"results/ground_truth/{name}.npz"
         if path.is_file():
             n += 1
-            failures += _stale(root, path, {"task": v["task"], "gamma": v["gamma"]})
+            failures += _stale(root, path, {"task": v["task"], "gamma": v["gamma"]}, keys=("task", "gamma"))
     for variant, regime, algo, seed in sorted(expected):
         rel = f"results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"
         if not (root / rel).is_file():

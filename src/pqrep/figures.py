@@ -105,20 +105,23 @@ def maps_figure(rows, n_d, n_theta, title):
     return fig
 
 
-def ablation_figure(summary, long, variants, regimes, algos, metrics, title):
-    """A family of variants side by side: rows metrics, columns regimes."""
+def ablation_figure(summary, long, curves, regimes, metrics, title):
+    """A family of variants side by side: rows metrics, columns regimes; one
+    curve per (variant, algo) of `curves`, colour by variant, style by algo."""
     fig, axes = plt.subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
                              squeeze=False)
+    variants = list(dict.fromkeys(v for v, _ in curves))
+    algos = list(dict.fromkeys(a for _, a in curves))
     cmap = plt.get_cmap("viridis")
     styles = ["-", "--", ":", "-."]
     for c, regime in enumerate(regimes):
         for r, metric in enumerate(metrics):
             ax = axes[r, c]
-            for v, variant in enumerate(variants):
-                for a, algo in enumerate(algos):
-                    color = cmap(v / max(1, len(variants) - 1)) if len(variants) > 1 else COLORS.get(algo)
-                    curve(ax, summary, long, variant, regime, algo, metric,
-                          f"{variant} {LABELS.get(algo, algo)}", color, styles[a % len(styles)])
+            for variant, algo in curves:
+                v = variants.index(variant)
+                color = cmap(0.9 * v / max(1, len(variants) - 1))
+                curve(ax, summary, long, variant, regime, algo, metric,
+                      f"{variant} {LABELS.get(algo, algo)}", color, styles[algos.index(algo) % len(styles)])
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)

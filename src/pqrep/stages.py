@@ -142,10 +142,11 @@ def ablation(summary_path, metrics_path, spec, png, pdf, table):
     """A family's comparison figure, and its table at the last checkpoint."""
     from pqrep import figures
     summary, long = load_tables(summary_path, metrics_path)
-    fig = figures.ablation_figure(summary, long, spec["variants"], spec["regimes"], spec["algos"],
-                                  spec["metrics"], spec["title"])
+    curves = [tuple(c) for c in spec["curves"]]
+    fig = figures.ablation_figure(summary, long, curves, spec["regimes"], spec["metrics"], spec["title"])
     figures.save(fig, png, pdf)
-    last = summary[summary.variant.isin(spec["variants"])]
+    pairs = summary[["variant", "algo"]].apply(tuple, axis=1)
+    last = summary[pairs.isin(curves)]
     last = last[last.episode == last.episode.max()]
     io.save_csv(table, last.reset_index(drop=True))
 

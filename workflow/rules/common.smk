@@ -46,7 +46,14 @@ ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 
 
 def ablation_spec(w):
+    """A family's curves: the paper's own runs of the learners it varies (the
+    reference), then every (variant, algo) of the family."""
     names = [n for n, v in VARIANTS.items() if v["family"] == w.family]
     run = VARIANTS[names[0]]["run"]
-    return {"variants": names, "regimes": run["regimes"], "algos": run["algos"],
-            "metrics": ABLATION_METRICS, "title": f"Ablation {w.family}: {', '.join(names)}"}
+    paper_algos = VARIANTS[C.PAPER]["run"]["algos"]
+    reference = [a for a in dict.fromkeys(a if a in paper_algos else family(a) for a in run["algos"])
+                 if a in paper_algos]
+    curves = [(C.PAPER, a) for a in reference] + [(n, a) for n in names for a in run["algos"]]
+    regimes = [r for r in run["regimes"] if r in VARIANTS[C.PAPER]["run"]["regimes"]]
+    return {"curves": curves, "regimes": regimes, "metrics": ABLATION_METRICS,
+            "title": f"Ablation {w.family}: {', '.join(names)} beside the paper's settings"}
