@@ -45,7 +45,8 @@ include: "workflow/rules/ablations.smk"
 ARTEFACTS = (
     [run_path(*run, ext=ext) for run in RUNS for ext in ("npz", "csv")]
     + ["results/tables/metrics.csv", "results/tables/claims.csv"]
-    + [f for f in FIGURES + ABLATION_OUTPUTS if f.endswith(".png")]
+    + [f for f in FIGURES if f.endswith(".png")]
+    + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]
 )
 
 

@@ -17,11 +17,18 @@ learners:
     threshold: 0.001
     spatial: true
     temporal: true
-  qlambda:
+  qlambda:          # also q, one-step Q-learning, with lambda = 0
     alpha: 0.5
     lambda: 0.9
     trace: replacing  # replacing | accumulating
     naive: false      # true: traces never cut after exploratory actions
+  dyna_q:
+    alpha: 0.5
+    n: 10           # planning updates per real step
+  psweep:
+    alpha: 0.5
+    n: 10           # backups per real step; .inf: until the queue is empty
+    threshold: 0.001
 
 regimes:
   self:
@@ -63,3 +70,13 @@ ablations:
     algos: [pq_sp, pq_tp]
     variants:
       switches: {}
+  baselines:        # beyond the paper (SPEC 3.3): model-based learners beside PQ and Q(lambda)
+    algos: [q, dyna_q, psweep]
+    reference: [pq, qlambda]
+    variants:
+      baselines: {}
+  psweep_inf:       # prioritized sweeping backing up until its queue is empty, as PQ does
+    algos: [psweep]
+    reference: [pq]
+    variants:
+      psweep_inf: {learners.psweep.n: .inf}

@@ -21,3 +21,9 @@ ablations:
     variants:
       beta_0.1: {learners.pq.beta: 0.1}
       beta_0.5: {learners.pq.beta: 0.5}
+  baselines:
+    algos: [q, dyna_q, psweep]
+    regimes: [directed]
+    reference: [pq]
+    variants:
+      baselines: {}

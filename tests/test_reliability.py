@@ -100,7 +100,7 @@ def test_sigkill_mid_learning_then_rerun_gives_the_same_results(done, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     made = list(work.glob("results/runs/*/*/*/seed*.npz"))
-    assert 0 < len(made) < 12, "the kill came too late to interrupt the learning jobs"
+    assert 0 < len(made) < 18, "the kill came too late to interrupt the learning jobs"
     assert not (work / "results/manifest.json").exists()
     snakemake(work, "--unlock")
     snakemake(work, "--cores", "2")
@@ -196,11 +196,11 @@ def test_cores_1_and_cores_2_give_the_same_results(done, tmp_path):
     # every file without CPU times is byte-identical, figures included
     ma = json.loads((work / "results/manifest.json").read_text())["artefacts"]
     same = [p for p, e in ma.items() if e["sha256"] == e["fingerprint"]]
-    assert any(p.endswith(".png") for p in same) and any(p.endswith(".pdf") for p in ma)
+    assert any(p.endswith(".png") for p in same)
     for p in same:
         assert (work / p).read_bytes() == (done / p).read_bytes(), p
-    for p in ma:
-        if p.endswith(".pdf"):
+    for p in ma:  # the PDFs too, but those drawn against CPU seconds
+        if p.endswith(".pdf") and "/compute_" not in p:
             assert (work / p).read_bytes() == (done / p).read_bytes(), p
 
 

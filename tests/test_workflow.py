@@ -36,7 +36,8 @@ def test_ground_truth_artefacts(done, cfg):
 
 def test_run_artefacts(done, cfg):
     runs = all_runs(cfg)
-    assert len(runs) == 12  # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds
+    # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds; baselines: 3 algos x 2 seeds
+    assert len(runs) == 18
     K = len(cfg["run"]["checkpoints"])
     for variant, regime, algo, seed in runs:
         base = done / f"results/runs/{variant}/{regime}/{algo}/seed{seed}"
@@ -76,12 +77,17 @@ def test_tables(done, cfg):
 
 
 def test_figures_are_valid_png_and_pdf(done):
-    for name in FIGURES + ["ablation_beta"]:
+    for name in FIGURES + ["ablation_beta", "compute_beta", "ablation_baselines", "compute_baselines"]:
         png = (done / f"results/figures/{name}.png").read_bytes()
         pdf = (done / f"results/figures/{name}.pdf").read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
         assert pdf[:5] == b"%PDF-" and pdf.rstrip().endswith(b"%%EOF")
-    assert len(pd.read_csv(done / "results/tables/ablation_beta.csv")) > 0
+    beta = pd.read_csv(done / "results/tables/ablation_beta.csv")
+    # the paper's pq runs are the reference, beside the two beta variants
+    assert sorted(set(beta.variant)) == ["beta_0.1", "beta_0.5", "paper"] and set(beta.algo) == {"pq"}
+    base = pd.read_csv(done / "results/tables/ablation_baselines.csv")
+    assert sorted(set(zip(base.variant, base.algo))) == [
+        ("baselines", "dyna_q"), ("baselines", "psweep"), ("baselines", "q"), ("paper", "pq")]
 
 
 def test_report(done):

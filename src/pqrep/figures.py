@@ -131,6 +131,39 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
     return fig
 
 
+COMPUTE = {"episode": "learning episodes", "steps": "environment steps",
+           "backups": "backups (writes of a Q value)", "cpu_seconds": "CPU seconds"}
+
+
+def compute_figure(summary, curves, regimes, metric, title):
+    """The metric against episodes, steps, backups and CPU seconds (rows),
+    one column per regime: is a learner better per unit of compute?"""
+    fig, axes = plt.subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
+                             squeeze=False)
+    k = _scale(metric)
+    for c, regime in enumerate(regimes):
+        for r, (x, xlabel) in enumerate(COMPUTE.items()):
+            ax = axes[r, c]
+            for i, (variant, algo) in enumerate(curves):
+                rows = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)]
+                y = rows[rows.metric == metric].set_index("episode").sort_index()
+                xs = y.index.to_numpy() if x == "episode" else \
+                    rows[rows.metric == x].set_index("episode").sort_index()["mean"].to_numpy()
+                color = COLORS.get(algo, plt.get_cmap("tab10")(i % 10))
+                ax.fill_between(xs, k * y.ci_low, k * y.ci_high, color=color, alpha=0.15, lw=0)
+                ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3,
+                        label=f"{LABELS.get(algo, algo)} ({variant})")
+            ax.set_xscale("log", base=2 if x == "episode" else 10)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+            ax.grid(True, alpha=0.3)
+            ax.set_title(regime, fontsize=9)
+            ax.legend(fontsize=6)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def save(fig, png, pdf=None):
     """PNG and PDF, byte-stable (no dates in the metadata), written atomically."""
     for path, fmt, meta in ((png, "png", {"Software": None}),

@@ -35,11 +35,15 @@ def learner_params(algo, given):
         raise ValueError(f"gamma must lie in (0, 1), got {p['gamma']!r}")
     if not 0 < _number("alpha", p["alpha"]) <= 1:
         raise ValueError(f"alpha must lie in (0, 1], got {p['alpha']!r}")
+    if "threshold" in p and not _number("threshold", p["threshold"]) > 0:
+        raise ValueError(f"threshold must be > 0, got {p['threshold']!r}")
+    if "n" in p:
+        n = _number("n", p["n"])
+        if not (n == float("inf") or (n >= 1 and n == int(n))):
+            raise ValueError(f"n must be a whole number >= 1 or .inf, got {p['n']!r}")
     if "beta" in p:
         if not _number("beta", p["beta"]) > 0:
             raise ValueError(f"beta must be > 0, got {p['beta']!r}")
-        if not _number("threshold", p["threshold"]) > 0:
-            raise ValueError(f"threshold must be > 0, got {p['threshold']!r}")
         _flag("spatial", p["spatial"])
         _flag("temporal", p["temporal"])
     if "lambda" in p:

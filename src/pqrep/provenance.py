@@ -9,7 +9,9 @@ code's git revision.
 Two hashes per file: `sha256` of the bytes, and `fingerprint`, the sha256 of
 its content without the CPU-time measurements (the `cpu_seconds` array of a
 run, the `cpu_seconds` column and rows of the tables), which are the only
-things that differ between two runs of the same config.
+things that differ between two runs of the same config.  The figures drawn
+against CPU seconds (compute_*) have no time-free content: their fingerprint
+only names them.
 """
 import hashlib
 import io as _io
@@ -23,6 +25,7 @@ import numpy as np
 from pqrep import io
 
 TIMING = "cpu_seconds"
+TIMING_FIGURES = "compute_"  # figures drawn against CPU seconds: no time-free content
 PACKAGES = ("numpy", "numba", "pandas", "matplotlib", "scipy", "snakemake")
 
 
@@ -37,6 +40,8 @@ def sha256(path):
 def fingerprint(path):
     """sha256 of the content without CPU-time measurements (see the module doc)."""
     path = Path(path)
+    if path.name.startswith(TIMING_FIGURES) and path.suffix in (".png", ".pdf"):
+        return "drawn-against-cpu-seconds:" + path.name
     if path.suffix == ".npz":
         arrays = io.load_npz(path)
         h = hashlib.sha256()

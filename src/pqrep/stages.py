@@ -138,13 +138,17 @@ def maps(truth_path, runs, spec, png, pdf):
     figures.save(fig, png, pdf)
 
 
-def ablation(summary_path, metrics_path, spec, png, pdf, table):
-    """A family's comparison figure, and its table at the last checkpoint."""
+def ablation(summary_path, metrics_path, spec, png, pdf, table, compute_png, compute_pdf):
+    """A family's comparison figure, the same against compute (steps, backups,
+    CPU seconds), and its table at the last checkpoint."""
     from pqrep import figures
     summary, long = load_tables(summary_path, metrics_path)
     curves = [tuple(c) for c in spec["curves"]]
     fig = figures.ablation_figure(summary, long, curves, spec["regimes"], spec["metrics"], spec["title"])
     figures.save(fig, png, pdf)
+    fig = figures.compute_figure(summary, curves, spec["regimes"], "value_error",
+                                 f"{spec['family']}: value error per unit of compute")
+    figures.save(fig, compute_png, compute_pdf)
     pairs = summary[["variant", "algo"]].apply(tuple, axis=1)
     last = summary[pairs.isin(curves)]
     last = last[last.episode == last.episode.max()]

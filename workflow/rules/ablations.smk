@@ -2,8 +2,10 @@
 # variant has its own ground truth, runs and tables (the rules above, with its
 # name as the variant wildcard); each family gets a comparison figure and table.
 
-ABLATION_OUTPUTS = [f"results/{kind}/ablation_{fam}.{ext}" for fam in FAMILIES
-                    for kind, ext in (("figures", "png"), ("figures", "pdf"), ("tables", "csv"))]
+ABLATION_OUTPUTS = [f"results/{kind}/{name}_{fam}.{ext}" for fam in FAMILIES
+                    for kind, name, ext in (("figures", "ablation", "png"), ("figures", "ablation", "pdf"),
+                                            ("figures", "compute", "png"), ("figures", "compute", "pdf"),
+                                            ("tables", "ablation", "csv"))]
 
 
 rule ablation_figure:
@@ -17,6 +19,9 @@ rule ablation_figure:
         pdf="results/figures/ablation_{family}.pdf",
         table=report("results/tables/ablation_{family}.csv", caption="../report/ablation_table.rst",
                      category="Ablations"),
+        compute_png=report("results/figures/compute_{family}.png", caption="../report/compute.rst",
+                           category="Ablations"),
+        compute_pdf="results/figures/compute_{family}.pdf",
         prov=prov("results/figures/ablation_{family}.png"),
     params:
         spec=ablation_spec,

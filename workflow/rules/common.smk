@@ -1,5 +1,6 @@
 # Shared by the rules: paths, wildcard constraints, code hashes.
 import hashlib
+import re
 
 from pqrep.learners import ALGOS, family
 from pqrep.provenance import provenance_path as prov
@@ -26,11 +27,22 @@ def code(*files):
     return h.hexdigest()[:16]
 
 
+def learner_files(fam):
+    """learners/<fam>.py and the learner modules it imports, recursively."""
+    files, todo = [], [fam]
+    while todo:
+        f = f"learners/{todo.pop()}.py"
+        if f not in files:
+            files.append(f)
+            todo += re.findall(r"^from pqrep\.learners\.(\w+) import", (SRC / f).read_text(), re.M)
+    return sorted(files)
+
+
 CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
 CODE = {
     "ground_truth": code(*CODE_TASK),
     "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py",
-                         "learners/common.py", f"learners/{family(algo)}.py")
+                         *learner_files(family(algo)))
               for algo in ALGOS},
     "run_metrics": code("metrics.py", "aggregate.py", "io.py", "stages.py"),
     "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
@@ -51,9 +63,11 @@ def ablation_spec(w):
     names = [n for n, v in VARIANTS.items() if v["family"] == w.family]
     run = VARIANTS[names[0]]["run"]
     paper_algos = VARIANTS[C.PAPER]["run"]["algos"]
-    reference = [a for a in dict.fromkeys(a if a in paper_algos else family(a) for a in run["algos"])
-                 if a in paper_algos]
+    reference = CFG["ablations"][w.family].get("reference")
+    if reference is None:
+        reference = dict.fromkeys(a if a in paper_algos else family(a) for a in run["algos"])
+    reference = [a for a in reference if a in paper_algos]
     curves = [(C.PAPER, a) for a in reference] + [(n, a) for n in names for a in run["algos"]]
     regimes = [r for r in run["regimes"] if r in VARIANTS[C.PAPER]["run"]["regimes"]]
-    return {"curves": curves, "regimes": regimes, "metrics": ABLATION_METRICS,
+    return {"family": w.family, "curves": curves, "regimes": regimes, "metrics": ABLATION_METRICS,
             "title": f"Ablation {w.family}: {', '.join(names)} beside the paper's settings"}

@@ -1,5 +1,6 @@
 from pqrep.stages import ablation, script_context
 
 with script_context(snakemake):
+    out = snakemake.output
     ablation(snakemake.input.summary, snakemake.input.metrics, snakemake.params.spec,
-             snakemake.output.png, snakemake.output.pdf, snakemake.output.table)
+             out.png, out.pdf, out.table, out.compute_png, out.compute_pdf)

@@ -11,6 +11,9 @@ ALGOS = {
     "pq_sp": ("pq", {"temporal": False}),  # spatial propagation only
     "pq_tp": ("pq", {"spatial": False}),  # temporal propagation only
     "qlambda": ("qlambda", {}),
+    "q": ("qlambda", {"lambda": 0.0}),  # one-step Q-learning
+    "dyna_q": ("dyna_q", {}),
+    "psweep": ("psweep", {}),
 }
 
 # SPEC section 3; config/config.yaml repeats them
@@ -19,6 +22,8 @@ DEFAULTS = {
            "spatial": True, "temporal": True},
     "qlambda": {"alpha": 0.5, "gamma": 0.9, "lambda": 0.9, "trace": "replacing",
                 "naive": False},
+    "dyna_q": {"alpha": 0.5, "gamma": 0.9, "n": 10},
+    "psweep": {"alpha": 0.5, "gamma": 0.9, "n": 10, "threshold": 1e-3},
 }
 
 

@@ -41,6 +41,23 @@ properties:
           lambda: {type: number, minimum: 0, maximum: 1, default: 0.9}
           trace: {enum: [replacing, accumulating], default: replacing}
           naive: {type: boolean, default: false}
+      dyna_q:
+        description: Dyna-Q, Sutton & Barto (2018) 8.2 (SPEC 3.3)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          n: {type: integer, minimum: 1, default: 10, description: "planning updates per real step"}
+      psweep:
+        description: prioritized sweeping, Sutton & Barto (2018) 8.4 (SPEC 3.3)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          n: {anyOf: [{type: integer, minimum: 1}, {const: .inf}], default: 10, description: "backups per real step; .inf: until the queue is empty"}
+          threshold: {type: number, exclusiveMinimum: 0, default: 0.001}
   regimes:
     type: object
     additionalProperties: false
@@ -67,7 +84,7 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [pq, pq_sp, pq_tp, qlambda]}
+        items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
         default: [pq, qlambda]
       regimes:
         type: array
@@ -120,12 +137,17 @@ properties:
           type: array
           minItems: 1
           uniqueItems: true
-          items: {enum: [pq, pq_sp, pq_tp, qlambda]}
+          items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
         regimes:
           type: array
           minItems: 1
           uniqueItems: true
           items: {enum: [self, directed]}
+        reference:
+          description: "the paper variant's learners drawn beside the family (default: those it varies)"
+          type: array
+          uniqueItems: true
+          items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
         variants:
           type: object
           minProperties: 1

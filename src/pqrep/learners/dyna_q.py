@@ -1,0 +1,90 @@
+"""Dyna-Q, Sutton & Barto (2018) section 8.2 (SPEC 3.3), deterministic model.
+
+Every real step: one-step Q-learning (eq. 1), the model remembers (r, s') for
+(s, a), then n planning updates, each on a previously observed state chosen
+uniformly and an action previously taken in it chosen uniformly.
+"""
+import numpy as np
+from numba import njit
+
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
+                                   next_action, randint, value)
+
+
+@njit(cache=True, inline="always")
+def q_update(Q, s, a, r, s2, alpha, gamma, positive, tally):
+    new = Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a])
+    tally[DECREASES] += new < Q[s, a] and positive[s, a]
+    Q[s, a] = new
+    tally[BACKUPS] += 1
+
+
+@njit(cache=True, inline="always")
+def remember(s, a, r, s2, model_r, model_next, taken, observed, n_observed):
+    """Model(s, a) <- r, s'; keep the list of observed states and the actions taken in each."""
+    if taken[s] == 0:
+        observed[n_observed] = s
+        n_observed += 1
+    taken[s] |= 1 << a
+    model_r[s, a], model_next[s, a] = r, s2
+    return n_observed
+
+
+@njit(cache=True, inline="always")
+def random_taken_action(taken_bits, rng):
+    count = 0
+    for b in range(N_ACTIONS):
+        count += (taken_bits >> b) & 1
+    k = randint(rng, count)
+    for b in range(N_ACTIONS):
+        if (taken_bits >> b) & 1:
+            if k == 0:
+                return b
+            k -= 1
+    return 0  # not reached
+
+
+@njit(cache=True)
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
+                 regime, epsilon, teacher, alpha, gamma, n_planning,
+                 model_r, model_next, taken, observed, n_observed_arr,
+                 Q, positive, counters, rng, script_starts, script_actions, script_offsets):
+    tally = np.zeros(3, dtype=np.int64)
+    n_observed = n_observed_arr[0]
+    for ep in range(n_episodes):
+        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        for t in range(length):
+            a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
+            s2, r = nxt[s, a], reward[s, a]
+            tally[STEPS] += 1
+            q_update(Q, s, a, r, s2, alpha, gamma, positive, tally)  # (d) direct RL
+            n_observed = remember(s, a, r, s2, model_r, model_next, taken, observed, n_observed)  # (e)
+            for _ in range(n_planning):  # (f) planning
+                ps = observed[randint(rng, n_observed)]
+                pa = random_taken_action(taken[ps], rng)
+                q_update(Q, ps, pa, model_r[ps, pa], model_next[ps, pa], alpha, gamma, positive, tally)
+            if s2 < 0 or terminal[s2]:
+                break
+            s = s2
+    n_observed_arr[0] = n_observed
+    counters += tally
+
+
+class Learner:
+    """The arrays of one Dyna-Q learner; `episodes` advances it."""
+
+    def __init__(self, task, params):
+        S, A = task.next.shape
+        self.task, self.p = task, params
+        self.model_r = np.zeros((S, A))
+        self.model_next = np.zeros((S, A), dtype=np.int64)
+        self.taken = np.zeros(S, dtype=np.int64)  # bit b: action b was taken in s
+        self.observed = np.zeros(S, dtype=np.int64)
+        self.n_observed = np.zeros(1, dtype=np.int64)
+
+    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+        t, p = self.task, self.p
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, regime,
+                     epsilon, teacher, p["alpha"], p["gamma"], p["n"], self.model_r,
+                     self.model_next, self.taken, self.observed, self.n_observed, Q, positive,
+                     counters, rng, *script)

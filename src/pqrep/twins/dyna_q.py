@@ -1,0 +1,39 @@
+"""Dyna-Q, Sutton & Barto (2018) section 8.2 (tabular, deterministic model), in plain Python."""
+from pqrep.twins.rng import SplitMix64
+
+
+def dyna_q_twin(task, p, starts, actions, positive, seed=0):
+    S, A = task.next.shape
+    Q = [[0.0] * A for _ in range(S)]
+    model = {}  # (s, a) -> (r, s')
+    observed = []  # states in order of first visit
+    taken = {}  # s -> actions taken in s
+    rng = SplitMix64(seed)
+    count = {"steps": 0, "backups": 0, "decreases": 0}
+
+    def update(s, a, r, s2):
+        v2 = 0.0 if s2 < 0 else max(Q[s2])
+        new = Q[s][a] + p["alpha"] * (r + p["gamma"] * v2 - Q[s][a])
+        if new < Q[s][a] and positive[s][a]:
+            count["decreases"] += 1
+        Q[s][a] = new
+        count["backups"] += 1
+
+    for s, acts in zip(starts, actions):
+        for a in acts:
+            s2, r = int(task.next[s, a]), float(task.reward[s, a])
+            count["steps"] += 1
+            update(s, a, r, s2)  # (d)
+            if s not in taken:
+                observed.append(s)
+                taken[s] = set()
+            taken[s].add(a)
+            model[(s, a)] = (r, s2)  # (e)
+            for _ in range(p["n"]):  # (f)
+                ps = observed[rng.randint(len(observed))]
+                pa = sorted(taken[ps])[rng.randint(len(taken[ps]))]
+                update(ps, pa, *model[(ps, pa)])
+            if s2 < 0 or task.terminal[s2]:
+                break
+            s = s2
+    return Q, count
