@@ -47,6 +47,7 @@ ARTEFACTS = (
     + ["results/tables/metrics.csv", "results/tables/claims.csv"]
     + [f for f in FIGURES if f.endswith(".png")]
     + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]
+    + [f"results/figures/sweep_{fam}.png" for fam in SWEEPS]
 )
 
 

@@ -7,6 +7,7 @@ task:
   d_bin: 5          # cm (paper: 5 cm resolution); must divide 500
   theta_bin: 1      # degrees (paper: 1 degree); must divide 100
   max_steps: 1000   # an episode is cut after this many steps
+  slip: 0           # probability of performing one of the other three actions (noise)
 
 gamma: 0.9          # discount rate, ground truth and learners
 
@@ -80,3 +81,10 @@ ablations:
     reference: [pq]
     variants:
       psweep_inf: {learners.psweep.n: .inf}
+  noise:            # the paper's own named limit (section 4): transitions that slip
+    algos: [pq, qlambda, dyna_q, psweep]
+    regimes: [directed]
+    variants:
+      slip_0.05: {task.slip: 0.05}
+      slip_0.1: {task.slip: 0.1}
+      slip_0.2: {task.slip: 0.2}

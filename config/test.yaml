@@ -27,3 +27,8 @@ ablations:
     reference: [pq]
     variants:
       baselines: {}
+  noise:
+    algos: [pq, qlambda]
+    regimes: [directed]
+    variants:
+      slip_0.1: {task.slip: 0.1}

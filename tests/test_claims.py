@@ -9,14 +9,16 @@ EPISODES = [10, 20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
 
 
 def summary(values):
-    """A hand-made summary.csv: values[(regime, algo, metric)] = {episode: mean}; CI = mean -+ 0.01."""
+    """A hand-made summary.csv: values[(regime, algo, metric)] = {episode: mean}, or
+    values[(variant, regime, algo, metric)] for another variant; CI = mean -+ 0.01."""
     rows = []
-    for (regime, algo, metric), by_episode in values.items():
+    for key, by_episode in values.items():
+        variant, regime, algo, metric = key if len(key) == 4 else ("paper", *key)
         for e in EPISODES:
             m = by_episode.get(e, by_episode.get("all"))
             if m is None:
                 continue
-            rows.append({"variant": "paper", "regime": regime, "algo": algo, "episode": e,
+            rows.append({"variant": variant, "regime": regime, "algo": algo, "episode": e,
                          "metric": metric, "n": 5, "mean": m, "std": 0.01,
                          "ci_low": m - 0.01, "ci_high": m + 0.01})
     return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
@@ -24,7 +26,7 @@ def summary(values):
 
 def verdict(cid, values):
     t = K.table(summary(values))
-    assert len(t) == 6 and t.id.tolist() == [1, 2, 3, 4, 5, 6]
+    assert t.id.tolist() == list(range(1, 10))
     return t.set_index("id").loc[cid, "verdict"]
 
 
@@ -80,11 +82,37 @@ def test_measured_text_and_markdown():
     row = t.set_index("id").loc[1]
     assert row.episode == 160 and row.measured == "PQ 90.0% [89.0, 91.0] (n=5)"
     md = K.markdown(t)
-    assert md.count("\n") == 8 and "**holds**" in md
+    assert md.count("\n") == 11 and "**holds**" in md
 
 
 def test_claims_of_the_test_run(done):
     t = pd.read_csv(done / "results/tables/claims.csv")
-    assert t.id.tolist() == [1, 2, 3, 4, 5, 6]
+    assert t.id.tolist() == list(range(1, 10))
     assert set(t.verdict) <= {K.HOLDS, K.PARTLY, K.FAILS, K.UNMEASURED}
     assert (done / "results/tables/claims.md").read_text().startswith("| # |")
+
+
+@pytest.mark.parametrize("pq, ps, expected", [((0.1, 0.1), (0.3, 0.3), K.HOLDS), ((0.1, 0.5), (0.3, 0.3), K.PARTLY),
+                                              ((0.5, 0.5), (0.3, 0.3), K.FAILS)])
+def test_claim_7(pq, ps, expected):
+    values = {}
+    for regime, a, b in (("self", pq[0], ps[0]), ("directed", pq[1], ps[1])):
+        values[(regime, "pq", "value_error")] = {5120: a}
+        values[("baselines", regime, "psweep", "value_error")] = {5120: b}
+    assert verdict(7, values) == expected
+
+
+@pytest.mark.parametrize("err, backups, expected", [(0.1, 100.0, K.HOLDS), (0.1, 1e6, K.PARTLY),
+                                                    (0.5, 100.0, K.FAILS)])
+def test_claim_8(err, backups, expected):
+    assert verdict(8, {("directed", "pq", "value_error"): {5120: err},
+                       ("directed", "pq", "backups"): {5120: backups},
+                       ("baselines", "directed", "psweep", "value_error"): {5120: 0.3},
+                       ("baselines", "directed", "psweep", "backups"): {5120: 1000.0}}) == expected
+
+
+@pytest.mark.parametrize("noisy, ql, expected", [(0.15, 0.9, K.HOLDS), (0.5, 0.9, K.PARTLY), (0.95, 0.9, K.FAILS)])
+def test_claim_9(noisy, ql, expected):
+    assert verdict(9, {("directed", "pq", "value_error"): {5120: 0.1},
+                       ("slip_0.1", "directed", "pq", "value_error"): {5120: noisy},
+                       ("slip_0.1", "directed", "qlambda", "value_error"): {5120: ql}}) == expected

@@ -49,3 +49,29 @@ def test_policy_ties_go_to_the_lowest_action():
 def test_bad_gamma(paper_task):
     with pytest.raises(ValueError, match="gamma"):
         solve(paper_task, 1.0)
+
+
+def test_slip_ground_truth_is_the_expectation(small_task):
+    from pqrep.task import make_task
+    noisy = make_task(25, 5, slip=0.2)
+    truth = solve(noisy, 0.9)
+    V, Q = truth["V"], truth["Q"]
+    # Bellman's equation of the stochastic MDP, written out for every (s, a)
+    B = noisy.reward + 0.9 * np.where(noisy.next >= 0, V[np.maximum(noisy.next, 0)], 0.0)
+    for a in range(4):
+        others = [b for b in range(4) if b != a]
+        expected = 0.8 * B[:, a] + 0.2 * B[:, others].mean(axis=1)
+        assert np.allclose(Q[:, a], expected, atol=1e-8)
+    assert np.allclose(V, value_iteration(noisy.next, noisy.reward, 0.9, slip=0.2), atol=1e-8)
+    deterministic = solve(small_task, 0.9)["V"]
+    assert (V <= deterministic + 1e-9).all()  # noise never helps here
+    assert (V < deterministic - 1e-6).any()
+
+
+def test_slip_draws_other_actions():
+    from pqrep.learners.common import performed_action
+    rng = np.zeros(1, dtype=np.uint64)
+    done = [performed_action(1, 0.3, rng) for _ in range(30_000)]
+    counts = np.bincount(done, minlength=4) / len(done)
+    assert abs(counts[1] - 0.7) < 0.01 and all(abs(counts[b] - 0.1) < 0.01 for b in (0, 2, 3))
+    assert performed_action(2, 0.0, rng) == 2

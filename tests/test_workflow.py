@@ -30,14 +30,16 @@ def test_ground_truth_artefacts(done, cfg):
             assert z["reward"].dtype == np.float64 and z["reward"].shape == (S, 4)
             assert z["terminal"].dtype == bool and z["terminal"].shape == (S,)
             assert z["V"].shape == (S,) and z["Q"].shape == (S, 4) and z["policy"].dtype == np.int64
-            assert (z["V"][~z["terminal"]] > 0).all()
+            if not name.startswith("slip"):  # with slip, risky states may be worth < 0
+                assert (z["V"][~z["terminal"]] > 0).all()
             assert z["next"].min() >= -2
 
 
 def test_run_artefacts(done, cfg):
     runs = all_runs(cfg)
-    # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds; baselines: 3 algos x 2 seeds
-    assert len(runs) == 18
+    # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds;
+    # baselines: 3 algos x 2 seeds; noise: 2 algos x 2 seeds
+    assert len(runs) == 22
     K = len(cfg["run"]["checkpoints"])
     for variant, regime, algo, seed in runs:
         base = done / f"results/runs/{variant}/{regime}/{algo}/seed{seed}"
@@ -77,7 +79,8 @@ def test_tables(done, cfg):
 
 
 def test_figures_are_valid_png_and_pdf(done):
-    for name in FIGURES + ["ablation_beta", "compute_beta", "ablation_baselines", "compute_baselines"]:
+    for name in FIGURES + [f"{kind}_{fam}" for kind in ("ablation", "compute")
+                           for fam in ("beta", "baselines", "noise")] + ["sweep_beta", "sweep_noise"]:
         png = (done / f"results/figures/{name}.png").read_bytes()
         pdf = (done / f"results/figures/{name}.pdf").read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000

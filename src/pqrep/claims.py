@@ -1,4 +1,5 @@
-"""The paper's claims (SPEC section 6) beside what we measured.
+"""The paper's claims (SPEC section 6) beside what we measured, and three
+questions beyond the paper (issue 7) judged the same way.
 
 Each claim is a function of summary.csv (the paper variant) that returns the
 episode it is judged at, the measured figures and a verdict, decided by the
@@ -128,6 +129,66 @@ def _count(ok):
     return HOLDS if all(ok) else PARTLY if any(ok) else FAILS
 
 
+# --- beyond the paper (issue 7): judged on the ablation families' variants ----
+
+def stat_of(summary, variant, regime, algo, metric, episode):
+    r = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)
+                & (summary.metric == metric) & (summary.episode == episode)]
+    if r.empty or r.iloc[0].n == 0:
+        return None
+    r = r.iloc[0]
+    return float(r["mean"]), float(r.ci_low), float(r.ci_high), int(r.n)
+
+
+def claim_7(summary):
+    rule = ("at the last checkpoint, in each regime: PQ's 95% CI of the value error lies below "
+            "prioritized sweeping's (variant baselines, n = 10); holds in both regimes, partly in one")
+    e = checkpoints(summary)[-1] if checkpoints(summary) else None
+    parts, ok = [], []
+    for regime in ("self", "directed"):
+        pq = stat(summary, regime, "pq", "value_error", e) if e else None
+        ps = stat_of(summary, "baselines", regime, "psweep", "value_error", e) if e else None
+        if pq is None or ps is None:
+            continue
+        ok.append(pq[2] < ps[1])
+        parts.append(f"{regime}: " + pct(pq, "PQ ") + " vs " + pct(ps, "psweep "))
+    if not ok:
+        return e, "", UNMEASURED, rule
+    return e, "; ".join(parts), _count(ok), rule
+
+
+def claim_8(summary):
+    rule = ("directed, last checkpoint: holds if PQ has the lower mean value error with no more "
+            "backups than prioritized sweeping (n = 10); partly if lower error but more backups; "
+            "else does not hold")
+    e = checkpoints(summary)[-1] if checkpoints(summary) else None
+    got = [stat(summary, "directed", "pq", m, e) if e else None for m in ("value_error", "backups")]
+    ps = [stat_of(summary, "baselines", "directed", "psweep", m, e) if e else None
+          for m in ("value_error", "backups")]
+    if None in got or None in ps:
+        return e, "", UNMEASURED, rule
+    measured = (f"PQ {100 * got[0][0]:.1f}% with {got[1][0]:.0f} backups; psweep "
+                f"{100 * ps[0][0]:.1f}% with {ps[1][0]:.0f} backups")
+    lower = got[0][0] < ps[0][0]
+    return e, measured, HOLDS if lower and got[1][0] <= ps[1][0] else PARTLY if lower else FAILS, rule
+
+
+def claim_9(summary):
+    rule = ("directed, last checkpoint, slip 0.1: holds if PQ's mean value error is at most twice "
+            "its noise-free one; partly if it is still below Q(lambda)'s at slip 0.1; else does not hold")
+    e = checkpoints(summary)[-1] if checkpoints(summary) else None
+    clean = stat(summary, "directed", "pq", "value_error", e) if e else None
+    noisy = stat_of(summary, "slip_0.1", "directed", "pq", "value_error", e) if e else None
+    ql = stat_of(summary, "slip_0.1", "directed", "qlambda", "value_error", e) if e else None
+    if clean is None or noisy is None:
+        return e, "", UNMEASURED, rule
+    measured = pct(clean, "PQ noise-free ") + "; " + pct(noisy, "PQ at slip 0.1 ")
+    if ql:
+        measured += "; " + pct(ql, "Q(lambda) at slip 0.1 ")
+    verdict = HOLDS if noisy[0] <= 2 * clean[0] else PARTLY if ql and noisy[0] < ql[0] else FAILS
+    return e, measured, verdict, rule
+
+
 CLAIMS = [
     (1, "fig4", "Self-learning: PQ has learned most states after about 100 episodes", claim_1),
     (2, "fig4", "Self-learning: Q(lambda) has learned only about half the states after 1000 episodes", claim_2),
@@ -135,6 +196,10 @@ CLAIMS = [
     (4, "fig7", "Self-learning: PQ beats Q(lambda) on optimal and on semi-optimal accuracy", claim_4),
     (5, "fig8-10", "Directed: PQ reaches high accuracy and low value error within tens of episodes", claim_5),
     (6, "section 2.2", "PQ's Q values of non-failed actions rise monotonically toward the optimum", claim_6),
+    # beyond the paper (issue 7): not the paper's claims, but what a reader asks next
+    (7, "ablation_baselines", "Beyond the paper: PQ learns values better than prioritized sweeping, per episode", claim_7),
+    (8, "compute_baselines", "Beyond the paper: PQ is better than prioritized sweeping per backup too", claim_8),
+    (9, "sweep_noise", "Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's named limit", claim_9),
 ]
 
 

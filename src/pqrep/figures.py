@@ -131,6 +131,37 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
     return fig
 
 
+def sweep_figure(summary, points, regimes, metrics, parameter, title):
+    """Final-checkpoint metrics (rows) against a swept parameter, one line per
+    learner, one column per regime.  `points`: (value, variant, algo)."""
+    fig, axes = plt.subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
+                             squeeze=False)
+    last = summary[summary.episode == summary.episode.max()]
+    algos = list(dict.fromkeys(a for _, _, a in points))
+    for c, regime in enumerate(regimes):
+        for r, metric in enumerate(metrics):
+            ax = axes[r, c]
+            k = _scale(metric)
+            for algo in algos:
+                xs, ys, lo, hi = [], [], [], []
+                for x, variant, _ in sorted(p for p in points if p[2] == algo):
+                    row = last[(last.variant == variant) & (last.regime == regime) & (last.algo == algo)
+                               & (last.metric == metric)]
+                    if not row.empty:
+                        xs.append(x), ys.append(k * row["mean"].iloc[0])
+                        lo.append(k * row.ci_low.iloc[0]), hi.append(k * row.ci_high.iloc[0])
+                ax.fill_between(xs, lo, hi, color=COLORS.get(algo), alpha=0.15, lw=0)
+                ax.plot(xs, ys, marker="o", ms=4, color=COLORS.get(algo), label=LABELS.get(algo, algo))
+            ax.set_xlabel(parameter)
+            ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+            ax.set_title(f"{regime}, episode {int(last.episode.max())}", fontsize=9)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 COMPUTE = {"episode": "learning episodes", "steps": "environment steps",
            "backups": "backups (writes of a Q value)", "cpu_seconds": "CPU seconds"}
 

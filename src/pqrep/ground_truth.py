@@ -2,7 +2,10 @@
 
 Value iteration is kept beside it as an independent cross-check: both must
 agree to 1e-8, and every non-terminal state must have V* > 0 (the paper's
-second assumption), which is checked here rather than assumed.
+second assumption), which is checked here rather than assumed.  With slip
+(issue 7's noise) the values are expectations, and the assumption, made for
+the noise-free task, is not required: states near the edge of sight can be
+worth less than 0.
 """
 import numpy as np
 
@@ -11,18 +14,22 @@ TIE_TOL = 1e-9  # two action values within TIE_TOL count as a tie
 AGREE_TOL = 1e-8  # PI and VI must agree to this
 
 
-def backup(V, nxt, reward, gamma):
-    """r^a_ss' + gamma V(s') for every (s, a); outcomes have value 0."""
-    v_next = np.where(nxt >= 0, V[np.maximum(nxt, 0)], 0.0)
-    return reward + gamma * v_next
+def backup(V, nxt, reward, gamma, slip=0.0):
+    """Expected r + gamma V(s') for every (s, a); outcomes have value 0.  With
+    slip p the chosen action is performed with probability 1 - p and each of
+    the other three with p / 3."""
+    B = reward + gamma * np.where(nxt >= 0, V[np.maximum(nxt, 0)], 0.0)
+    if slip == 0:
+        return B
+    others = (B.sum(axis=1, keepdims=True) - B) / (B.shape[1] - 1)
+    return (1 - slip) * B + slip * others
 
 
-def policy_evaluation(policy, nxt, reward, gamma, V):
+def policy_evaluation(policy, nxt, reward, gamma, V, slip=0.0):
     """Equation 2, top: V(s) <- r + gamma V(s') under the current policy."""
     rows = np.arange(len(policy))
-    nxt_pi, r_pi = nxt[rows, policy], reward[rows, policy]
     while True:
-        V_new = r_pi + gamma * np.where(nxt_pi >= 0, V[np.maximum(nxt_pi, 0)], 0.0)
+        V_new = backup(V, nxt, reward, gamma, slip)[rows, policy]
         change = np.max(np.abs(V_new - V))
         V = V_new
         if change < EVAL_TOL:
@@ -37,22 +44,22 @@ def policy_improvement(policy, Q):
     return np.where(keep, policy, np.argmax(best, axis=1)).astype(np.int64)
 
 
-def policy_iteration(nxt, reward, gamma):
+def policy_iteration(nxt, reward, gamma, slip=0.0):
     S = nxt.shape[0]
     policy = np.zeros(S, dtype=np.int64)
     V = np.zeros(S)
     while True:
-        V = policy_evaluation(policy, nxt, reward, gamma, V)
-        new_policy = policy_improvement(policy, backup(V, nxt, reward, gamma))
+        V = policy_evaluation(policy, nxt, reward, gamma, V, slip)
+        new_policy = policy_improvement(policy, backup(V, nxt, reward, gamma, slip))
         if np.array_equal(new_policy, policy):
             return V, policy
         policy = new_policy
 
 
-def value_iteration(nxt, reward, gamma, tol=1e-12):
+def value_iteration(nxt, reward, gamma, tol=1e-12, slip=0.0):
     V = np.zeros(nxt.shape[0])
     while True:
-        V_new = backup(V, nxt, reward, gamma).max(axis=1)
+        V_new = backup(V, nxt, reward, gamma, slip).max(axis=1)
         if np.max(np.abs(V_new - V)) < tol:
             return V_new
         V = V_new
@@ -62,15 +69,16 @@ def solve(task, gamma):
     """V*, Q*, pi* of the task, checked against value iteration."""
     if not 0 < gamma < 1:
         raise ValueError(f"gamma must lie in (0, 1), got {gamma!r}")
-    V, policy = policy_iteration(task.next, task.reward, gamma)
-    Q = backup(V, task.next, task.reward, gamma)
-    V_vi = value_iteration(task.next, task.reward, gamma)
+    V, policy = policy_iteration(task.next, task.reward, gamma, task.slip)
+    Q = backup(V, task.next, task.reward, gamma, task.slip)
+    V_vi = value_iteration(task.next, task.reward, gamma, slip=task.slip)
     gap = np.max(np.abs(V - V_vi))
     if gap > AGREE_TOL:
         raise RuntimeError(f"policy iteration and value iteration differ by {gap:.3g}")
     bad = np.flatnonzero(~task.terminal & ~(V > 0))
-    if bad.size:
+    if bad.size and task.slip == 0:
         raise RuntimeError(
             f"{bad.size} non-terminal states have V* <= 0 (first: state {bad[0]}): "
             "the paper's second assumption fails for this task")
+    # with slip the assumption is not the paper's: a risky state may be worth < 0
     return {"V": V, "Q": Q, "policy": policy}

@@ -155,6 +155,16 @@ def ablation(summary_path, metrics_path, spec, png, pdf, table, compute_png, com
     io.save_csv(table, last.reset_index(drop=True))
 
 
+def sweep(summary_path, spec, png, pdf):
+    """A family that sweeps one parameter: final metrics against its value."""
+    from pqrep import aggregate, figures
+    summary = io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    points = [tuple(p) for p in spec["points"]]
+    fig = figures.sweep_figure(summary, points, spec["regimes"], ["value_error", "acc_semi"],
+                               spec["parameter"], f"{spec['family']}: final metrics against {spec['parameter']}")
+    figures.save(fig, png, pdf)
+
+
 def claims(summary_path, out_csv, out_md):
     from pqrep import aggregate
     from pqrep import claims as K

@@ -131,6 +131,7 @@ class Task:
     reward: np.ndarray  # float64 [S, A]
     terminal: np.ndarray  # bool [S]
     max_steps: int
+    slip: float = 0.0  # probability of performing one of the other three actions
 
     @property
     def nonterminal(self):
@@ -138,9 +139,14 @@ class Task:
         return np.flatnonzero(~self.terminal).astype(np.int64)
 
 
-def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000):
+def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0):
+    """The task; with `slip` > 0 the robot performs, with that probability, one
+    of the other three actions instead of the chosen one (the paper's named
+    limit, section 4: noise in the state transitions)."""
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
+    if isinstance(slip, bool) or not isinstance(slip, (int, float)) or not 0 <= slip < 1:
+        raise ValueError(f"slip must lie in [0, 1), got {slip!r}")
     grid = make_grid(d_bin, theta_bin)
     nxt, reward, terminal = transition_table(grid)
-    return Task(grid, nxt, reward, terminal, max_steps)
+    return Task(grid, nxt, reward, terminal, max_steps, float(slip))

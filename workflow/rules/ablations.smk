@@ -6,6 +6,8 @@ ABLATION_OUTPUTS = [f"results/{kind}/{name}_{fam}.{ext}" for fam in FAMILIES
                     for kind, name, ext in (("figures", "ablation", "png"), ("figures", "ablation", "pdf"),
                                             ("figures", "compute", "png"), ("figures", "compute", "pdf"),
                                             ("tables", "ablation", "csv"))]
+# families that sweep one parameter also get final metrics against its value
+ABLATION_OUTPUTS += [f"results/figures/sweep_{fam}.{ext}" for fam in SWEEPS for ext in ("png", "pdf")]
 
 
 rule ablation_figure:
@@ -32,3 +34,24 @@ rule ablation_figure:
         ENV
     script:
         "../scripts/ablation.py"
+
+
+rule sweep_figure:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
+    input:
+        summary="results/tables/summary.csv",
+    output:
+        png=report("results/figures/sweep_{family}.png", caption="../report/sweep.rst",
+                   category="Ablations"),
+        pdf="results/figures/sweep_{family}.pdf",
+        prov=prov("results/figures/sweep_{family}.png"),
+    params:
+        spec=sweep_spec,
+        code=CODE["figures"],
+    log:
+        "logs/figures/sweep_{family}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/sweep.py"

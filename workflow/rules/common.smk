@@ -71,3 +71,25 @@ def ablation_spec(w):
     regimes = [r for r in run["regimes"] if r in VARIANTS[C.PAPER]["run"]["regimes"]]
     return {"family": w.family, "curves": curves, "regimes": regimes, "metrics": ABLATION_METRICS,
             "title": f"Ablation {w.family}: {', '.join(names)} beside the paper's settings"}
+
+
+def swept_parameter(fam):
+    """The one parameter every variant of a family overrides, or None."""
+    keys = {tuple(o) for o in CFG["ablations"][fam]["variants"].values()}
+    return keys.pop()[0] if len(keys) == 1 and len(next(iter(keys))) == 1 else None
+
+
+SWEEPS = [fam for fam in FAMILIES if swept_parameter(fam)]
+
+
+def sweep_spec(w):
+    """(value, variant, algo) of the family's runs and of its paper reference."""
+    key = swept_parameter(w.family)
+    spec = ablation_spec(w)
+    points = []
+    for name, algo in spec["curves"]:
+        node = VARIANTS[name]
+        for k in key.split("."):
+            node = node[k]
+        points.append((node, name, algo))
+    return {"family": w.family, "parameter": key, "points": points, "regimes": spec["regimes"]}

@@ -130,6 +130,16 @@ def next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, scri
     return behaviour_action(Q, s, regime, epsilon, teacher, rng)
 
 
+@njit(cache=True, inline="always")
+def performed_action(a, slip, rng):
+    """The action the robot performs: the chosen one, or with probability
+    `slip` one of the other three (no draw when slip is 0)."""
+    if slip > 0.0 and uniform(rng) < slip:
+        k = randint(rng, N_ACTIONS - 1)
+        return k + (k >= a)
+    return a
+
+
 def no_script():
     """Empty script arrays: the kernels then draw from the behaviour policy."""
     empty = np.zeros(0, dtype=np.int64)

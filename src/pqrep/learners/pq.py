@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (N_COUNTERS, STEPS, episode_start,
+from pqrep.learners.common import (performed_action, N_COUNTERS, STEPS, episode_start,
                                    next_action, value, write)
 
 
@@ -159,7 +159,7 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, n_theta,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
                  rho, half_width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
                  counters, rng, queue, rose, script_starts, script_actions, script_offsets):
@@ -169,7 +169,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, n_th
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng,
                             script_actions, script_offsets)
-            s2, r = nxt[s, a], reward[s, a]
+            b = performed_action(a, slip, rng)  # with slip, maybe another action
+            s2, r = nxt[s, b], reward[s, b]
             tally[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
                       n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr,
@@ -188,7 +189,8 @@ class Learner:
         grid = task.grid
         self.task, self.p = task, params
         self.rho, self.half_width = reach(params["beta"], grid.n_d, grid.n_theta)
-        self.model = new_model(S, S * A)
+        # every distinct (s, a, r, s'): one per (s, a), or one per performed action with slip
+        self.model = new_model(S, S * A * (A if task.slip > 0 else 1))
         # 2**k >= 8 S A slots: far more than a step has ever queued at once;
         # an overflow raises rather than loses work
         self.queue = np.zeros((1 << int(8 * S * A + 1024).bit_length(), 3), dtype=np.int64)
@@ -196,7 +198,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip,
                      t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
                      p["threshold"], p["spatial"], p["temporal"], self.rho, self.half_width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],

@@ -12,7 +12,7 @@ pop in the order of the pair's id s * 4 + a.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
+from pqrep.learners.common import (performed_action, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
                                    next_action, value)
 from pqrep.learners.pq import new_model, remember
 
@@ -78,7 +78,7 @@ def pop(size, keys, pri, pos):
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip,
                  regime, epsilon, teacher, alpha, gamma, n_backups, threshold,
                  model_r, model_next, head, tail, link, ps, pa, pr, n_exp,
                  keys, pri, pos, size_arr, Q, positive, counters, rng,
@@ -89,7 +89,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
-            s2, r = nxt[s, a], reward[s, a]
+            c = performed_action(a, slip, rng)  # with slip, maybe another action
+            s2, r = nxt[s, c], reward[s, c]
             tally[STEPS] += 1
             model_r[s, a], model_next[s, a] = r, s2  # (d) Model(S, A) <- R, S'
             if s2 >= 0:
@@ -128,7 +129,7 @@ class Learner:
         self.n = -1 if params["n"] == float("inf") else int(params["n"])
         self.model_r = np.zeros((S, A))
         self.model_next = np.zeros((S, A), dtype=np.int64)
-        self.model = new_model(S, S * A)
+        self.model = new_model(S, S * A * (A if task.slip > 0 else 1))
         self.keys = np.zeros(S * A, dtype=np.int64)
         self.pri = np.zeros(S * A)
         self.pos = np.full(S * A, -1, dtype=np.int64)
@@ -136,7 +137,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, regime,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip, regime,
                      epsilon, teacher, p["alpha"], p["gamma"], self.n, p["threshold"],
                      self.model_r, self.model_next, m["pred_head"], m["pred_tail"],
                      m["pred_link"], m["pred_s"], m["pred_a"], m["pred_r"], m["n_experiences"],

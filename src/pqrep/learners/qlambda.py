@@ -8,7 +8,7 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS,
+from pqrep.learners.common import (performed_action, BACKUPS, DECREASES, N_ACTIONS, STEPS,
                                    episode_start, greedy_lowest, next_action,
                                    value)
 
@@ -27,7 +27,7 @@ def clear_traces(e, traced, in_trace, n_traced):
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip,
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
                  script_starts, script_actions, script_offsets):
@@ -38,7 +38,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps,
         a = next_action(Q, s, ep, 0, regime, epsilon, teacher, rng, script_actions, script_offsets)
         for t in range(length):
             # take action a, observe r, s'
-            s2, r = nxt[s, a], reward[s, a]
+            c = performed_action(a, slip, rng)  # with slip, maybe another action
+            s2, r = nxt[s, c], reward[s, c]
             steps += 1
             done = s2 < 0 or terminal[s2] or t + 1 == length
             # choose a' from s'; a* <- argmax_b Q(s', b), a' if it ties
@@ -97,7 +98,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip,
                      regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
                      self.trace, p["naive"], Q, positive, counters, rng,
                      self.e, self.traced, self.in_trace, *script)
