@@ -88,3 +88,7 @@ ablations:
       slip_0.05: {task.slip: 0.05}
       slip_0.1: {task.slip: 0.1}
       slip_0.2: {task.slip: 0.2}
+  continuous:       # what the discretisation alone costs: the true (d, theta) evolves, the learner sees its bin
+    algos: [pq, qlambda]
+    variants:
+      continuous: {task.dynamics: continuous}

@@ -32,3 +32,8 @@ ablations:
     regimes: [directed]
     variants:
       slip_0.1: {task.slip: 0.1}
+  continuous:
+    algos: [pq]
+    regimes: [directed]
+    variants:
+      continuous: {task.dynamics: continuous}

@@ -29,7 +29,7 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
     assert names == ["files vs manifest sha256", "parameters vs config", "metrics.csv vs snapshots",
                      "summary.csv vs metrics.csv", "runs recomputed from scratch"]
     checked = dict((name, n) for name, n, _ in audit.checks)
-    assert checked["metrics.csv vs snapshots"] == 22 * 4 * 6  # runs x checkpoints x metrics
+    assert checked["metrics.csv vs snapshots"] == 24 * 4 * 6  # runs x checkpoints x metrics
     assert checked["runs recomputed from scratch"] == 2
     assert main(["audit", str(done / "results")]) == 0
     assert "audit: all checks hold" in capsys.readouterr().out
@@ -84,9 +84,9 @@ def test_beta_changed_after_the_run(copy):
     changed.write_text(yaml.safe_dump(cfg))
     fs = failures(run_audit(copy / "results", config_path=changed))
     stale = [f for f in fs if "stale" in f]
-    # every pq run of the paper variant (2 regimes x 2 seeds) and of slip_0.1 (2 seeds);
-    # the beta variants set beta themselves
-    assert len(stale) == 6
+    # every pq run of the paper variant (2 regimes x 2 seeds), of slip_0.1 and of
+    # continuous (2 seeds each); the beta variants set beta themselves
+    assert len(stale) == 8
     assert "results/runs/paper/self/pq/seed0.npz: stale: learners.pq.beta is 0.2 in the run, 0.3 in the config" in stale
 
 

@@ -26,7 +26,7 @@ def summary(values):
 
 def verdict(cid, values):
     t = K.table(summary(values))
-    assert t.id.tolist() == list(range(1, 10))
+    assert t.id.tolist() == list(range(1, 11))
     return t.set_index("id").loc[cid, "verdict"]
 
 
@@ -82,12 +82,12 @@ def test_measured_text_and_markdown():
     row = t.set_index("id").loc[1]
     assert row.episode == 160 and row.measured == "PQ 90.0% [89.0, 91.0] (n=5)"
     md = K.markdown(t)
-    assert md.count("\n") == 11 and "**holds**" in md
+    assert md.count("\n") == 12 and "**holds**" in md
 
 
 def test_claims_of_the_test_run(done):
     t = pd.read_csv(done / "results/tables/claims.csv")
-    assert t.id.tolist() == list(range(1, 10))
+    assert t.id.tolist() == list(range(1, 11))
     assert set(t.verdict) <= {K.HOLDS, K.PARTLY, K.FAILS, K.UNMEASURED}
     assert (done / "results/tables/claims.md").read_text().startswith("| # |")
 
@@ -116,3 +116,13 @@ def test_claim_9(noisy, ql, expected):
     assert verdict(9, {("directed", "pq", "value_error"): {5120: 0.1},
                        ("slip_0.1", "directed", "pq", "value_error"): {5120: noisy},
                        ("slip_0.1", "directed", "qlambda", "value_error"): {5120: ql}}) == expected
+
+
+@pytest.mark.parametrize("pq, ql, expected", [((0.1, 0.1), (0.5, 0.5), K.HOLDS), ((0.1, 0.6), (0.5, 0.5), K.PARTLY),
+                                              ((0.6, 0.6), (0.5, 0.5), K.FAILS)])
+def test_claim_10(pq, ql, expected):
+    values = {("self", "pq", "value_error"): {5120: 0.05}}  # the paper's, for the checkpoints
+    for regime, a, b in (("self", pq[0], ql[0]), ("directed", pq[1], ql[1])):
+        values[("continuous", regime, "pq", "value_error")] = {5120: a}
+        values[("continuous", regime, "qlambda", "value_error")] = {5120: b}
+    assert verdict(10, values) == expected

@@ -100,7 +100,7 @@ def test_sigkill_mid_learning_then_rerun_gives_the_same_results(done, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     made = list(work.glob("results/runs/*/*/*/seed*.npz"))
-    assert 0 < len(made) < 22, "the kill came too late to interrupt the learning jobs"
+    assert 0 < len(made) < 24, "the kill came too late to interrupt the learning jobs"
     assert not (work / "results/manifest.json").exists()
     snakemake(work, "--unlock")
     snakemake(work, "--cores", "2")

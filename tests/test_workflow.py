@@ -38,8 +38,8 @@ def test_ground_truth_artefacts(done, cfg):
 def test_run_artefacts(done, cfg):
     runs = all_runs(cfg)
     # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds;
-    # baselines: 3 algos x 2 seeds; noise: 2 algos x 2 seeds
-    assert len(runs) == 22
+    # baselines: 3 algos x 2 seeds; noise: 2 algos x 2 seeds; continuous: 1 algo x 2 seeds
+    assert len(runs) == 24
     K = len(cfg["run"]["checkpoints"])
     for variant, regime, algo, seed in runs:
         base = done / f"results/runs/{variant}/{regime}/{algo}/seed{seed}"
@@ -79,8 +79,9 @@ def test_tables(done, cfg):
 
 
 def test_figures_are_valid_png_and_pdf(done):
-    for name in FIGURES + [f"{kind}_{fam}" for kind in ("ablation", "compute")
-                           for fam in ("beta", "baselines", "noise")] + ["sweep_beta", "sweep_noise"]:
+    extra = [f"{kind}_{fam}" for kind in ("ablation", "compute")
+             for fam in ("beta", "baselines", "noise", "continuous")]
+    for name in FIGURES + extra + ["sweep_beta", "sweep_noise", "sweep_continuous"]:
         png = (done / f"results/figures/{name}.png").read_bytes()
         pdf = (done / f"results/figures/{name}.pdf").read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000

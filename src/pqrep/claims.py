@@ -189,6 +189,25 @@ def claim_9(summary):
     return e, measured, verdict, rule
 
 
+def claim_10(summary):
+    rule = ("continuous dynamics (variant continuous), last checkpoint: holds if PQ's 95% CI of the "
+            "value error lies below Q(lambda)'s in both regimes; partly in one; else does not hold")
+    e = checkpoints(summary)[-1] if checkpoints(summary) else None
+    parts, ok = [], []
+    for regime in ("self", "directed"):
+        pq = stat_of(summary, "continuous", regime, "pq", "value_error", e) if e else None
+        ql = stat_of(summary, "continuous", regime, "qlambda", "value_error", e) if e else None
+        clean = stat(summary, regime, "pq", "value_error", e) if e else None
+        if pq is None or ql is None:
+            continue
+        ok.append(pq[2] < ql[1])
+        cost = f" (discrete {100 * clean[0]:.1f}%)" if clean else ""
+        parts.append(f"{regime}: " + pct(pq, "PQ ") + cost + " vs " + pct(ql, "Q(lambda) "))
+    if not ok:
+        return e, "", UNMEASURED, rule
+    return e, "; ".join(parts), _count(ok), rule
+
+
 CLAIMS = [
     (1, "fig4", "Self-learning: PQ has learned most states after about 100 episodes", claim_1),
     (2, "fig4", "Self-learning: Q(lambda) has learned only about half the states after 1000 episodes", claim_2),
@@ -200,6 +219,7 @@ CLAIMS = [
     (7, "ablation_baselines", "Beyond the paper: PQ learns values better than prioritized sweeping, per episode", claim_7),
     (8, "compute_baselines", "Beyond the paper: PQ is better than prioritized sweeping per backup too", claim_8),
     (9, "sweep_noise", "Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's named limit", claim_9),
+    (10, "ablation_continuous", "Beyond the paper: PQ's advantage survives continuous dynamics seen through the grid", claim_10),
 ]
 
 

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
+from numba import njit
 
 ACTIONS = ("fwd30", "fwd60", "left", "right")  # this order everywhere
 FORWARD_CM = (30.0, 60.0, 0.0, 0.0)
@@ -71,6 +72,7 @@ def centre(grid, s):
     return grid.d_bin * (i + 0.5), -THETA_MAX + grid.theta_bin * (j + 0.5)
 
 
+@njit(cache=True)
 def move(d, theta, a):
     """The robot's next continuous situation after action a."""
     if a == 2:  # turn body left: the goal moves to the right of the head
@@ -78,11 +80,12 @@ def move(d, theta, a):
     if a == 3:
         return d, theta + TURN_DEG
     t = theta * math.pi / 180.0
-    x = d * math.cos(t) - FORWARD_CM[a]
+    x = d * math.cos(t) - (30.0 if a == 0 else 60.0)  # FORWARD_CM
     y = d * math.sin(t)
     return math.hypot(x, y), math.atan2(y, x) * 180.0 / math.pi
 
 
+@njit(cache=True)
 def outcome(d, theta):
     """FAILURE, SUCCESS or 0 for a continuous situation, tested in that order."""
     if abs(theta) >= THETA_MAX:
@@ -132,6 +135,12 @@ class Task:
     terminal: np.ndarray  # bool [S]
     max_steps: int
     slip: float = 0.0  # probability of performing one of the other three actions
+    continuous: bool = False  # the robot's true (d, theta) evolves; the learner sees its bin
+
+    def world(self):
+        """What the kernels need to step the robot (slots: learners.common.SLIP ...)."""
+        g = self.grid
+        return np.array([self.slip, float(self.continuous), g.d_bin, g.theta_bin, g.n_d, g.n_theta])
 
     @property
     def nonterminal(self):
@@ -139,14 +148,19 @@ class Task:
         return np.flatnonzero(~self.terminal).astype(np.int64)
 
 
-def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0):
+def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="discrete"):
     """The task; with `slip` > 0 the robot performs, with that probability, one
     of the other three actions instead of the chosen one (the paper's named
-    limit, section 4: noise in the state transitions)."""
+    limit, section 4: noise in the state transitions).  With dynamics
+    "continuous" the robot's true situation evolves by SPEC section 1 from a
+    point drawn uniformly in the start bin, and the learner sees only its bin;
+    the transition table (and so the ground truth) stays the discrete one."""
+    if dynamics not in ("discrete", "continuous"):
+        raise ValueError(f"dynamics must be discrete or continuous, got {dynamics!r}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
     if isinstance(slip, bool) or not isinstance(slip, (int, float)) or not 0 <= slip < 1:
         raise ValueError(f"slip must lie in [0, 1), got {slip!r}")
     grid = make_grid(d_bin, theta_bin)
     nxt, reward, terminal = transition_table(grid)
-    return Task(grid, nxt, reward, terminal, max_steps, float(slip))
+    return Task(grid, nxt, reward, terminal, max_steps, float(slip), dynamics == "continuous")

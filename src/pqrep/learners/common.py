@@ -8,12 +8,14 @@ caller owns, and a run cut into chunks draws exactly the same numbers.
 import numpy as np
 from numba import njit
 
-from pqrep.task import ACTIONS
+from pqrep.task import (ACTIONS, FAILURE, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX,
+                        move, outcome)
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
 N_COUNTERS = 3
 N_ACTIONS = len(ACTIONS)  # a compile-time constant: numba unrolls the action loops
+SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA = range(6)  # slots of Task.world()
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -138,6 +140,35 @@ def performed_action(a, slip, rng):
         k = randint(rng, N_ACTIONS - 1)
         return k + (k >= a)
     return a
+
+
+@njit(cache=True, inline="always")
+def start_situation(s, world, rng):
+    """The robot's true situation at the start: uniform within the bin of s in
+    continuous dynamics (no draw in discrete dynamics, where it is not used)."""
+    if world[CONTINUOUS] == 0.0:
+        return 0.0, 0.0
+    n_theta = np.int64(world[N_THETA])
+    i, j = s // n_theta, s % n_theta
+    return world[D_BIN] * (i + uniform(rng)), -THETA_MAX + world[THETA_BIN] * (j + uniform(rng))
+
+
+@njit(cache=True, inline="always")
+def env_step(s, a, d, theta, nxt, reward, world, rng):
+    """One real step: (next state or outcome code, reward, true d, true theta)."""
+    c = performed_action(a, world[SLIP], rng)
+    if world[CONTINUOUS] == 0.0:
+        return nxt[s, c], reward[s, c], d, theta
+    d2, theta2 = move(d, theta, c)
+    code = outcome(d2, theta2)
+    if code == FAILURE:
+        return FAILURE, REWARD_FAILURE, d2, theta2
+    if code == SUCCESS:
+        return SUCCESS, REWARD_SUCCESS, d2, theta2
+    n_d, n_theta = np.int64(world[N_D]), np.int64(world[N_THETA])
+    i = min(np.int64(np.floor(d2 / world[D_BIN])), n_d - 1)
+    j = min(np.int64(np.floor((theta2 + THETA_MAX) / world[THETA_BIN])), n_theta - 1)
+    return i * n_theta + j, 0.0, d2, theta2
 
 
 def no_script():

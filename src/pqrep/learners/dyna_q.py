@@ -7,7 +7,7 @@ uniformly and an action previously taken in it chosen uniformly.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (performed_action, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
+from pqrep.learners.common import (env_step, start_situation, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
                                    next_action, randint, value)
 
 
@@ -45,7 +45,7 @@ def random_taken_action(taken_bits, rng):
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_planning,
                  model_r, model_next, taken, observed, n_observed_arr,
                  Q, positive, counters, rng, script_starts, script_actions, script_offsets):
@@ -53,10 +53,10 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip
     n_observed = n_observed_arr[0]
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        d, theta = start_situation(s, world, rng)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
-            b = performed_action(a, slip, rng)  # with slip, maybe another action
-            s2, r = nxt[s, b], reward[s, b]
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
             tally[STEPS] += 1
             q_update(Q, s, a, r, s2, alpha, gamma, positive, tally)  # (d) direct RL
             n_observed = remember(s, a, r, s2, model_r, model_next, taken, observed, n_observed)  # (e)
@@ -85,7 +85,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip, regime,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(), regime,
                      epsilon, teacher, p["alpha"], p["gamma"], p["n"], self.model_r,
                      self.model_next, self.taken, self.observed, self.n_observed, Q, positive,
                      counters, rng, *script)

@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (performed_action, N_COUNTERS, STEPS, episode_start,
+from pqrep.learners.common import (env_step, start_situation, N_COUNTERS, STEPS, episode_start,
                                    next_action, value, write)
 
 
@@ -159,18 +159,18 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip, n_theta,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
                  rho, half_width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
                  counters, rng, queue, rose, script_starts, script_actions, script_offsets):
     tally = np.zeros(N_COUNTERS, dtype=np.int64)  # local: cheaper to write than `counters`
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        d, theta = start_situation(s, world, rng)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng,
                             script_actions, script_offsets)
-            b = performed_action(a, slip, rng)  # with slip, maybe another action
-            s2, r = nxt[s, b], reward[s, b]
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
             tally[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
                       n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr,
@@ -198,7 +198,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
                      t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
                      p["threshold"], p["spatial"], p["temporal"], self.rho, self.half_width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],

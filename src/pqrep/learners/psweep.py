@@ -12,7 +12,7 @@ pop in the order of the pair's id s * 4 + a.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (performed_action, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
+from pqrep.learners.common import (env_step, start_situation, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
                                    next_action, value)
 from pqrep.learners.pq import new_model, remember
 
@@ -78,7 +78,7 @@ def pop(size, keys, pri, pos):
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_backups, threshold,
                  model_r, model_next, head, tail, link, ps, pa, pr, n_exp,
                  keys, pri, pos, size_arr, Q, positive, counters, rng,
@@ -87,10 +87,10 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip
     size = size_arr[0]
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        d, theta = start_situation(s, world, rng)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
-            c = performed_action(a, slip, rng)  # with slip, maybe another action
-            s2, r = nxt[s, c], reward[s, c]
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
             tally[STEPS] += 1
             model_r[s, a], model_next[s, a] = r, s2  # (d) Model(S, A) <- R, S'
             if s2 >= 0:
@@ -137,7 +137,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip, regime,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(), regime,
                      epsilon, teacher, p["alpha"], p["gamma"], self.n, p["threshold"],
                      self.model_r, self.model_next, m["pred_head"], m["pred_tail"],
                      m["pred_link"], m["pred_s"], m["pred_a"], m["pred_r"], m["n_experiences"],

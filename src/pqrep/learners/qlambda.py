@@ -8,7 +8,7 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (performed_action, BACKUPS, DECREASES, N_ACTIONS, STEPS,
+from pqrep.learners.common import (env_step, start_situation, BACKUPS, DECREASES, N_ACTIONS, STEPS,
                                    episode_start, greedy_lowest, next_action,
                                    value)
 
@@ -27,7 +27,7 @@ def clear_traces(e, traced, in_trace, n_traced):
 
 
 @njit(cache=True)
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip,
+def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
                  script_starts, script_actions, script_offsets):
@@ -35,11 +35,11 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, slip
     for ep in range(n_episodes):
         n_traced = 0
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
+        d, theta = start_situation(s, world, rng)
         a = next_action(Q, s, ep, 0, regime, epsilon, teacher, rng, script_actions, script_offsets)
         for t in range(length):
             # take action a, observe r, s'
-            c = performed_action(a, slip, rng)  # with slip, maybe another action
-            s2, r = nxt[s, c], reward[s, c]
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
             steps += 1
             done = s2 < 0 or terminal[s2] or t + 1 == length
             # choose a' from s'; a* <- argmax_b Q(s', b), a' if it ties
@@ -98,7 +98,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.slip,
+        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
                      regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
                      self.trace, p["naive"], Q, positive, counters, rng,
                      self.e, self.traced, self.in_trace, *script)

@@ -14,6 +14,7 @@ properties:
       d_bin: {type: number, exclusiveMinimum: 0, default: 5, description: "distance bin in cm; must divide 500"}
       theta_bin: {type: number, exclusiveMinimum: 0, default: 1, description: "angle bin in degrees; must divide 100"}
       max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
+      dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
       slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
   gamma: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "discount rate, ground truth and learners"}
   learners:
