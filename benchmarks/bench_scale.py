@@ -32,14 +32,15 @@ def one(algo, m, regime):
     from pqrep.run import run
     from pqrep.task import make_task
     task = make_task(5 / m, 1 / m)
-    truth = solve(task, 0.9)
+    truth = solve(task, 0.9, require_positive=False)  # reported below instead
+    nonpositive = int(np.sum(truth["V"][~task.terminal] <= 0))
     out = run(task, truth, algo, {}, regime, 0.8 if regime == "self" else 0.4, 0, CHECKPOINTS)
     learned = [metrics(q, truth["Q"], truth["V"], task.terminal)["pct_learned"] for q in out["Q"]]
     to_90 = next((int(e) for e, p in zip(out["episodes"], learned) if p >= 0.9), None)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return {"algo": algo, "m": m, "states": task.grid.n_states, "cpu_seconds": float(out["cpu_seconds"][-1]),
             "peak_mb": peak_mb, "backups": int(out["backups"][-1]), "steps": int(out["steps"][-1]),
-            "episodes_to_90pct": to_90}
+            "episodes_to_90pct": to_90, "states_with_V_le_0": nonpositive}
 
 
 def main():
@@ -61,7 +62,8 @@ def main():
             rows.append(r)
             print(f"{algo:8s} x{m}  {r['states']:7d} states  {r['cpu_seconds']:8.2f} CPU s  "
                   f"{r['peak_mb']:7.0f} MB peak  {r['backups']:11d} backups  "
-                  f"90% learned at {r['episodes_to_90pct']}", flush=True)
+                  f"90% learned at {r['episodes_to_90pct']}  ({r['states_with_V_le_0']} states with V* <= 0)",
+                  flush=True)
     print(f"\nexponent k of CPU seconds ~ states^k ({args.regime}, 5,120 episodes):")
     for algo in args.algos:
         rs = [r for r in rows if r["algo"] == algo]

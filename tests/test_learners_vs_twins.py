@@ -55,19 +55,8 @@ def test_qlambda_kernel_equals_twin_small_grid(small_task, small_truth, algo, gi
 def test_pq_kernel_equals_twin_paper_grid(paper_task, paper_truth):
     # start near the goal so that successes happen and propagation runs
     near = [s for s in paper_task.nonterminal if s // 100 < 12 and abs(s % 100 - 50) < 6]
-    rng = np.random.default_rng(3)
-    starts = [int(rng.choice(near)) for _ in range(4)]
-    actions = []
-    for s in starts:
-        acts = []
-        for _ in range(6):
-            a = int(paper_truth["policy"][s])
-            acts.append(a)
-            s2 = paper_task.next[s, a]
-            if s2 < 0 or paper_task.terminal[s2]:
-                break
-            s = int(s2)
-        actions.append(acts)
+    starts, actions = scripted_experience(paper_task, paper_truth, 4, 6, seed=3, teacher_share=1.0,
+                                          starts_from=near)
     Q, counters = compare(paper_task, paper_truth, "pq", {}, pq_twin, starts, actions)
     assert (Q > 0).sum() > 50
 

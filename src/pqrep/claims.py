@@ -16,9 +16,9 @@ HOLDS, PARTLY, FAILS, UNMEASURED = "holds", "partly", "does not hold", "not meas
 COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule")
 
 
-def stat(summary, regime, algo, metric, episode):
+def stat(summary, regime, algo, metric, episode, variant=PAPER):
     """(mean, ci_low, ci_high, n) of one summary row, or None."""
-    r = summary[(summary.variant == PAPER) & (summary.regime == regime) & (summary.algo == algo)
+    r = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)
                 & (summary.metric == metric) & (summary.episode == episode)]
     if r.empty or r.iloc[0].n == 0:
         return None
@@ -131,15 +131,6 @@ def _count(ok):
 
 # --- beyond the paper (issue 7): judged on the ablation families' variants ----
 
-def stat_of(summary, variant, regime, algo, metric, episode):
-    r = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)
-                & (summary.metric == metric) & (summary.episode == episode)]
-    if r.empty or r.iloc[0].n == 0:
-        return None
-    r = r.iloc[0]
-    return float(r["mean"]), float(r.ci_low), float(r.ci_high), int(r.n)
-
-
 def claim_7(summary):
     rule = ("at the last checkpoint, in each regime: PQ's 95% CI of the value error lies below "
             "prioritized sweeping's (variant baselines, n = 10); holds in both regimes, partly in one")
@@ -147,7 +138,7 @@ def claim_7(summary):
     parts, ok = [], []
     for regime in ("self", "directed"):
         pq = stat(summary, regime, "pq", "value_error", e) if e else None
-        ps = stat_of(summary, "baselines", regime, "psweep", "value_error", e) if e else None
+        ps = stat(summary, regime, "psweep", "value_error", e, "baselines") if e else None
         if pq is None or ps is None:
             continue
         ok.append(pq[2] < ps[1])
@@ -163,7 +154,7 @@ def claim_8(summary):
             "else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
     got = [stat(summary, "directed", "pq", m, e) if e else None for m in ("value_error", "backups")]
-    ps = [stat_of(summary, "baselines", "directed", "psweep", m, e) if e else None
+    ps = [stat(summary, "directed", "psweep", m, e, "baselines") if e else None
           for m in ("value_error", "backups")]
     if None in got or None in ps:
         return e, "", UNMEASURED, rule
@@ -178,8 +169,8 @@ def claim_9(summary):
             "its noise-free one; partly if it is still below Q(lambda)'s at slip 0.1; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
     clean = stat(summary, "directed", "pq", "value_error", e) if e else None
-    noisy = stat_of(summary, "slip_0.1", "directed", "pq", "value_error", e) if e else None
-    ql = stat_of(summary, "slip_0.1", "directed", "qlambda", "value_error", e) if e else None
+    noisy = stat(summary, "directed", "pq", "value_error", e, "slip_0.1") if e else None
+    ql = stat(summary, "directed", "qlambda", "value_error", e, "slip_0.1") if e else None
     if clean is None or noisy is None:
         return e, "", UNMEASURED, rule
     measured = pct(clean, "PQ noise-free ") + "; " + pct(noisy, "PQ at slip 0.1 ")
@@ -195,8 +186,8 @@ def claim_10(summary):
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
     parts, ok = [], []
     for regime in ("self", "directed"):
-        pq = stat_of(summary, "continuous", regime, "pq", "value_error", e) if e else None
-        ql = stat_of(summary, "continuous", regime, "qlambda", "value_error", e) if e else None
+        pq = stat(summary, regime, "pq", "value_error", e, "continuous") if e else None
+        ql = stat(summary, regime, "qlambda", "value_error", e, "continuous") if e else None
         clean = stat(summary, regime, "pq", "value_error", e) if e else None
         if pq is None or ql is None:
             continue

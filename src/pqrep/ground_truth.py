@@ -65,8 +65,9 @@ def value_iteration(nxt, reward, gamma, tol=1e-12, slip=0.0):
         V = V_new
 
 
-def solve(task, gamma):
-    """V*, Q*, pi* of the task, checked against value iteration."""
+def solve(task, gamma, require_positive=True):
+    """V*, Q*, pi* of the task, checked against value iteration; unless told
+    otherwise, refuses a noise-free task where a non-terminal state has V* <= 0."""
     if not 0 < gamma < 1:
         raise ValueError(f"gamma must lie in (0, 1), got {gamma!r}")
     V, policy = policy_iteration(task.next, task.reward, gamma, task.slip)
@@ -76,7 +77,7 @@ def solve(task, gamma):
     if gap > AGREE_TOL:
         raise RuntimeError(f"policy iteration and value iteration differ by {gap:.3g}")
     bad = np.flatnonzero(~task.terminal & ~(V > 0))
-    if bad.size and task.slip == 0:
+    if bad.size and task.slip == 0 and require_positive:
         raise RuntimeError(
             f"{bad.size} non-terminal states have V* <= 0 (first: state {bad[0]}): "
             "the paper's second assumption fails for this task")

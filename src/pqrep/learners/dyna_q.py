@@ -7,8 +7,9 @@ uniformly and an action previously taken in it chosen uniformly.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (env_step, start_situation, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
-                                   next_action, randint, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
+                                   episode_start, next_action, randint, start_situation,
+                                   value)
 
 
 @njit(cache=True, inline="always")

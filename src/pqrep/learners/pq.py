@@ -10,8 +10,8 @@ import math
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (env_step, start_situation, N_COUNTERS, STEPS, episode_start,
-                                   next_action, value, write)
+from pqrep.learners.common import (N_COUNTERS, STEPS, env_step, episode_start, next_action,
+                                   start_situation, value, write)
 
 
 # --- the experience model: every distinct (s, a, r) -> s' ever seen ----------

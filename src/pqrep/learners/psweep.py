@@ -12,8 +12,8 @@ pop in the order of the pair's id s * 4 + a.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (env_step, start_situation, BACKUPS, DECREASES, N_ACTIONS, STEPS, episode_start,
-                                   next_action, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
+                                   episode_start, next_action, start_situation, value)
 from pqrep.learners.pq import new_model, remember
 
 

@@ -8,9 +8,9 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (env_step, start_situation, BACKUPS, DECREASES, N_ACTIONS, STEPS,
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
                                    episode_start, greedy_lowest, next_action,
-                                   value)
+                                   start_situation, value)
 
 REPLACING, ACCUMULATING = 0, 1
 TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}

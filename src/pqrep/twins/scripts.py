@@ -2,12 +2,13 @@
 import numpy as np
 
 
-def scripted_experience(task, truth, n_episodes, length, seed, teacher_share=0.6):
+def scripted_experience(task, truth, n_episodes, length, seed, teacher_share=0.6, starts_from=None):
     """Episodes that follow pi* with probability teacher_share, otherwise a
     random action, cut to the steps they really take (so that the twins and the
-    kernels consume exactly the same list)."""
+    kernels consume exactly the same list).  Start states are drawn from
+    `starts_from` (default: every non-terminal state)."""
     rng = np.random.default_rng(seed)
-    nonterminal = task.nonterminal
+    nonterminal = task.nonterminal if starts_from is None else np.asarray(starts_from)
     starts, actions = [], []
     for _ in range(n_episodes):
         s = int(rng.choice(nonterminal))
