@@ -1,5 +1,4 @@
 """The gymnasium environment (optional dependency)."""
-import numpy as np
 import pytest
 
 gymnasium = pytest.importorskip("gymnasium")

@@ -13,7 +13,6 @@ import random
 import tempfile
 from pathlib import Path
 
-import numpy as np
 
 from pqrep import config as C
 from pqrep import io

@@ -14,7 +14,6 @@ is the state the last action was taken from and `info["outcome"]` says which.
 Start states are uniform over the non-terminal states, as in the replication.
 """
 import gymnasium
-import numpy as np
 from gymnasium import spaces
 
 from pqrep.task import FAILURE, SUCCESS, make_task

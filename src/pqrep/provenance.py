@@ -14,7 +14,6 @@ against CPU seconds (compute_*) have no time-free content: their fingerprint
 only names them.
 """
 import hashlib
-import io as _io
 import json
 import platform
 import subprocess
