@@ -89,7 +89,7 @@ def test_bad_resolution_names_the_field(kw, field):
 
 def test_continuous_step_follows_the_dynamics():
     from pqrep.learners.common import env_step, start_situation
-    from pqrep.task import move, outcome
+    from pqrep.task import move, outcome  # the plain-Python dynamics the kernels compile
     task = make_task(5, 1, dynamics="continuous")
     world = task.world()
     rng = np.zeros(1, dtype=np.uint64)

@@ -9,7 +9,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from numba import njit
 
 ACTIONS = ("fwd30", "fwd60", "left", "right")  # this order everywhere
 FORWARD_CM = (30.0, 60.0, 0.0, 0.0)
@@ -72,7 +71,6 @@ def centre(grid, s):
     return grid.d_bin * (i + 0.5), -THETA_MAX + grid.theta_bin * (j + 0.5)
 
 
-@njit(cache=True)
 def move(d, theta, a):
     """The robot's next continuous situation after action a."""
     if a == 2:  # turn body left: the goal moves to the right of the head
@@ -80,12 +78,11 @@ def move(d, theta, a):
     if a == 3:
         return d, theta + TURN_DEG
     t = theta * math.pi / 180.0
-    x = d * math.cos(t) - (30.0 if a == 0 else 60.0)  # FORWARD_CM
+    x = d * math.cos(t) - (30.0 if a == 0 else 60.0)  # FORWARD_CM[a], in a form numba compiles
     y = d * math.sin(t)
     return math.hypot(x, y), math.atan2(y, x) * 180.0 / math.pi
 
 
-@njit(cache=True)
 def outcome(d, theta):
     """FAILURE, SUCCESS or 0 for a continuous situation, tested in that order."""
     if abs(theta) >= THETA_MAX:

@@ -8,14 +8,20 @@ caller owns, and a run cut into chunks draws exactly the same numbers.
 import numpy as np
 from numba import njit
 
-from pqrep.task import (ACTIONS, FAILURE, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX,
-                        move, outcome)
+from pqrep import task
+from pqrep.task import ACTIONS, FAILURE, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
 N_COUNTERS = 3
 N_ACTIONS = len(ACTIONS)  # a compile-time constant: numba unrolls the action loops
 SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA = range(6)  # slots of Task.world()
+
+# the task's own dynamics (SPEC section 1), compiled: one implementation for the
+# transition table and for the continuous simulation, and pqrep.task (read by
+# the Snakefile and the config checks) stays free of numba
+move = njit(cache=True, inline="always")(task.move)
+outcome = njit(cache=True, inline="always")(task.outcome)
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
