@@ -4,3 +4,6 @@ rerun-incomplete: true
 printshellcmds: true
 show-failed-logs: true
 keep-going: false
+# the computing rules (run: blocks) run in threads of Snakemake's own process:
+# numba and the kernels load once, and the nogil kernels run in parallel
+force-use-threads: true

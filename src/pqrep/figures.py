@@ -2,15 +2,20 @@
 learning).  Curves: the mean over seeds with its confidence band and faint
 per-seed lines, episodes on a log2 axis.  Maps: figure 6's gray-level grid."""
 import io
+import threading
 
 import matplotlib
+import numpy as np
+from matplotlib import ticker
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from pqrep.io import save_bytes
+from pqrep.task import ACTIONS
 
-from pqrep.io import save_bytes  # noqa: E402
-from pqrep.task import ACTIONS  # noqa: E402
+# Figures are built without pyplot (no global figure registry) and the
+# workflow's figure jobs share one process, so one job draws at a time:
+# `with DRAWING:` around building and saving a figure.
+DRAWING = threading.Lock()
 
 LABELS = {"pq": "PQ", "qlambda": "Q(λ)", "pq_sp": "PQ, spatial only", "pq_tp": "PQ, temporal only",
           "q": "Q", "dyna_q": "Dyna-Q", "psweep": "prioritized sweeping"}
@@ -26,6 +31,18 @@ METRIC_LABELS = {
 PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi"}
 ACTION_TITLES = {"fwd30": "forward 30 cm", "fwd60": "forward 60 cm", "left": "turn left",
                  "right": "turn right"}
+
+
+def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
+
+
+def legend_corner(metric):
+    """Where a curve's legend stays clear of it: rising metrics (learned states,
+    accuracy) leave the lower right empty, falling ones (value error) the upper
+    right.  A fixed corner, because loc="best" costs a search on every draw."""
+    return "upper right" if metric.startswith("value_error") else "lower right"
 
 
 def _scale(metric):
@@ -49,15 +66,23 @@ def curve(ax, summary, long, variant, regime, algo, metric, label, color, linest
             lw=1.5, label=label)
 
 
+def log_x(ax, base):
+    """A log x axis labelled with plain numbers: matplotlib's default labels
+    are mathtext, which costs most of a figure's drawing time."""
+    ax.set_xscale("log", base=base)
+    ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    ax.xaxis.set_minor_formatter(ticker.NullFormatter())
+
+
 def log2_episodes(ax, xlabel="learning episodes"):
-    ax.set_xscale("log", base=2)
+    log_x(ax, 2)
     ax.set_xlabel(xlabel)
     ax.grid(True, which="major", alpha=0.3)
 
 
 def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
     """One axes: a curve per (algo, metric); several metrics get line styles."""
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    fig, ax = subplots(figsize=(5.5, 3.8))
     styles = ["-", "--", ":", "-."]
     for m, metric in enumerate(metrics):
         for algo in algos:
@@ -70,7 +95,8 @@ def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds
     log2_episodes(ax)
     ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8, title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7)
+    ax.legend(loc=legend_corner(metrics[0]), fontsize=8, title=f"mean of {n_seeds} seeds, 95% CI",
+              title_fontsize=7)
     fig.tight_layout()
     return fig
 
@@ -81,7 +107,7 @@ def maps_figure(rows, n_d, n_theta, title):
     linearly scaled to gray 0..255 on one shared scale, negative values black."""
     vmax = max(float(np.max(Q)) for _, Q in rows)
     vmax = vmax if vmax > 0 else 1.0
-    fig, axes = plt.subplots(len(rows), len(ACTIONS), figsize=(2.2 * len(ACTIONS), 2.3 * len(rows)),
+    fig, axes = subplots(len(rows), len(ACTIONS), figsize=(2.2 * len(ACTIONS), 2.3 * len(rows)),
                              squeeze=False)
     for r, (label, Q) in enumerate(rows):
         for a, action in enumerate(ACTIONS):
@@ -108,11 +134,11 @@ def maps_figure(rows, n_d, n_theta, title):
 def ablation_figure(summary, long, curves, regimes, metrics, title):
     """A family of variants side by side: rows metrics, columns regimes; one
     curve per (variant, algo) of `curves`, colour by variant, style by algo."""
-    fig, axes = plt.subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
+    fig, axes = subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
                              squeeze=False)
     variants = list(dict.fromkeys(v for v, _ in curves))
     algos = list(dict.fromkeys(a for _, a in curves))
-    cmap = plt.get_cmap("viridis")
+    cmap = matplotlib.colormaps["viridis"]
     styles = ["-", "--", ":", "-."]
     for c, regime in enumerate(regimes):
         for r, metric in enumerate(metrics):
@@ -125,7 +151,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)
-            ax.legend(fontsize=6)
+            ax.legend(loc=legend_corner(metric), fontsize=6)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
@@ -134,7 +160,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
 def sweep_figure(summary, points, regimes, metrics, parameter, title):
     """Final-checkpoint metrics (rows) against a swept parameter, one line per
     learner, one column per regime.  `points`: (value, variant, algo)."""
-    fig, axes = plt.subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
+    fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
                              squeeze=False)
     last = summary[summary.episode == summary.episode.max()]
     algos = list(dict.fromkeys(a for _, _, a in points))
@@ -169,7 +195,7 @@ COMPUTE = {"episode": "learning episodes", "steps": "environment steps",
 def compute_figure(summary, curves, regimes, metric, title):
     """The metric against episodes, steps, backups and CPU seconds (rows),
     one column per regime: is a learner better per unit of compute?"""
-    fig, axes = plt.subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
+    fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
                              squeeze=False)
     k = _scale(metric)
     for c, regime in enumerate(regimes):
@@ -180,16 +206,16 @@ def compute_figure(summary, curves, regimes, metric, title):
                 y = rows[rows.metric == metric].set_index("episode").sort_index()
                 xs = y.index.to_numpy() if x == "episode" else \
                     rows[rows.metric == x].set_index("episode").sort_index()["mean"].to_numpy()
-                color = COLORS.get(algo, plt.get_cmap("tab10")(i % 10))
+                color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
                 ax.fill_between(xs, k * y.ci_low, k * y.ci_high, color=color, alpha=0.15, lw=0)
                 ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3,
                         label=f"{LABELS.get(algo, algo)} ({variant})")
-            ax.set_xscale("log", base=2 if x == "episode" else 10)
+            log_x(ax, 2 if x == "episode" else 10)
             ax.set_xlabel(xlabel)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.grid(True, alpha=0.3)
             ax.set_title(regime, fontsize=9)
-            ax.legend(fontsize=6)
+            ax.legend(loc=legend_corner(metric), fontsize=6)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
@@ -197,6 +223,9 @@ def compute_figure(summary, curves, regimes, metric, title):
 
 def save(fig, png, pdf=None):
     """PNG and PDF, byte-stable (no dates in the metadata), written atomically."""
+    # tight_layout() leaves a placeholder layout engine behind, which makes each
+    # savefig draw the whole figure once more; the layout is already done
+    fig.set_layout_engine(None)
     for path, fmt, meta in ((png, "png", {"Software": None}),
                             (pdf, "pdf", {"CreationDate": None, "Producer": None, "Creator": None})):
         if path is None:
@@ -204,4 +233,3 @@ def save(fig, png, pdf=None):
         buf = io.BytesIO()
         fig.savefig(buf, format=fmt, dpi=150, metadata=meta)
         save_bytes(path, buf.getvalue())
-    plt.close(fig)

@@ -15,6 +15,7 @@ only names them.
 """
 import hashlib
 import json
+import os
 import platform
 import subprocess
 from pathlib import Path
@@ -36,9 +37,19 @@ def sha256(path):
     return h.hexdigest()
 
 
+_FINGERPRINTS = {}  # (file, its stat) -> fingerprint: the jobs of one process read the same tables
+
+
 def fingerprint(path):
     """sha256 of the content without CPU-time measurements (see the module doc)."""
-    path = Path(path)
+    st = os.stat(path)
+    key = (os.path.abspath(path), st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+    if key not in _FINGERPRINTS:
+        _FINGERPRINTS[key] = _fingerprint(Path(path))
+    return _FINGERPRINTS[key]
+
+
+def _fingerprint(path):
     if path.name.startswith(TIMING_FIGURES) and path.suffix in (".png", ".pdf"):
         return "drawn-against-cpu-seconds:" + path.name
     if path.suffix == ".npz":

@@ -50,9 +50,9 @@ def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
     for k, target in enumerate(checkpoints):
         while done < target:
             n = min(PROGRESS_CHUNK, target - done)
-            t0 = time.process_time()
+            t0 = time.thread_time()  # this thread's CPU: workflow jobs may share a process
             advance(n)
-            cpu += time.process_time() - t0
+            cpu += time.thread_time() - t0
             done += n
             if not np.isfinite(Q).all():
                 raise FloatingPointError(f"{algo}: Q holds NaN or infinity after episode {done}")

@@ -1,8 +1,9 @@
 """The workflow's stages as plain functions of paths and parameters: the
-Snakemake scripts and the `pqrep` console script both call these.  Each reads
+rules' run: blocks, the audit script and the `pqrep` console script call these.  Each reads
 only the artefacts of SPEC section 7 and writes its outputs atomically."""
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -30,11 +31,13 @@ def read_params(path):
         raise io.ArtefactError(f"{path}: its parameters are not JSON") from None
 
 
-def ground_truth(out, params):
-    """`params`: task, gamma (and code, the hash of the code that made it)."""
+def ground_truth(out, task_params, gamma, code):
+    """The ground truth of a task; `code`, the hash of the code that made it,
+    is kept with the task and gamma in the .npz's params."""
     from pqrep.ground_truth import solve
-    task = make_task(**params["task"])
-    truth = solve(task, params["gamma"])
+    params = {"task": task_params, "gamma": gamma, "code": code}
+    task = make_task(**task_params)
+    truth = solve(task, gamma)
     io.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
                       **truth, "params": params_array(params)})
 
@@ -53,10 +56,14 @@ def load_truth(path, task_params):
     return task, truth
 
 
-def learn(truth_path, out, spec, log=None):
+def learn(truth_path, out, spec, log=None, threads=1):
     """One run.  `spec`: variant, regime, algo, seed, task, gamma, learners,
-    epsilon, episodes, checkpoints (as the workflow's learn rule passes them)."""
+    epsilon, episodes, checkpoints (as the workflow's learn rule passes them).
+    Numba's threads (of this thread) are capped to the job's `threads`."""
+    import numba
+
     from pqrep.learners import family
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     from pqrep.run import run
     task, truth = load_truth(truth_path, spec["task"])
     algo = spec["algo"]
@@ -96,11 +103,13 @@ def load_run_table(path, episodes):
     return table
 
 
-def aggregate_tables(runs, out_metrics, out_summary, bootstrap, episodes):
-    """`runs`: (variant, regime, algo, seed, csv path) of every run;
-    `episodes`: variant -> the checkpoints every run of it must have."""
+def aggregate_tables(runs, paths, out_metrics, out_summary, spec):
+    """`runs`: (variant, regime, algo, seed) of every run, `paths` their csv;
+    `spec`: bootstrap (its settings) and episodes (variant -> the checkpoints
+    every run of it must have)."""
     from pqrep import aggregate
-    tables = [(v, r, a, s, load_run_table(path, episodes[v])) for v, r, a, s, path in runs]
+    episodes, bootstrap = spec["episodes"], spec["bootstrap"]
+    tables = [(v, r, a, s, load_run_table(path, episodes[v])) for (v, r, a, s), path in zip(runs, paths)]
     long = aggregate.long_table(tables)
     io.save_csv(out_metrics, long)
     io.save_csv(out_summary, aggregate.summary(long, bootstrap["confidence"], bootstrap["resamples"],
@@ -117,42 +126,46 @@ def curves(summary_path, metrics_path, spec, png, pdf):
     """Figures 4, 5, 7-10: `spec` names variant, regime, metrics, algos, title, n_seeds."""
     from pqrep import figures
     summary, long = load_tables(summary_path, metrics_path)
-    fig = figures.curves_figure(summary, long, spec["variant"], spec["regime"], spec["metrics"],
-                                spec["algos"], spec["title"], spec["n_seeds"])
-    figures.save(fig, png, pdf)
+    with figures.DRAWING:
+        fig = figures.curves_figure(summary, long, spec["variant"], spec["regime"], spec["metrics"],
+                                    spec["algos"], spec["title"], spec["n_seeds"])
+        figures.save(fig, png, pdf)
 
 
-def maps(truth_path, runs, spec, png, pdf):
+def maps(truth_path, run_paths, spec, png, pdf):
     """Figure 6: the ground truth and the snapshot at spec["episode"] of each
-    run in `runs` (label, path), one row each."""
+    run, one row each, labelled by spec["labels"]."""
     from pqrep import figures
     truth = io.load_npz(truth_path, TRUTH_KEYS)
     rows = [("ground truth", truth["Q"])]
-    for label, path in runs:
+    for label, path in zip(spec["labels"], run_paths, strict=True):
         result = io.load_npz(path, RUN_KEYS)
         k = np.flatnonzero(result["episodes"] == spec["episode"])
         if k.size != 1:
             raise io.ArtefactError(f"{path}: has no snapshot at episode {spec['episode']}")
         rows.append((label, result["Q"][k[0]]))
-    fig = figures.maps_figure(rows, spec["n_d"], spec["n_theta"], spec["title"])
-    figures.save(fig, png, pdf)
+    with figures.DRAWING:
+        fig = figures.maps_figure(rows, spec["n_d"], spec["n_theta"], spec["title"])
+        figures.save(fig, png, pdf)
 
 
-def ablation(summary_path, metrics_path, spec, png, pdf, table, compute_png, compute_pdf):
+def ablation(summary_path, metrics_path, spec, out):
     """A family's comparison figure, the same against compute (steps, backups,
-    CPU seconds), and its table at the last checkpoint."""
+    CPU seconds), and its table at the last checkpoint: the paths `out.png`,
+    `out.pdf`, `out.compute_png`, `out.compute_pdf`, `out.table`."""
     from pqrep import figures
     summary, long = load_tables(summary_path, metrics_path)
     curves = [tuple(c) for c in spec["curves"]]
-    fig = figures.ablation_figure(summary, long, curves, spec["regimes"], spec["metrics"], spec["title"])
-    figures.save(fig, png, pdf)
-    fig = figures.compute_figure(summary, curves, spec["regimes"], "value_error",
-                                 f"{spec['family']}: value error per unit of compute")
-    figures.save(fig, compute_png, compute_pdf)
+    with figures.DRAWING:
+        fig = figures.ablation_figure(summary, long, curves, spec["regimes"], spec["metrics"], spec["title"])
+        figures.save(fig, out.png, out.pdf)
+        fig = figures.compute_figure(summary, curves, spec["regimes"], "value_error",
+                                     f"{spec['family']}: value error per unit of compute")
+        figures.save(fig, out.compute_png, out.compute_pdf)
     pairs = summary[["variant", "algo"]].apply(tuple, axis=1)
     last = summary[pairs.isin(curves)]
     last = last[last.episode == last.episode.max()]
-    io.save_csv(table, last.reset_index(drop=True))
+    io.save_csv(out.table, last.reset_index(drop=True))
 
 
 def sweep(summary_path, spec, png, pdf):
@@ -160,9 +173,10 @@ def sweep(summary_path, spec, png, pdf):
     from pqrep import aggregate, figures
     summary = io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
     points = [tuple(p) for p in spec["points"]]
-    fig = figures.sweep_figure(summary, points, spec["regimes"], ["value_error", "acc_semi"],
-                               spec["parameter"], f"{spec['family']}: final metrics against {spec['parameter']}")
-    figures.save(fig, png, pdf)
+    with figures.DRAWING:
+        fig = figures.sweep_figure(summary, points, spec["regimes"], ["value_error", "acc_semi"],
+                                   spec["parameter"], f"{spec['family']}: final metrics against {spec['parameter']}")
+        figures.save(fig, png, pdf)
 
 
 def claims(summary_path, out_csv, out_md):
@@ -173,10 +187,48 @@ def claims(summary_path, out_csv, out_md):
     io.save_text(out_md, K.markdown(table))
 
 
-def manifest(record_paths, truth_paths, out, repo, config_file, cfg):
+def manifest(record_paths, truth_paths, out, about):
+    """`about`: repo (the checkout), config_file and config (validated)."""
     from pqrep.provenance import build_manifest
+    repo = about["repo"]
     m = build_manifest(record_paths, truth_paths, repo, Path(repo) / "src" / "pqrep")
-    io.save_json(out, {"config_file": str(config_file), "config": cfg, **m})
+    io.save_json(out, {"config_file": str(about["config_file"]), "config": about["config"], **m})
+
+
+class StageError(Exception):
+    """A stage refused a bad artefact or parameter; the message is one line."""
+
+
+class job_context:
+    """`with job_context(smk) as log:` around a stage in a rule's `run:` block.
+    Snakemake runs these jobs in threads of its own process (the default
+    profile's `force-use-threads`), so nothing global is swapped: progress goes
+    to `log`, the rule's log file.  On success the job's provenance record is
+    written (output `prov`); a bad artefact or parameter fails the job with a
+    StageError of one line naming it (also in the log)."""
+
+    def __init__(self, smk):
+        self.smk = smk
+        self.log_path = smk.log[0] if smk.log else None
+
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        self.log = open(self.log_path, "w") if self.log_path else sys.stderr
+        return self.log
+
+    def __exit__(self, kind, error, tb):
+        if error is None and hasattr(self.smk.output, "prov"):
+            from pqrep.provenance import write_record
+            write_record(self.smk)
+        if isinstance(error, (io.ArtefactError, ValueError, FloatingPointError)):
+            print(f"pqrep: {error}", file=self.log)
+        elif error is None:
+            print(f"{self.smk.rule}: done in {time.perf_counter() - self.t0:.2f} s", file=self.log)
+        if self.log_path:
+            self.log.close()
+        if isinstance(error, (io.ArtefactError, ValueError, FloatingPointError)):
+            raise StageError(f"pqrep: {error}") from None
+        return False
 
 
 class script_context:

@@ -30,10 +30,9 @@ rule ablation_figure:
         code=CODE["figures"],
     log:
         "logs/figures/ablation_{family}.log",
-    conda:
-        ENV
-    script:
-        "../scripts/ablation.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.ablation(input.summary, input.metrics, params.spec, output)
 
 
 rule sweep_figure:
@@ -51,7 +50,6 @@ rule sweep_figure:
         code=CODE["figures"],
     log:
         "logs/figures/sweep_{family}.log",
-    conda:
-        ENV
-    script:
-        "../scripts/sweep.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.sweep(input.summary, params.spec, output.png, output.pdf)

@@ -15,10 +15,9 @@ rule claims:
         code=code("claims.py", "config.py", "stages.py"),
     log:
         "logs/claims.log",
-    conda:
-        ENV
-    script:
-        "../scripts/claims.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.claims(input.summary, output.csv, output.md)
 
 
 rule manifest:
@@ -30,16 +29,13 @@ rule manifest:
     output:
         "results/manifest.json",
     params:
-        repo=str(BASE),
-        config_file=str(CONFIG_FILE.resolve()),
-        config=CFG,
+        about={"repo": str(BASE), "config_file": str(CONFIG_FILE.resolve()), "config": CFG},
         code=code("provenance.py", "stages.py"),
     log:
         "logs/manifest.log",
-    conda:
-        ENV
-    script:
-        "../scripts/manifest.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.manifest(input.prov, input.truth, output[0], params.about)
 
 
 rule audit:

@@ -1,12 +1,13 @@
 # Shared by the rules: paths, wildcard constraints, code hashes.
 import hashlib
 import re
+from types import SimpleNamespace
 
+from pqrep import stages
 from pqrep.learners import ALGOS, family
 from pqrep.provenance import provenance_path as prov
-from pqrep.stages import snapshot_episodes
 
-ENV = "../envs/pqrep.yaml"
+ENV = "../envs/pqrep.yaml"  # the audit script's: `snakemake --sdm conda audit`
 SRC = BASE / "src" / "pqrep"
 
 
@@ -48,6 +49,16 @@ CODE = {
     "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
     "figures": code("figures.py", "io.py"),
 }
+
+
+def job(rule, input, output, params, wildcards, log):
+    """`with job(rule, input, output, params, wildcards, log) as progress:` in
+    a run: block (see stages.job_context).  The rules run in Snakemake's own
+    process, in threads with the default profile: numba and the kernels load
+    once for the whole workflow, not once per job."""
+    smk = SimpleNamespace(rule=rule, input=input, output=output, params=params,
+                          wildcards=wildcards, log=log)
+    return stages.job_context(smk)
 
 
 def run_path(variant, regime, algo, seed, ext="npz"):

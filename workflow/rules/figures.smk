@@ -45,10 +45,9 @@ for fig, (regime, metrics, title) in CURVES.items():
             code=CODE["figures"],
         log:
             f"logs/figures/{fig}.log",
-        conda:
-            ENV
-        script:
-            "../scripts/curves.py"
+        run:
+            with job(rule, input, output, params, wildcards, log):
+                stages.curves(input.summary, input.metrics, params.spec, output.png, output.pdf)
 
 
 GRID = make_grid(PAPER["task"]["d_bin"], PAPER["task"]["theta_bin"])
@@ -76,7 +75,6 @@ for fig, (regime, episode, title) in MAPS.items():
             code=CODE["figures"],
         log:
             f"logs/figures/{fig}.log",
-        conda:
-            ENV
-        script:
-            "../scripts/maps.py"
+        run:
+            with job(rule, input, output, params, wildcards, log):
+                stages.maps(input.truth, input.runs, params.spec, output.png, output.pdf)

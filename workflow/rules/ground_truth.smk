@@ -15,7 +15,6 @@ rule ground_truth:
     cache: "omit-software"
     log:
         "logs/ground_truth/{variant}.log",
-    conda:
-        ENV
-    script:
-        "../scripts/ground_truth.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.ground_truth(output[0], params.task, params.gamma, params.code)

@@ -16,7 +16,6 @@ rule learn:
         runtime=10,
     log:
         "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log",
-    conda:
-        ENV
-    script:
-        "../scripts/learn.py"
+    run:
+        with job(rule, input, output, params, wildcards, log) as progress:
+            stages.learn(input.truth, output.run, params.spec, log=progress, threads=threads)

@@ -12,10 +12,9 @@ rule run_metrics:
         code=CODE["run_metrics"],
     log:
         "logs/run_metrics/{variant}/{regime}/{algo}/seed{seed}.log",
-    conda:
-        ENV
-    script:
-        "../scripts/run_metrics.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.run_metrics(input.run, input.truth, output.table)
 
 
 rule aggregate:
@@ -29,12 +28,11 @@ rule aggregate:
         prov=prov("results/tables/metrics.csv"),
     params:
         runs=RUNS,
-        bootstrap=CFG["bootstrap"],
-        episodes={name: snapshot_episodes(v["run"]) for name, v in VARIANTS.items()},
+        spec={"bootstrap": CFG["bootstrap"],
+              "episodes": {name: stages.snapshot_episodes(v["run"]) for name, v in VARIANTS.items()}},
         code=CODE["aggregate"],
     log:
         "logs/aggregate.log",
-    conda:
-        ENV
-    script:
-        "../scripts/aggregate.py"
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.aggregate_tables(params.runs, input, output.metrics, output.summary, params.spec)

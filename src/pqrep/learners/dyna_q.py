@@ -45,7 +45,7 @@ def random_taken_action(taken_bits, rng):
     return 0  # not reached
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_planning,
                  model_r, model_next, taken, observed, n_observed_arr,

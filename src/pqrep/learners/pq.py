@@ -158,7 +158,7 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
                                              counters, queue, q_head, q_tail)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
                  rho, half_width, head, tail, link, ps, pa, pr, n_exp, Q, positive,

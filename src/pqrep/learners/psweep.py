@@ -77,7 +77,7 @@ def pop(size, keys, pri, pos):
     return k, size
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_backups, threshold,
                  model_r, model_next, head, tail, link, ps, pa, pr, n_exp,

@@ -26,7 +26,7 @@ def clear_traces(e, traced, in_trace, n_traced):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
