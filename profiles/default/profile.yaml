@@ -7,3 +7,6 @@ keep-going: false
 # the computing rules (run: blocks) run in threads of Snakemake's own process:
 # numba and the kernels load once, and the nogil kernels run in parallel
 force-use-threads: true
+# the ILP scheduler solves a PuLP/CBC problem at every round: seconds lost per
+# hundred jobs here; on a 2-core machine the greedy choice is as good
+scheduler: greedy

@@ -5,8 +5,9 @@ the pan angle of its head (the bearing of the goal, positive to the left).
 The feature space [0, 500) x (-50, 50) is cut into bins of `d_bin` cm and
 `theta_bin` degrees; the paper uses 5 cm and 1 degree, i.e. 100 x 100 states.
 """
-from dataclasses import dataclass
+import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -159,5 +160,15 @@ def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="disc
     if isinstance(slip, bool) or not isinstance(slip, (int, float)) or not 0 <= slip < 1:
         raise ValueError(f"slip must lie in [0, 1), got {slip!r}")
     grid = make_grid(d_bin, theta_bin)
-    nxt, reward, terminal = transition_table(grid)
+    nxt, reward, terminal = shared_transition_table(grid)
     return Task(grid, nxt, reward, terminal, max_steps, float(slip), dynamics == "continuous")
+
+
+@functools.lru_cache(maxsize=8)
+def shared_transition_table(grid):
+    """transition_table(grid), built once per process (a second at 160,000
+    states; the workflow's jobs share a process) and read-only, since it is shared."""
+    arrays = transition_table(grid)
+    for a in arrays:
+        a.flags.writeable = False
+    return arrays
