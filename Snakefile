@@ -48,6 +48,7 @@ ARTEFACTS = (
     + [f for f in FIGURES if f.endswith(".png")]
     + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]
     + [f"results/figures/sweep_{fam}.png" for fam in SWEEPS]
+    + [f"results/figures/scale_{fam}.png" for fam in SCALES]
 )
 
 

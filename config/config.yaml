@@ -9,6 +9,9 @@ task:
   max_steps: 1000   # an episode is cut after this many steps
   slip: 0           # probability of performing one of the other three actions (noise)
 
+ground_truth:
+  require_positive: true  # refuse a noise-free task with a non-terminal V* <= 0 (SPEC 2)
+
 gamma: 0.9          # discount rate, ground truth and learners
 
 learners:
@@ -92,3 +95,12 @@ ablations:
     algos: [pq, qlambda]
     variants:
       continuous: {task.dynamics: continuous}
+  scale:            # cost against the number of states: 1, 2 and 4 times the paper's resolution
+    algos: [pq, qlambda, q, dyna_q, psweep]
+    regimes: [directed]
+    seeds: [0, 1, 2]
+    variants:
+      scale_x1: {}
+      scale_x2: {task.d_bin: 2.5, task.theta_bin: 0.5}
+      # 200 of the 160,000 states cannot avoid failure (V* <= 0) at this resolution
+      scale_x4: {task.d_bin: 1.25, task.theta_bin: 0.25, ground_truth.require_positive: false}

@@ -37,3 +37,10 @@ ablations:
     regimes: [directed]
     variants:
       continuous: {task.dynamics: continuous}
+  scale:
+    algos: [pq, qlambda]
+    regimes: [directed]
+    seeds: [0]
+    variants:
+      scale_x1: {}
+      scale_x2: {task.d_bin: 12.5, task.theta_bin: 2.5, ground_truth.require_positive: false}

@@ -29,7 +29,7 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
     assert names == ["files vs manifest sha256", "parameters vs config", "metrics.csv vs snapshots",
                      "summary.csv vs metrics.csv", "runs recomputed from scratch"]
     checked = dict((name, n) for name, n, _ in audit.checks)
-    assert checked["metrics.csv vs snapshots"] == 24 * 4 * 6  # runs x checkpoints x metrics
+    assert checked["metrics.csv vs snapshots"] == 28 * 4 * 6  # runs x checkpoints x metrics
     assert checked["runs recomputed from scratch"] == 2
     assert main(["audit", str(done / "results")]) == 0
     assert "audit: all checks hold" in capsys.readouterr().out
@@ -85,8 +85,9 @@ def test_beta_changed_after_the_run(copy):
     fs = failures(run_audit(copy / "results", config_path=changed))
     stale = [f for f in fs if "stale" in f]
     # every pq run of the paper variant (2 regimes x 2 seeds), of slip_0.1 and of
-    # continuous (2 seeds each); the beta variants set beta themselves
-    assert len(stale) == 8
+    # continuous (2 seeds each), of scale_x1 and scale_x2 (1 seed each); the beta
+    # variants set beta themselves
+    assert len(stale) == 10
     assert "results/runs/paper/self/pq/seed0.npz: stale: learners.pq.beta is 0.2 in the run, 0.3 in the config" in stale
 
 

@@ -24,9 +24,12 @@ def summary(values):
     return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
 
 
+STATES = {"paper": 10_000, "scale_x1": 10_000, "scale_x2": 40_000, "scale_x4": 160_000}
+
+
 def verdict(cid, values):
-    t = K.table(summary(values))
-    assert t.id.tolist() == list(range(1, 11))
+    t = K.table(summary(values), STATES)
+    assert t.id.tolist() == list(range(1, 12))
     return t.set_index("id").loc[cid, "verdict"]
 
 
@@ -78,16 +81,16 @@ def test_unmeasured_when_the_run_is_missing():
 
 
 def test_measured_text_and_markdown():
-    t = K.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}))
+    t = K.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES)
     row = t.set_index("id").loc[1]
     assert row.episode == 160 and row.measured == "PQ 90.0% [89.0, 91.0] (n=5)"
     md = K.markdown(t)
-    assert md.count("\n") == 12 and "**holds**" in md
+    assert md.count("\n") == 13 and "**holds**" in md
 
 
 def test_claims_of_the_test_run(done):
     t = pd.read_csv(done / "results/tables/claims.csv")
-    assert t.id.tolist() == list(range(1, 11))
+    assert t.id.tolist() == list(range(1, 12))
     assert set(t.verdict) <= {K.HOLDS, K.PARTLY, K.FAILS, K.UNMEASURED}
     assert (done / "results/tables/claims.md").read_text().startswith("| # |")
 
@@ -126,3 +129,29 @@ def test_claim_10(pq, ql, expected):
         values[("continuous", regime, "pq", "value_error")] = {5120: a}
         values[("continuous", regime, "qlambda", "value_error")] = {5120: b}
     assert verdict(10, values) == expected
+
+
+@pytest.mark.parametrize("backups, learned, expected", [
+    ((1.0, 2.0, 4.0), 0.95, K.HOLDS),     # k = 0.5, learned everywhere
+    ((1.0, 8.0, 64.0), 0.95, K.PARTLY),   # k = 1.5
+    ((1.0, 2.0, 4.0), 0.5, K.PARTLY),     # never 90% learned
+    ((1.0, 8.0, 64.0), 0.5, K.FAILS),
+])
+def test_claim_11(backups, learned, expected):
+    values = {}
+    for v, b in zip(("scale_x1", "scale_x2", "scale_x4"), backups):
+        values[(v, "directed", "pq", "backups")] = {5120: b}
+        values[(v, "directed", "pq", "memory_bytes")] = {5120: 2.0**20}
+        values[(v, "directed", "pq", "pct_learned")] = {5120: learned}
+    assert verdict(11, values) == expected
+
+
+def test_claim_11_fits_the_exponents_over_the_states():
+    values = {(v, "directed", "pq", m): {5120: x}
+              for v, b, mem in (("scale_x1", 1000.0, 2.0**20), ("scale_x2", 2000.0, 2.0**22))
+              for m, x in (("backups", b), ("memory_bytes", mem), ("pct_learned", 0.95))}
+    t = K.table(summary(values), STATES).set_index("id")
+    # 2x the backups and 4x the memory for 4x the states
+    assert t.loc[11, "measured"] == ("PQ at 10,000, 40,000 states: backups k = 0.50 (1,000, 2,000), "
+                                     "memory k = 1.00 (1.0 MB, 4.0 MB); 90% learned at episode 5120, 5120")
+    assert t.loc[11, "verdict"] == K.HOLDS

@@ -27,8 +27,8 @@ def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatc
     rules = [re.search(r"--target-jobs '(\w+):", line).group(1) for line in submitted]
     # every computing job went through the submit command; the light rules stayed local
     assert sorted(set(rules)) == ["ground_truth", "learn", "run_metrics"]
-    assert rules.count("ground_truth") == 6 and rules.count("learn") == 24
-    assert rules.count("run_metrics") == 24
+    assert rules.count("ground_truth") == 8 and rules.count("learn") == 28
+    assert rules.count("run_metrics") == 28
     assert all((fake / f"{line.split()[0]}.rc").read_text().strip() == "0" for line in submitted)
     assert fingerprints(work) == fingerprints(done)
 
@@ -37,7 +37,7 @@ def test_slurm_profile_plans_without_a_cluster(tmp_path):
     p = snakemake(tmp_path / "work", "-n", "--profile", str(ROOT / "profiles/slurm"))
     out = p.stdout + p.stderr
     assert "learn" in out and "This was a dry-run" in out
-    assert re.search(r"learn\s+24\n", out) and re.search(r"ground_truth\s+6\n", out)
+    assert re.search(r"learn\s+28\n", out) and re.search(r"ground_truth\s+8\n", out)
 
 
 def test_ground_truth_is_computed_once_between_workflows(tmp_path, monkeypatch):

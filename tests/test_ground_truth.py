@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from pqrep.ground_truth import policy_iteration, solve, value_iteration
+from pqrep.task import make_task
 
 
 def test_pi_equals_vi(paper_task, paper_truth):
@@ -75,3 +76,12 @@ def test_slip_draws_other_actions():
     counts = np.bincount(done, minlength=4) / len(done)
     assert abs(counts[1] - 0.7) < 0.01 and all(abs(counts[b] - 0.1) < 0.01 for b in (0, 2, 3))
     assert performed_action(2, 0.0, rng) == 2
+
+
+def test_doomed_states_are_refused_unless_allowed():
+    # a 20 cm x 5 deg grid: 40 of its 500 states cannot avoid failure
+    task = make_task(20, 5)
+    with pytest.raises(ValueError, match=r"40 non-terminal states have V\* <= 0.*ground_truth.require_positive"):
+        solve(task, 0.9)
+    truth = solve(task, 0.9, require_positive=False)
+    assert int(np.sum(truth["V"][~task.terminal] <= 0)) == 40

@@ -5,6 +5,7 @@ import shutil
 import signal
 import subprocess
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ import yaml
 
 from pqrep import io
 from pqrep.cli import main
+from pqrep.provenance import TIMING_FIGURES
 from pqrep.run import run
 from pqrep.stages import run_metrics
 
@@ -158,7 +160,8 @@ def test_nan_in_a_snapshot_fails_loudly(small_task, small_truth, tmp_path):
     Q[0, 7, 2] = np.nan
     bad = tmp_path / "run.npz"
     io.save_npz(bad, {"episodes": np.array([10]), "Q": Q, "steps": np.array([1]),
-                      "backups": np.array([1]), "decreases": np.array([0]), "cpu_seconds": np.array([0.0])})
+                      "backups": np.array([1]), "decreases": np.array([0]), "cpu_seconds": np.array([0.0]),
+                      "memory_bytes": np.array([Q[0].nbytes])})
     with pytest.raises(io.ArtefactError, match="run.npz: Q holds NaN or infinity"):
         run_metrics(bad, truth, tmp_path / "out.csv")
     assert not (tmp_path / "out.csv").exists()
@@ -199,7 +202,7 @@ def test_cores_1_and_cores_2_give_the_same_results(done, tmp_path):
     for p in same:
         assert (work / p).read_bytes() == (done / p).read_bytes(), p
     for p in ma:  # the PDFs too, but those drawn against CPU seconds
-        if p.endswith(".pdf") and "/compute_" not in p:
+        if p.endswith(".pdf") and not Path(p).name.startswith(TIMING_FIGURES):
             assert (work / p).read_bytes() == (done / p).read_bytes(), p
 
 

@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 
 from pqrep import config as C
+from pqrep import scale as S
 from pqrep.aggregate import LONG_COLUMNS, LONG_METRICS, SUMMARY_COLUMNS, SUMMARY_METRICS
 from pqrep.metrics import RUN_COLUMNS
 
@@ -22,9 +23,13 @@ def all_runs(cfg):
     return [r for name, v in C.variants(cfg).items() for r in C.runs(name, v)]
 
 
+def n_states(variant):
+    return round(500 / variant["task"]["d_bin"]) * round(100 / variant["task"]["theta_bin"])
+
+
 def test_ground_truth_artefacts(done, cfg):
-    S = (500 // cfg["task"]["d_bin"]) * (100 // cfg["task"]["theta_bin"])
-    for name in C.variants(cfg):
+    for name, variant in C.variants(cfg).items():
+        S = n_states(variant)
         with np.load(done / f"results/ground_truth/{name}.npz") as z:
             assert z["next"].dtype == np.int64 and z["next"].shape == (S, 4)
             assert z["reward"].dtype == np.float64 and z["reward"].shape == (S, 4)
@@ -38,14 +43,20 @@ def test_ground_truth_artefacts(done, cfg):
 def test_run_artefacts(done, cfg):
     runs = all_runs(cfg)
     # paper: 2 regimes x 2 algos x 2 seeds; beta: 2 variants x 2 seeds;
-    # baselines: 3 algos x 2 seeds; noise: 2 algos x 2 seeds; continuous: 1 algo x 2 seeds
-    assert len(runs) == 24
+    # baselines: 3 algos x 2 seeds; noise: 2 algos x 2 seeds; continuous: 1 algo x 2 seeds;
+    # scale: 2 variants x 2 algos x 1 seed
+    assert len(runs) == 28
     K = len(cfg["run"]["checkpoints"])
+    variants = C.variants(cfg)
     for variant, regime, algo, seed in runs:
         base = done / f"results/runs/{variant}/{regime}/{algo}/seed{seed}"
+        S = n_states(variants[variant])
         with np.load(f"{base}.npz") as z:
             assert z["episodes"].tolist() == cfg["run"]["checkpoints"]
-            assert z["Q"].shape == (K, 400, 4) and z["Q"].dtype == np.float64
+            assert z["Q"].shape == (K, S, 4) and z["Q"].dtype == np.float64
+            # memory in use: Q and more, growing with the model
+            assert z["memory_bytes"].dtype == np.int64 and z["memory_bytes"][0] > S * 4 * 8
+            assert (np.diff(z["memory_bytes"]) >= 0).all()
             for key in ("steps", "backups", "decreases"):
                 assert z[key].dtype == np.int64 and z[key].shape == (K,)
                 assert (np.diff(z[key]) >= 0).all()  # cumulative
@@ -80,8 +91,8 @@ def test_tables(done, cfg):
 
 def test_figures_are_valid_png_and_pdf(done):
     extra = [f"{kind}_{fam}" for kind in ("ablation", "compute")
-             for fam in ("beta", "baselines", "noise", "continuous")]
-    for name in FIGURES + extra + ["sweep_beta", "sweep_noise", "sweep_continuous"]:
+             for fam in ("beta", "baselines", "noise", "continuous", "scale")]
+    for name in FIGURES + extra + ["sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale"]:
         png = (done / f"results/figures/{name}.png").read_bytes()
         pdf = (done / f"results/figures/{name}.pdf").read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
@@ -92,6 +103,20 @@ def test_figures_are_valid_png_and_pdf(done):
     base = pd.read_csv(done / "results/tables/ablation_baselines.csv")
     assert sorted(set(zip(base.variant, base.algo))) == [
         ("baselines", "dyna_q"), ("baselines", "psweep"), ("baselines", "q"), ("paper", "pq")]
+
+
+def test_scale_table(done):
+    t = pd.read_csv(done / "results/tables/scale_scale.csv")
+    assert list(t.columns) == list(S.COLUMNS)
+    assert sorted(zip(t.algo, t.states)) == [("pq", 400), ("pq", 1600), ("qlambda", 400), ("qlambda", 1600)]
+    assert (t.episode == 80).all() and (t.cpu_seconds > 0).all()
+    for algo, rows in t.groupby("algo"):  # each learner's exponent, from its own two points
+        x = rows.sort_values("states")
+        k = np.log(x.memory_mb.iloc[1] / x.memory_mb.iloc[0]) / np.log(4)
+        assert rows.memory_exponent.nunique() == 1 and rows.memory_exponent.iloc[0] == pytest.approx(k)
+    # Q(lambda)'s arrays are all tables over the states: memory exactly x4 for 4x the states
+    ql = t[t.algo == "qlambda"].sort_values("states")
+    assert ql.memory_mb.iloc[1] == pytest.approx(4 * ql.memory_mb.iloc[0])
 
 
 def test_report(done):

@@ -7,19 +7,19 @@ import pandas as pd
 
 from pqrep.metrics import METRICS
 
-LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", "steps", "backups",
-                "cpu_seconds", "metric", "value")
+COUNTER_COLUMNS = ("steps", "backups", "cpu_seconds", "memory_bytes")  # per run and checkpoint
+LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", *COUNTER_COLUMNS, "metric", "value")
 SUMMARY_COLUMNS = ("variant", "regime", "algo", "episode", "metric", "n", "mean", "std",
                    "ci_low", "ci_high")
 LONG_METRICS = (*METRICS, "decreases")  # the rows of metrics.csv
-SUMMARY_METRICS = (*LONG_METRICS, "steps", "backups", "cpu_seconds")
+SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 
 def long_table(tables):
     """`tables`: (variant, regime, algo, seed, run_table) -> metrics.csv."""
     parts = []
     for variant, regime, algo, seed, t in tables:
-        part = t.melt(id_vars=["episode", "steps", "backups", "cpu_seconds"],
+        part = t.melt(id_vars=["episode", *COUNTER_COLUMNS],
                       value_vars=list(LONG_METRICS), var_name="metric", value_name="value")
         part.insert(0, "seed", seed)
         part.insert(0, "algo", algo)
@@ -50,9 +50,9 @@ def summary(long, confidence=0.95, resamples=10_000, method="percentile", seed=0
     """Over seeds, for every (variant, regime, algo, episode, metric): n (seeds
     with a defined value), mean, std (ddof 1) and the bootstrap interval."""
     run_keys = ["variant", "regime", "algo", "seed", "episode"]
-    counters = long.drop_duplicates(run_keys)[run_keys + ["steps", "backups", "cpu_seconds"]]
+    counters = long.drop_duplicates(run_keys)[run_keys + list(COUNTER_COLUMNS)]
     counters = counters.melt(id_vars=["variant", "regime", "algo", "seed", "episode"],
-                             value_vars=["steps", "backups", "cpu_seconds"],
+                             value_vars=list(COUNTER_COLUMNS),
                              var_name="metric", value_name="value")
     both = pd.concat([long[counters.columns], counters], ignore_index=True)
     rows = []

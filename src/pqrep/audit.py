@@ -119,7 +119,7 @@ def _close(a, b):
 
 
 def check_metrics(root, audit):
-    from pqrep.aggregate import LONG_COLUMNS
+    from pqrep.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
     from pqrep.metrics import metrics
     from pqrep.stages import RUN_KEYS, TRUTH_KEYS
     long = io.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
@@ -139,7 +139,7 @@ def check_metrics(root, audit):
             m = metrics(run["Q"][k], t["Q"], t["V"], t["terminal"])
             m["decreases"] = run["decreases"][k]
             at = rows[rows.episode == episode]
-            for column in ("steps", "backups", "cpu_seconds"):
+            for column in COUNTER_COLUMNS:
                 if not at[column].eq(run[column][k]).all():
                     failures.append(f"metrics.csv: {rel} episode {episode}: {column} differs from the run")
             for r in at.itertuples():

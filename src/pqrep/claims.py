@@ -1,4 +1,4 @@
-"""The paper's claims (SPEC section 6) beside what we measured, and three
+"""The paper's claims (SPEC section 6) beside what we measured, and the
 questions beyond the paper (issue 7) judged the same way.
 
 Each claim is a function of summary.csv (the paper variant) that returns the
@@ -46,7 +46,7 @@ def pct(s, label=""):
     return f"{label}{100 * mean:.1f}%{ci} (n={n})"
 
 
-def claim_1(summary):
+def claim_1(summary, states):
     rule = ("holds if PQ's mean share of learned states is >= 50% at the first checkpoint "
             ">= 100 episodes; partly if it is by 4x that many episodes; else does not hold")
     e = first_at_least(summary, 100)
@@ -61,7 +61,7 @@ def claim_1(summary):
     return e, measured, PARTLY if reached else FAILS, rule
 
 
-def claim_2(summary):
+def claim_2(summary, states):
     rule = ("holds if Q(lambda)'s mean share of learned states at the first checkpoint >= 1000 "
             "episodes is within 35-65%; partly if within 20-80%; else does not hold")
     e = first_at_least(summary, 1000)
@@ -72,7 +72,7 @@ def claim_2(summary):
     return e, pct(s, "Q(lambda) "), verdict, rule
 
 
-def claim_3(summary):
+def claim_3(summary, states):
     rule = ("at the first checkpoint >= 5000 episodes: holds if PQ's mean value error is < 8% "
             "and Q(lambda)'s within 30-50%; partly if one of the two; else does not hold")
     e = first_at_least(summary, 5000)
@@ -84,7 +84,7 @@ def claim_3(summary):
     return e, pct(pq, "PQ ") + "; " + pct(ql, "Q(lambda) "), _count(ok), rule
 
 
-def claim_4(summary):
+def claim_4(summary, states):
     rule = ("at the last checkpoint: holds if PQ's 95% CI lies above Q(lambda)'s for both the "
             "optimal and the semi-optimal accuracy; partly if for one; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
@@ -99,7 +99,7 @@ def claim_4(summary):
     return e, "; ".join(parts), _count(ok), rule
 
 
-def claim_5(summary):
+def claim_5(summary, states):
     rule = ("directed, at the last checkpoint <= 100 episodes: holds if PQ's mean semi-optimal "
             "accuracy is >= 90% and its mean value error <= 20%; partly if one; else does not hold")
     e = last_at_most(summary, 100)
@@ -111,7 +111,7 @@ def claim_5(summary):
     return e, measured, _count([acc[0] >= 0.9, err[0] <= 0.2]), rule
 
 
-def claim_6(summary):
+def claim_6(summary, states):
     rule = ("at the last checkpoint, both regimes: holds if no write ever lowered a value with "
             "Q* > 0; partly if such writes are < 1% of all backups; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
@@ -131,7 +131,7 @@ def _count(ok):
 
 # --- beyond the paper (issue 7): judged on the ablation families' variants ----
 
-def claim_7(summary):
+def claim_7(summary, states):
     rule = ("at the last checkpoint, in each regime: PQ's 95% CI of the value error lies below "
             "prioritized sweeping's (variant baselines, n = 10); holds in both regimes, partly in one")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
@@ -148,7 +148,7 @@ def claim_7(summary):
     return e, "; ".join(parts), _count(ok), rule
 
 
-def claim_8(summary):
+def claim_8(summary, states):
     rule = ("directed, last checkpoint: holds if PQ has the lower mean value error with no more "
             "backups than prioritized sweeping (n = 10); partly if lower error but more backups; "
             "else does not hold")
@@ -164,7 +164,7 @@ def claim_8(summary):
     return e, measured, HOLDS if lower and got[1][0] <= ps[1][0] else PARTLY if lower else FAILS, rule
 
 
-def claim_9(summary):
+def claim_9(summary, states):
     rule = ("directed, last checkpoint, slip 0.1: holds if PQ's mean value error is at most twice "
             "its noise-free one; partly if it is still below Q(lambda)'s at slip 0.1; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
@@ -180,7 +180,7 @@ def claim_9(summary):
     return e, measured, verdict, rule
 
 
-def claim_10(summary):
+def claim_10(summary, states):
     rule = ("continuous dynamics (variant continuous), last checkpoint: holds if PQ's 95% CI of the "
             "value error lies below Q(lambda)'s in both regimes; partly in one; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
@@ -199,6 +199,37 @@ def claim_10(summary):
     return e, "; ".join(parts), _count(ok), rule
 
 
+SCALE_VARIANTS = ("scale_x1", "scale_x2", "scale_x4")  # the family scale
+
+
+def claim_11(summary, states):
+    rule = ("family scale, directed, last checkpoint: holds if PQ's backups and memory in use grow "
+            "at most linearly with the number of states (fitted exponents k <= 1, to two decimals) "
+            "and its mean share of learned states reaches 90% at every resolution; partly if only "
+            "one of the two; else does not hold (CPU seconds: figure scale_scale, not judged, as "
+            "they vary between runs)")
+    from pqrep.scale import episodes_to, exponent
+    got = {v: [stat(summary, "directed", "pq", m, _last(summary, v), v) for m in ("backups", "memory_bytes")]
+           for v in SCALE_VARIANTS if v in states and _last(summary, v) is not None}
+    if len(got) < 2 or any(None in s for s in got.values()):
+        return None, "", UNMEASURED, rule
+    n = [states[v] for v in got]
+    k_backups = exponent(n, [s[0][0] for s in got.values()])
+    k_memory = exponent(n, [s[1][0] for s in got.values()])
+    reach = [episodes_to(summary, v, "directed", "pq") for v in got]
+    measured = (f"PQ at {', '.join(f'{x:,}' for x in n)} states: backups k = {k_backups:.2f} ("
+                + ", ".join(f"{s[0][0]:,.0f}" for s in got.values()) + f"), memory k = {k_memory:.2f} ("
+                + ", ".join(f"{s[1][0] / 2**20:.1f} MB" for s in got.values()) + "); 90% learned at episode "
+                + ", ".join("never" if math.isnan(x) else f"{x:.0f}" for x in reach))
+    ok = [round(k_backups, 2) <= 1 and round(k_memory, 2) <= 1, not any(math.isnan(x) for x in reach)]
+    return _last(summary, next(iter(got))), measured, _count(ok), rule
+
+
+def _last(summary, variant):
+    e = summary[summary.variant == variant].episode
+    return int(e.max()) if len(e) else None
+
+
 CLAIMS = [
     (1, "fig4", "Self-learning: PQ has learned most states after about 100 episodes", claim_1),
     (2, "fig4", "Self-learning: Q(lambda) has learned only about half the states after 1000 episodes", claim_2),
@@ -211,13 +242,15 @@ CLAIMS = [
     (8, "compute_baselines", "Beyond the paper: PQ is better than prioritized sweeping per backup too", claim_8),
     (9, "sweep_noise", "Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's named limit", claim_9),
     (10, "ablation_continuous", "Beyond the paper: PQ's advantage survives continuous dynamics seen through the grid", claim_10),
+    (11, "scale_scale", "Beyond the paper: PQ's cost grows no faster than the state space, and it still learns", claim_11),
 ]
 
 
-def table(summary):
+def table(summary, states):
+    """`states`: variant -> its number of states (the scale claim needs them)."""
     rows = []
     for cid, figure, words, judge in CLAIMS:
-        episode, measured, verdict, rule = judge(summary)
+        episode, measured, verdict, rule = judge(summary, states)
         rows.append({"id": cid, "figure": figure, "claim": words,
                      "episode": "" if episode is None else int(episode),
                      "measured": measured, "verdict": verdict, "rule": rule})

@@ -18,7 +18,7 @@ from pqrep.task import make_grid
 SCHEMA_PATH = Path(__file__).parent / "schemas" / "config.schema.yaml"
 PAPER = "paper"
 SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path component
-VARIANT_KEYS = ("task", "gamma", "learners", "regimes", "run")  # what ablations may override
+VARIANT_KEYS = ("task", "ground_truth", "gamma", "learners", "regimes", "run")  # what ablations may override
 
 
 class ConfigError(ValueError):
@@ -161,7 +161,7 @@ def variants(cfg):
             if name in out:
                 raise ConfigError(f"{where}: the variant name {name!r} is used twice")
             v = copy.deepcopy(base)
-            for k in ("algos", "regimes"):
+            for k in ("algos", "regimes", "seeds"):
                 if k in spec:
                     v["run"][k] = list(spec[k])
             for dotted, value in overrides.items():

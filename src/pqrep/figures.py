@@ -108,7 +108,7 @@ def maps_figure(rows, n_d, n_theta, title):
     vmax = max(float(np.max(Q)) for _, Q in rows)
     vmax = vmax if vmax > 0 else 1.0
     fig, axes = subplots(len(rows), len(ACTIONS), figsize=(2.2 * len(ACTIONS), 2.3 * len(rows)),
-                             squeeze=False)
+                         squeeze=False)
     for r, (label, Q) in enumerate(rows):
         for a, action in enumerate(ACTIONS):
             gray = np.round(255 * np.clip(Q[:, a], 0, None) / vmax).reshape(n_d, n_theta)
@@ -135,7 +135,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
     """A family of variants side by side: rows metrics, columns regimes; one
     curve per (variant, algo) of `curves`, colour by variant, style by algo."""
     fig, axes = subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
-                             squeeze=False)
+                         squeeze=False)
     variants = list(dict.fromkeys(v for v, _ in curves))
     algos = list(dict.fromkeys(a for _, a in curves))
     cmap = matplotlib.colormaps["viridis"]
@@ -161,7 +161,7 @@ def sweep_figure(summary, points, regimes, metrics, parameter, title):
     """Final-checkpoint metrics (rows) against a swept parameter, one line per
     learner, one column per regime.  `points`: (value, variant, algo)."""
     fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
-                             squeeze=False)
+                         squeeze=False)
     last = summary[summary.episode == summary.episode.max()]
     algos = list(dict.fromkeys(a for _, _, a in points))
     for c, regime in enumerate(regimes):
@@ -196,7 +196,7 @@ def compute_figure(summary, curves, regimes, metric, title):
     """The metric against episodes, steps, backups and CPU seconds (rows),
     one column per regime: is a learner better per unit of compute?"""
     fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
-                             squeeze=False)
+                         squeeze=False)
     k = _scale(metric)
     for c, regime in enumerate(regimes):
         for r, (x, xlabel) in enumerate(COMPUTE.items()):
@@ -216,6 +216,48 @@ def compute_figure(summary, curves, regimes, metric, title):
             ax.grid(True, alpha=0.3)
             ax.set_title(regime, fontsize=9)
             ax.legend(loc=legend_corner(metric), fontsize=6)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+SCALE = {"cpu_seconds": "CPU seconds per run", "memory_mb": "memory in use (MB)",
+         "episodes_to_90": "episodes to 90% learned states"}
+
+
+def scale_figure(table, title):
+    """Issue 7, scale: CPU seconds, memory and episodes to 90% learned states
+    (columns) against the number of states, one row per regime, log-log; the
+    legend gives each learner's fitted exponents (see pqrep.scale)."""
+    regimes = list(dict.fromkeys(table.regime))
+    fig, axes = subplots(len(regimes), len(SCALE), figsize=(4.6 * len(SCALE), 3.4 * len(regimes)),
+                         squeeze=False)
+    for r, regime in enumerate(regimes):
+        rows = table[table.regime == regime]
+        for c, (column, label) in enumerate(SCALE.items()):
+            ax = axes[r, c]
+            for i, (algo, t) in enumerate(rows.groupby("algo", sort=False)):
+                color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
+                name = LABELS.get(algo, algo)
+                if column == "cpu_seconds":
+                    ax.fill_between(t.states, t.cpu_low, t.cpu_high, color=color, alpha=0.15, lw=0)
+                    name += f" (k = {t.cpu_exponent.iloc[0]:.2f})"
+                elif column == "memory_mb":
+                    name += f" (k = {t.memory_exponent.iloc[0]:.2f})"
+                elif t[column].isna().all():
+                    name += " (never within the episodes run)"
+                ax.plot(t.states, t[column], color=color, marker="o", ms=4, lw=1.3, label=name)
+            ax.set_xscale("log")
+            ax.set_yscale("log", base=2 if column == "episodes_to_90" else 10)
+            ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+            ax.xaxis.set_minor_formatter(ticker.NullFormatter())
+            ax.yaxis.set_major_formatter(ticker.FuncFormatter(lambda y, _: f"{y:g}"))
+            ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+            ax.set_xlabel("states")
+            ax.set_ylabel(label)
+            ax.set_title(f"{regime}", fontsize=9)
+            ax.grid(True, which="major", alpha=0.3)
+            ax.legend(loc="upper left", fontsize=6)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig

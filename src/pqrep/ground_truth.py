@@ -78,8 +78,8 @@ def solve(task, gamma, require_positive=True):
         raise RuntimeError(f"policy iteration and value iteration differ by {gap:.3g}")
     bad = np.flatnonzero(~task.terminal & ~(V > 0))
     if bad.size and task.slip == 0 and require_positive:
-        raise RuntimeError(
-            f"{bad.size} non-terminal states have V* <= 0 (first: state {bad[0]}): "
-            "the paper's second assumption fails for this task")
+        raise ValueError(
+            f"{bad.size} non-terminal states have V* <= 0 (first: state {bad[0]}): the paper's "
+            "second assumption fails for this task (ground_truth.require_positive: false allows it)")
     # with slip the assumption is not the paper's: a risky state may be worth < 0
     return {"V": V, "Q": Q, "policy": policy}

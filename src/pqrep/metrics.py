@@ -34,7 +34,7 @@ def metrics(Qh, Q_true, V_true, terminal):
     }
 
 
-COUNTERS = ("steps", "backups", "decreases", "cpu_seconds")
+COUNTERS = ("steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
 
 

@@ -8,10 +8,10 @@ code's git revision.
 
 Two hashes per file: `sha256` of the bytes, and `fingerprint`, the sha256 of
 its content without the CPU-time measurements (the `cpu_seconds` array of a
-run, the `cpu_seconds` column and rows of the tables), which are the only
-things that differ between two runs of the same config.  The figures drawn
-against CPU seconds (compute_*) have no time-free content: their fingerprint
-only names them.
+run, the cpu_* columns and the `cpu_seconds` rows of the tables), which are
+the only things that differ between two runs of the same config.  The figures
+drawn against CPU seconds (compute_*, scale_*) have no time-free content: their
+fingerprint only names them.
 """
 import hashlib
 import json
@@ -25,7 +25,8 @@ import numpy as np
 from pqrep import io
 
 TIMING = "cpu_seconds"
-TIMING_FIGURES = "compute_"  # figures drawn against CPU seconds: no time-free content
+TIMING_PREFIX = "cpu_"  # the columns of CPU-time measurements (cpu_seconds, cpu_low, ...)
+TIMING_FIGURES = ("compute_", "scale_")  # figures drawn against CPU seconds: no time-free content
 PACKAGES = ("numpy", "numba", "pandas", "matplotlib", "scipy", "snakemake")
 
 
@@ -64,21 +65,21 @@ def _fingerprint(path):
     if path.suffix == ".csv":
         lines = path.read_text().splitlines()
         header = lines[0].split(",") if lines else []
-        if TIMING in header or "metric" in header:
+        if any(c.startswith(TIMING_PREFIX) for c in header) or "metric" in header:
             return hashlib.sha256(_csv_without_timing(lines, header).encode()).hexdigest()
     return sha256(path)
 
 
 def _csv_without_timing(lines, header):
-    """The table without the cpu_seconds column and the rows of metric cpu_seconds."""
-    col = header.index(TIMING) if TIMING in header else None
+    """The table without its cpu_* columns and the rows of metric cpu_seconds."""
+    drop = {i for i, c in enumerate(header) if c.startswith(TIMING_PREFIX)}
     metric = header.index("metric") if "metric" in header else None
     kept = []
     for line in lines:
         cells = line.split(",")
         if metric is not None and len(cells) > metric and cells[metric] == TIMING:
             continue
-        kept.append(",".join(cells if col is None else cells[:col] + cells[col + 1:]))
+        kept.append(",".join(c for i, c in enumerate(cells) if i not in drop))
     return "\n".join(kept)
 
 

@@ -45,7 +45,8 @@ def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
            "steps": np.zeros(K, dtype=np.int64),
            "backups": np.zeros(K, dtype=np.int64),
            "decreases": np.zeros(K, dtype=np.int64),
-           "cpu_seconds": np.zeros(K)}
+           "cpu_seconds": np.zeros(K),
+           "memory_bytes": np.zeros(K, dtype=np.int64)}
     done, cpu = 0, 0.0
     for k, target in enumerate(checkpoints):
         while done < target:
@@ -63,6 +64,7 @@ def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
         out["backups"][k] = counters[BACKUPS]
         out["decreases"][k] = counters[DECREASES]
         out["cpu_seconds"][k] = cpu
+        out["memory_bytes"][k] = Q.nbytes + learner.memory_bytes()  # its arrays in use
     return out
 
 

@@ -15,7 +15,7 @@ from pqrep.task import make_task
 # a workflow job pays for its own imports only.
 
 TRUTH_KEYS = ("next", "reward", "terminal", "V", "Q", "policy")
-RUN_KEYS = ("episodes", "Q", "steps", "backups", "decreases", "cpu_seconds")
+RUN_KEYS = ("episodes", "Q", "steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 
 
 def params_array(params):
@@ -31,13 +31,13 @@ def read_params(path):
         raise io.ArtefactError(f"{path}: its parameters are not JSON") from None
 
 
-def ground_truth(out, task_params, gamma, code):
+def ground_truth(out, task_params, gamma, require_positive, code):
     """The ground truth of a task; `code`, the hash of the code that made it,
-    is kept with the task and gamma in the .npz's params."""
+    is kept with the task, gamma and the V* > 0 check in the .npz's params."""
     from pqrep.ground_truth import solve
-    params = {"task": task_params, "gamma": gamma, "code": code}
+    params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
     task = make_task(**task_params)
-    truth = solve(task, gamma)
+    truth = solve(task, gamma, require_positive)
     io.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
                       **truth, "params": params_array(params)})
 
@@ -179,10 +179,25 @@ def sweep(summary_path, spec, png, pdf):
         figures.save(fig, png, pdf)
 
 
-def claims(summary_path, out_csv, out_md):
+def scale(summary_path, spec, out):
+    """A family that changes the resolution: its scale table (`out.table`)
+    and figure (`out.png`, `out.pdf`).  `spec`: family, points (variant, algo,
+    states), regimes."""
+    from pqrep import aggregate, figures
+    from pqrep import scale as S
+    summary = io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    table = S.table(summary, [tuple(p) for p in spec["points"]], spec["regimes"])
+    io.save_csv(out.table, table)
+    with figures.DRAWING:
+        fig = figures.scale_figure(table, f"{spec['family']}: cost against the number of states")
+        figures.save(fig, out.png, out.pdf)
+
+
+def claims(summary_path, states, out_csv, out_md):
+    """`states`: variant -> its number of states."""
     from pqrep import aggregate
     from pqrep import claims as K
-    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS))
+    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), states)
     io.save_csv(out_csv, table)
     io.save_text(out_md, K.markdown(table))
 

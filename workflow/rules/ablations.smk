@@ -8,6 +8,9 @@ ABLATION_OUTPUTS = [f"results/{kind}/{name}_{fam}.{ext}" for fam in FAMILIES
                                             ("tables", "ablation", "csv"))]
 # families that sweep one parameter also get final metrics against its value
 ABLATION_OUTPUTS += [f"results/figures/sweep_{fam}.{ext}" for fam in SWEEPS for ext in ("png", "pdf")]
+# families that change the resolution also get their cost against the number of states
+ABLATION_OUTPUTS += [f"results/{kind}/scale_{fam}.{ext}" for fam in SCALES
+                     for kind, ext in (("figures", "png"), ("figures", "pdf"), ("tables", "csv"))]
 
 
 rule ablation_figure:
@@ -53,3 +56,25 @@ rule sweep_figure:
     run:
         with job(rule, input, output, params, wildcards, log):
             stages.sweep(input.summary, params.spec, output.png, output.pdf)
+
+
+rule scale_figure:
+    # light: on a cluster it runs on the submitting node
+    localrule: True
+    input:
+        summary="results/tables/summary.csv",
+    output:
+        png=report("results/figures/scale_{family}.png", caption="../report/scale.rst",
+                   category="Ablations"),
+        pdf="results/figures/scale_{family}.pdf",
+        table=report("results/tables/scale_{family}.csv", caption="../report/scale_table.rst",
+                     category="Ablations"),
+        prov=prov("results/figures/scale_{family}.png"),
+    params:
+        spec=scale_spec,
+        code=code("scale.py", "figures.py", "io.py"),
+    log:
+        "logs/figures/scale_{family}.log",
+    run:
+        with job(rule, input, output, params, wildcards, log):
+            stages.scale(input.summary, params.spec, output)

@@ -12,12 +12,14 @@ rule claims:
         md="results/tables/claims.md",
         prov=prov("results/tables/claims.csv"),
     params:
-        code=code("claims.py", "config.py", "stages.py"),
+        states={n: make_grid(v["task"]["d_bin"], v["task"]["theta_bin"]).n_states
+                for n, v in VARIANTS.items()},
+        code=code("claims.py", "scale.py", "config.py", "stages.py"),
     log:
         "logs/claims.log",
     run:
         with job(rule, input, output, params, wildcards, log):
-            stages.claims(input.summary, output.csv, output.md)
+            stages.claims(input.summary, params.states, output.csv, output.md)
 
 
 rule manifest:

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 from pqrep import stages
 from pqrep.learners import ALGOS, family
 from pqrep.provenance import provenance_path as prov
+from pqrep.task import make_grid
 
 ENV = "../envs/pqrep.yaml"  # the audit script's: `snakemake --sdm conda audit`
 SRC = BASE / "src" / "pqrep"
@@ -91,6 +92,25 @@ def swept_parameter(fam):
 
 
 SWEEPS = [fam for fam in FAMILIES if swept_parameter(fam)]
+
+
+def changes_resolution(fam):
+    return any(k in ("task.d_bin", "task.theta_bin")
+               for o in CFG["ablations"][fam]["variants"].values() for k in o)
+
+
+# families that change the resolution also get cost against the number of states
+SCALES = [fam for fam in FAMILIES if changes_resolution(fam)]
+
+
+def scale_spec(w):
+    """(variant, algo, states) of the family's runs, and its regimes."""
+    names = [n for n, v in VARIANTS.items() if v["family"] == w.family]
+    points = []
+    for n in names:
+        grid = make_grid(VARIANTS[n]["task"]["d_bin"], VARIANTS[n]["task"]["theta_bin"])
+        points += [(n, a, grid.n_states) for a in VARIANTS[n]["run"]["algos"]]
+    return {"family": w.family, "points": points, "regimes": VARIANTS[names[0]]["run"]["regimes"]}
 
 
 def sweep_spec(w):

@@ -1,8 +1,6 @@
 # SPEC section 5: one rule per figure of the paper, drawn from the tables
 # (curves) or the snapshots (maps) only.  Restyling one figure = editing its
 # entry below, which reruns that rule alone.
-from pqrep.task import make_grid
-
 PAPER = VARIANTS[C.PAPER]
 PAPER_RUN = PAPER["run"]
 TABLES = {"summary": "results/tables/summary.csv", "metrics": "results/tables/metrics.csv"}

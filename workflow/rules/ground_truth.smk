@@ -11,10 +11,12 @@ rule ground_truth:
     params:
         task=lambda w: VARIANTS[w.variant]["task"],
         gamma=lambda w: VARIANTS[w.variant]["gamma"],
+        require_positive=lambda w: VARIANTS[w.variant]["ground_truth"]["require_positive"],
         code=CODE["ground_truth"],
     cache: "omit-software"
     log:
         "logs/ground_truth/{variant}.log",
     run:
         with job(rule, input, output, params, wildcards, log):
-            stages.ground_truth(output[0], params.task, params.gamma, params.code)
+            stages.ground_truth(output[0], params.task, params.gamma, params.require_positive,
+                                params.code)

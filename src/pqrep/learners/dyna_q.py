@@ -90,3 +90,8 @@ class Learner:
                      epsilon, teacher, p["alpha"], p["gamma"], p["n"], self.model_r,
                      self.model_next, self.taken, self.observed, self.n_observed, Q, positive,
                      counters, rng, *script)
+
+    def memory_bytes(self):
+        """Bytes in use besides Q: the model and the observed states."""
+        return (self.model_r.nbytes + self.model_next.nbytes + self.taken.nbytes
+                + self.observed.nbytes)

@@ -131,7 +131,7 @@ def push(queue, q_head, q_tail, s, a, v_rose):
 @njit(cache=True, inline="always")
 def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
               n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr, n_exp,
-              positive, counters, queue, rose):
+              positive, counters, queue, rose, peak_queue):
     # 1. one-step Q-learning, eq. 1
     v_before = value(Q, s)
     write(Q, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]), positive, counters)
@@ -156,13 +156,15 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
                 q_tail = temporal_propagation(Q, rose[k], alpha, gamma, threshold,
                                              head, link, ps, pa, pr, positive,
                                              counters, queue, q_head, q_tail)
+    # the queue's slots ever used: its memory in use (each step starts at slot 0)
+    peak_queue[0] = max(peak_queue[0], min(q_tail, queue.shape[0]))
 
 
 @njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
                  rho, half_width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
-                 counters, rng, queue, rose, script_starts, script_actions, script_offsets):
+                 counters, rng, queue, rose, peak_queue, script_starts, script_actions, script_offsets):
     tally = np.zeros(N_COUNTERS, dtype=np.int64)  # local: cheaper to write than `counters`
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
@@ -174,7 +176,7 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             tally[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
                       n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr,
-                      n_exp, positive, tally, queue, rose)
+                      n_exp, positive, tally, queue, rose, peak_queue)
             if s2 < 0 or terminal[s2]:
                 break
             s = s2
@@ -195,6 +197,7 @@ class Learner:
         # an overflow raises rather than loses work
         self.queue = np.zeros((1 << int(8 * S * A + 1024).bit_length(), 3), dtype=np.int64)
         self.rose = np.zeros(self.rho.size + 1, dtype=np.int64)
+        self.peak_queue = np.zeros(1, dtype=np.int64)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
@@ -203,4 +206,14 @@ class Learner:
                      p["threshold"], p["spatial"], p["temporal"], self.rho, self.half_width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],
                      m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
-                     self.queue, self.rose, *script)
+                     self.queue, self.rose, self.peak_queue, *script)
+
+    def memory_bytes(self):
+        """Bytes in use besides Q: the model's per-state heads and the
+        experiences stored, the queue's slots ever used, the neighbourhood."""
+        m = self.model
+        per_experience = sum(m[k].itemsize for k in ("pred_link", "pred_s", "pred_a", "pred_r"))
+        return (m["pred_head"].nbytes + m["pred_tail"].nbytes
+                + per_experience * int(m["n_experiences"][0])
+                + self.queue[0].nbytes * int(self.peak_queue[0])
+                + self.rho.nbytes + self.half_width.nbytes + self.rose.nbytes)

@@ -142,3 +142,12 @@ class Learner:
                      self.model_r, self.model_next, m["pred_head"], m["pred_tail"],
                      m["pred_link"], m["pred_s"], m["pred_a"], m["pred_r"], m["n_experiences"],
                      self.keys, self.pri, self.pos, self.size, Q, positive, counters, rng, *script)
+
+    def memory_bytes(self):
+        """Bytes in use besides Q: the model, its predecessor heads and the
+        experiences stored, and the priority queue (a heap over (s, a))."""
+        m = self.model
+        per_experience = sum(m[k].itemsize for k in ("pred_link", "pred_s", "pred_a", "pred_r"))
+        return (self.model_r.nbytes + self.model_next.nbytes + m["pred_head"].nbytes
+                + m["pred_tail"].nbytes + per_experience * int(m["n_experiences"][0])
+                + self.keys.nbytes + self.pri.nbytes + self.pos.nbytes)

@@ -102,3 +102,7 @@ class Learner:
                      regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
                      self.trace, p["naive"], Q, positive, counters, rng,
                      self.e, self.traced, self.in_trace, *script)
+
+    def memory_bytes(self):
+        """Bytes in use besides Q: the traces and the list of traced states."""
+        return self.e.nbytes + self.traced.nbytes + self.in_trace.nbytes

@@ -16,6 +16,13 @@ properties:
       max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
       dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
       slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
+  ground_truth:
+    description: the ground truth of SPEC section 2
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      require_positive: {type: boolean, default: true, description: "refuse a noise-free task with a non-terminal state whose V* <= 0 (the paper's second assumption); finer grids than the paper's have such doomed states"}
   gamma: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "discount rate, ground truth and learners"}
   learners:
     type: object
@@ -145,6 +152,12 @@ properties:
           minItems: 1
           uniqueItems: true
           items: {enum: [self, directed]}
+        seeds:
+          description: "the family's seeds (default: run.seeds)"
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: integer, minimum: 0}
         reference:
           description: "the paper variant's learners drawn beside the family (default: those it varies)"
           type: array
