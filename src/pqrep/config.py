@@ -5,6 +5,7 @@ into variants: `paper` (the config itself) and one per declared ablation.
 Every problem is a ConfigError whose one-line message names the field.
 """
 import copy
+import functools
 import re
 from pathlib import Path
 
@@ -41,6 +42,12 @@ def _with_defaults(cls):
 _Validator = _with_defaults(Draft202012Validator)
 
 
+@functools.lru_cache(maxsize=1)
+def _schema_validator():
+    """Parsed once: every variant is validated against it (defaults are deep-copied)."""
+    return _Validator(schema())
+
+
 def schema():
     return yaml.safe_load(SCHEMA_PATH.read_text())
 
@@ -58,7 +65,7 @@ def _message(error):
 
 
 def _validate_schema(cfg, prefix=""):
-    errors = sorted(_Validator(schema()).iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
+    errors = sorted(_schema_validator().iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
     if errors:
         raise ConfigError(prefix + _message(errors[0]))
 
