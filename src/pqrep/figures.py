@@ -39,9 +39,10 @@ def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
 
 
 def legend_corner(metric):
-    """Where a curve's legend stays clear of it: rising metrics (learned states,
-    accuracy) leave the lower right empty, falling ones (value error) the upper
-    right.  A fixed corner, because loc="best" costs a search on every draw."""
+    """Where the legends of the many-panel figures go: rising metrics (learned
+    states, accuracy) mostly leave the lower right empty, falling ones (value
+    error) the upper right.  A fixed corner, because loc="best" costs a search
+    on every draw (the single-panel figures of the paper keep "best")."""
     return "upper right" if metric.startswith("value_error") else "lower right"
 
 
@@ -95,8 +96,7 @@ def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds
     log2_episodes(ax)
     ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
     ax.set_title(title, fontsize=10)
-    ax.legend(loc=legend_corner(metrics[0]), fontsize=8, title=f"mean of {n_seeds} seeds, 95% CI",
-              title_fontsize=7)
+    ax.legend(loc="best", fontsize=8, title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7)
     fig.tight_layout()
     return fig
 
