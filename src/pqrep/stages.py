@@ -1,6 +1,7 @@
 """The workflow's stages as plain functions of paths and parameters: the
-rules' run: blocks, the audit script and the `pqrep` console script call these.  Each reads
-only the artefacts of SPEC section 7 and writes its outputs atomically."""
+rules' run: blocks, the audit script and the `pqrep` console script call
+these.  Each reads only the artefacts of SPEC section 7 and writes its outputs
+atomically."""
 import json
 import sys
 import time
@@ -63,8 +64,8 @@ def learn(truth_path, out, spec, log=None, threads=1):
     import numba
 
     from pqrep.learners import family
-    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     from pqrep.run import run
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     task, truth = load_truth(truth_path, spec["task"])
     algo = spec["algo"]
     params = {**spec["learners"][family(algo)], "gamma": spec["gamma"]}
