@@ -247,10 +247,8 @@ def scale_figure(table, title):
                 elif t[column].isna().all():
                     name += " (never within the episodes run)"
                 ax.plot(t.states, t[column], color=color, marker="o", ms=4, lw=1.3, label=name)
-            ax.set_xscale("log")
+            log_x(ax, 10)
             ax.set_yscale("log", base=2 if column == "episodes_to_90" else 10)
-            ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
-            ax.xaxis.set_minor_formatter(ticker.NullFormatter())
             ax.yaxis.set_major_formatter(ticker.FuncFormatter(lambda y, _: f"{y:g}"))
             ax.yaxis.set_minor_formatter(ticker.NullFormatter())
             ax.set_xlabel("states")

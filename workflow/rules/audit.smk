@@ -12,8 +12,7 @@ rule claims:
         md="results/tables/claims.md",
         prov=prov("results/tables/claims.csv"),
     params:
-        states={n: make_grid(v["task"]["d_bin"], v["task"]["theta_bin"]).n_states
-                for n, v in VARIANTS.items()},
+        states=STATES,
         code=code("claims.py", "scale.py", "config.py", "stages.py"),
     log:
         "logs/claims.log",

@@ -103,13 +103,14 @@ def changes_resolution(fam):
 SCALES = [fam for fam in FAMILIES if changes_resolution(fam)]
 
 
+# variant -> its number of states (the scale figures and claim 11)
+STATES = {n: make_grid(v["task"]["d_bin"], v["task"]["theta_bin"]).n_states for n, v in VARIANTS.items()}
+
+
 def scale_spec(w):
     """(variant, algo, states) of the family's runs, and its regimes."""
     names = [n for n, v in VARIANTS.items() if v["family"] == w.family]
-    points = []
-    for n in names:
-        grid = make_grid(VARIANTS[n]["task"]["d_bin"], VARIANTS[n]["task"]["theta_bin"])
-        points += [(n, a, grid.n_states) for a in VARIANTS[n]["run"]["algos"]]
+    points = [(n, a, STATES[n]) for n in names for a in VARIANTS[n]["run"]["algos"]]
     return {"family": w.family, "points": points, "regimes": VARIANTS[names[0]]["run"]["regimes"]}
 
 

@@ -29,6 +29,13 @@ def new_model(n_states, capacity):
     }
 
 
+def model_bytes(model):
+    """The model's memory in use: its per-state heads and the experiences stored."""
+    per_experience = sum(model[k].itemsize for k in ("pred_link", "pred_s", "pred_a", "pred_r"))
+    return (model["pred_head"].nbytes + model["pred_tail"].nbytes
+            + per_experience * int(model["n_experiences"][0]))
+
+
 @njit(cache=True, inline="always")
 def remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp):
     """Add (s, a, r) to the predecessors of s2 once."""
@@ -211,9 +218,5 @@ class Learner:
     def memory_bytes(self):
         """Bytes in use besides Q: the model's per-state heads and the
         experiences stored, the queue's slots ever used, the neighbourhood."""
-        m = self.model
-        per_experience = sum(m[k].itemsize for k in ("pred_link", "pred_s", "pred_a", "pred_r"))
-        return (m["pred_head"].nbytes + m["pred_tail"].nbytes
-                + per_experience * int(m["n_experiences"][0])
-                + self.queue[0].nbytes * int(self.peak_queue[0])
+        return (model_bytes(self.model) + self.queue[0].nbytes * int(self.peak_queue[0])
                 + self.rho.nbytes + self.half_width.nbytes + self.rose.nbytes)

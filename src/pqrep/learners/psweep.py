@@ -14,7 +14,7 @@ from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
                                    episode_start, next_action, start_situation, value)
-from pqrep.learners.pq import new_model, remember
+from pqrep.learners.pq import model_bytes, new_model, remember
 
 
 @njit(cache=True, inline="always")
@@ -146,8 +146,5 @@ class Learner:
     def memory_bytes(self):
         """Bytes in use besides Q: the model, its predecessor heads and the
         experiences stored, and the priority queue (a heap over (s, a))."""
-        m = self.model
-        per_experience = sum(m[k].itemsize for k in ("pred_link", "pred_s", "pred_a", "pred_r"))
-        return (self.model_r.nbytes + self.model_next.nbytes + m["pred_head"].nbytes
-                + m["pred_tail"].nbytes + per_experience * int(m["n_experiences"][0])
+        return (self.model_r.nbytes + self.model_next.nbytes + model_bytes(self.model)
                 + self.keys.nbytes + self.pri.nbytes + self.pos.nbytes)
