@@ -5,27 +5,33 @@ import math
 import numpy as np
 import pytest
 
-from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS
-from pqrep.learners.pq import reach, spatial_propagation
-from pqrep.run import run, run_script
+from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, no_script
+from pqrep.learners.pq import promotable_cells, promotable_table, reach, spatial_propagation
+from pqrep.params import learner_params
+from pqrep.run import make_learner, run, run_script
 from pqrep.task import make_task
 
 
 def neighbour_offsets(beta, n_d, n_theta):
     """(di, dj, reducing factor) of the neighbours that `reach` tabulates."""
-    rho, _ = reach(beta, n_d, n_theta)
+    rho = reach(beta, n_d, n_theta)
     R = rho.shape[0] // 2
     di, dj = np.nonzero(rho > 0)
     return di - R, dj - R, rho[di, dj]
 
 
 def sp_once(Q, u, b, beta, task, threshold=1e-3):
-    rho, half_width = reach(beta, task.grid.n_d, task.grid.n_theta)
+    n_d, n_theta = task.grid.n_d, task.grid.n_theta
+    rho = reach(beta, n_d, n_theta)
+    R = rho.shape[0] // 2
+    promotable = promotable_table(Q, task.terminal, n_d, n_theta, R)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rose = np.zeros(rho.size + 1, dtype=np.int64)
     positive = np.ones_like(Q, dtype=bool)
-    n = spatial_propagation(Q, u, b, task.grid.n_theta, task.terminal, rho, half_width,
-                            threshold, positive, counters, rose, 0)
+    n = spatial_propagation(Q, promotable, promotable_cells(n_d, n_theta, R), u, b, n_theta,
+                            rho, threshold, positive, counters, rose, 0)
+    # the table beside Q follows every write
+    assert np.array_equal(promotable, promotable_table(Q, task.terminal, n_d, n_theta, R))
     return rose[:n], counters
 
 
@@ -37,8 +43,9 @@ def test_offsets_of_beta_0_2():
     assert di.size == 68
     k = np.flatnonzero((di == 3) & (dj == 4))
     assert k.size == 0  # distance 5: reducing factor 0, not a neighbour
-    _, half_width = reach(0.2, 100, 100)
-    assert half_width.tolist() == [0, 2, 3, 4, 4, 4, 4, 4, 3, 2, 0]
+    rho = reach(0.2, 100, 100)
+    assert rho.shape == (9, 9)  # offsets -4..4: the ring at 5 bins is out of reach
+    assert (rho > 0).sum(axis=1).tolist() == [5, 7, 9, 9, 8, 9, 9, 7, 5]
 
 
 def test_spatial_propagation_hand_built():
@@ -165,3 +172,23 @@ def test_chunking_does_not_change_the_run(small_task, small_truth, monkeypatch):
             progress=lambda done, total, c: seen.append(done))
     assert a["Q"].tobytes() == b["Q"].tobytes()
     assert seen[:3] == [7, 14, 21] and seen[-1] == 300
+
+
+def test_a_full_queue_raises_rather_than_loses_work(paper_task, paper_truth):
+    learner = make_learner("pq", paper_task, learner_params("pq", {}))
+    learner.queue = np.zeros((4, 3), dtype=np.int64)  # room for 4 pairs
+    Q = np.zeros((paper_task.grid.n_states, 4))
+    with pytest.raises(RuntimeError, match="queue overflowed"):
+        learner.episodes(200, Q, paper_truth["Q"] > 0, np.zeros(N_COUNTERS, dtype=np.int64),
+                         np.zeros(1, dtype=np.uint64), DIRECTED, 0.4, paper_truth["policy"],
+                         no_script())
+
+
+def test_the_promotable_table_follows_q_through_a_run(paper_task, paper_truth):
+    learner = make_learner("pq", paper_task, learner_params("pq", {}))
+    Q = np.zeros((paper_task.grid.n_states, 4))
+    learner.episodes(100, Q, paper_truth["Q"] > 0, np.zeros(N_COUNTERS, dtype=np.int64),
+                     np.zeros(1, dtype=np.uint64), DIRECTED, 0.4, paper_truth["policy"],
+                     no_script())
+    assert np.count_nonzero(Q) > 1000
+    assert np.array_equal(learner.promotable, learner.promotable_table(Q))

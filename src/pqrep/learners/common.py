@@ -23,6 +23,13 @@ SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA = range(6)  # slots of Task.wor
 move = njit(cache=True, inline="always")(task.move)
 outcome = njit(cache=True, inline="always")(task.outcome)
 
+# The decorator of every learner's episode loop.  nogil: the runs of one
+# workflow share a process and learn in parallel.  _nrt=False: the loop
+# allocates nothing, and without numba's reference counting the arrays handed
+# to the inlined helpers are no longer incref'd and decref'd at each call:
+# atomic operations that took over half of PQ's time.
+kernel = njit(cache=True, nogil=True, _nrt=False)
+
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX2 = np.uint64(0x94D049BB133111EB)

@@ -7,17 +7,16 @@ uniformly and an action previously taken in it chosen uniformly.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
-                                   episode_start, next_action, randint, start_situation,
-                                   value)
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
+                                   kernel, next_action, randint, start_situation, value)
 
 
 @njit(cache=True, inline="always")
-def q_update(Q, s, a, r, s2, alpha, gamma, positive, tally):
+def q_update(Q, s, a, r, s2, alpha, gamma, positive, counters):
     new = Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a])
-    tally[DECREASES] += new < Q[s, a] and positive[s, a]
+    counters[DECREASES] += new < Q[s, a] and positive[s, a]
     Q[s, a] = new
-    tally[BACKUPS] += 1
+    counters[BACKUPS] += 1
 
 
 @njit(cache=True, inline="always")
@@ -45,12 +44,11 @@ def random_taken_action(taken_bits, rng):
     return 0  # not reached
 
 
-@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
+@kernel
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_planning,
                  model_r, model_next, taken, observed, n_observed_arr,
                  Q, positive, counters, rng, script_starts, script_actions, script_offsets):
-    tally = np.zeros(3, dtype=np.int64)
     n_observed = n_observed_arr[0]
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
@@ -58,18 +56,17 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
-            tally[STEPS] += 1
-            q_update(Q, s, a, r, s2, alpha, gamma, positive, tally)  # (d) direct RL
+            counters[STEPS] += 1
+            q_update(Q, s, a, r, s2, alpha, gamma, positive, counters)  # (d) direct RL
             n_observed = remember(s, a, r, s2, model_r, model_next, taken, observed, n_observed)  # (e)
             for _ in range(n_planning):  # (f) planning
                 ps = observed[randint(rng, n_observed)]
                 pa = random_taken_action(taken[ps], rng)
-                q_update(Q, ps, pa, model_r[ps, pa], model_next[ps, pa], alpha, gamma, positive, tally)
+                q_update(Q, ps, pa, model_r[ps, pa], model_next[ps, pa], alpha, gamma, positive, counters)
             if s2 < 0 or terminal[s2]:
                 break
             s = s2
     n_observed_arr[0] = n_observed
-    counters += tally
 
 
 class Learner:

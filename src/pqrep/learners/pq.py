@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (N_COUNTERS, STEPS, env_step, episode_start, next_action,
+from pqrep.learners.common import (STEPS, env_step, episode_start, kernel, next_action,
                                    start_situation, value, write)
 
 
@@ -60,25 +60,54 @@ def remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp):
 
 def reach(beta, n_d, n_theta):
     """Reducing factors of the neighbourhood, as a table rho[R + di, R + dj]
-    over offsets in bins, and the half width of each row di: every n != u with
-    reducing factor 1 - min(1, beta * dist) > 0 (fig. 1)."""
+    over offsets in bins: 1 - min(1, beta * dist) where that is > 0, 0 at the
+    centre and out of reach (fig. 1)."""
     R = min(int(math.ceil(1.0 / beta)), max(n_d, n_theta))
     rho = np.zeros((2 * R + 1, 2 * R + 1))
     for di in range(-R, R + 1):
         for dj in range(-R, R + 1):
             if di or dj:
                 rho[R + di, R + dj] = max(0.0, reducing_factor(beta, math.sqrt(di * di + dj * dj)))
-    half_width = np.array([max([abs(dj) for dj in range(-R, R + 1) if rho[R + di, R + dj] > 0],
-                               default=0) for di in range(-R, R + 1)], dtype=np.int64)
-    return rho, half_width
+    while R > 0 and not rho[0].any():  # a border out of reach: fewer rows to scan
+        rho, R = rho[1:-1, 1:-1], R - 1
+    return np.ascontiguousarray(rho)
 
 
 def reducing_factor(beta, dist):
     return 1.0 - min(1.0, beta * dist)
 
 
+# The values spatial propagation may raise, kept beside Q for its scan: an
+# action-major copy of Q(n, b) where Q(n, b) >= 0 and n is a non-terminal grid
+# state, +inf elsewhere and on a border R bins wide.  "rho * Q(u, b) > it" is
+# then the whole test of fig. 1, and a row of the neighbourhood is contiguous,
+# so the scan runs in vector registers.  Every write of Q in PQ updates it.
+
+def promotable_cells(n_d, n_theta, R):
+    """cell[s]: the index of grid state s in a row of the promotable table."""
+    i, j = np.divmod(np.arange(n_d * n_theta), n_theta)
+    return ((i + R) * (n_theta + 2 * R) + j + R).astype(np.int64)
+
+
+def promotable_table(Q, terminal, n_d, n_theta, R):
+    A = Q.shape[1]
+    table = np.full((A, n_d + 2 * R, n_theta + 2 * R), np.inf)
+    grid_values = Q.T.reshape(A, n_d, n_theta)
+    raisable = (grid_values >= 0) & ~terminal.reshape(1, n_d, n_theta)
+    table[:, R:R + n_d, R:R + n_theta] = np.where(raisable, grid_values, np.inf)
+    return table.reshape(A, -1)
+
+
 @njit(cache=True, inline="always")
-def spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width, threshold,
+def pq_write(Q, promotable, cell, s, a, new, positive, counters):
+    """A counted write of Q(s, a) (s is never terminal here), mirrored in the
+    promotable table."""
+    write(Q, s, a, new, positive, counters)
+    promotable[a, cell[s]] = new if new >= 0.0 else np.inf
+
+
+@njit(cache=True, inline="always")
+def spatial_propagation(Q, promotable, cell, u, b, n_theta, rho, threshold,
                         positive, counters, rose, n_rose):
     """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
     neighbours taken row by row.  States whose V rose by more than threshold
@@ -86,17 +115,25 @@ def spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width, threshold,
     q = Q[u, b]
     if q <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
         return n_rose
-    n_d, R = Q.shape[0] // n_theta, half_width.shape[0] // 2
-    iu, ju = u // n_theta, u % n_theta
-    for i in range(max(iu - R, 0), min(iu + R + 1, n_d)):
-        w = half_width[R + i - iu]
-        for j in range(max(ju - w, 0), min(ju + w + 1, n_theta)):
-            f = rho[R + i - iu, R + j - ju]
-            n = i * n_theta + j
-            # the centre and the corners of the row's box have f = 0
-            if f * q > Q[n, b] and Q[n, b] >= 0 and not terminal[n]:
+    width = rho.shape[0]
+    R = width // 2
+    row_width = n_theta + 2 * R
+    for di in range(width):
+        # the row's (di, -R) neighbour; unsigned indices, free of numba's
+        # negative-index wraparound, let the scan below run in vector registers
+        first = np.uint64(cell[u] + (di - R) * row_width - R)
+        # most rows promote nothing: count first
+        n_higher = 0
+        for k in range(width):
+            n_higher += rho[di, k] * q > promotable[b, first + np.uint64(k)]
+        if n_higher == 0:
+            continue
+        for k in range(width):
+            f = rho[di, k]
+            if f * q > promotable[b, first + np.uint64(k)]:
+                n = u + (di - R) * n_theta + k - R
                 v_before = value(Q, n)
-                write(Q, n, b, f * q, positive, counters)
+                pq_write(Q, promotable, cell, n, b, f * q, positive, counters)
                 if value(Q, n) - v_before > threshold:
                     rose[n_rose] = n
                     n_rose += 1
@@ -106,15 +143,16 @@ def spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width, threshold,
 # --- figure 2: temporal propagation -----------------------------------------
 
 @njit(cache=True, inline="always")
-def temporal_propagation(Q, m, alpha, gamma, threshold, head, link, ps, pa, pr,
-                         positive, counters, queue, q_head, q_tail):
+def temporal_propagation(Q, promotable, cell, m, alpha, gamma, threshold, head, link,
+                         ps, pa, pr, positive, counters, queue, q_head, q_tail):
     """Replay every remembered predecessor (p, c, r) of m against the new V(m);
     queue (p, c) when its value moved by more than threshold."""
     k = head[m]
     while k >= 0:
         p, c = ps[k], pa[k]
         old, v_before = Q[p, c], value(Q, p)
-        write(Q, p, c, old + alpha * (pr[k] + gamma * value(Q, m) - old), positive, counters)
+        pq_write(Q, promotable, cell, p, c, old + alpha * (pr[k] + gamma * value(Q, m) - old),
+                 positive, counters)
         if abs(Q[p, c] - old) > threshold:
             q_tail = push(queue, q_head, q_tail, p, c, value(Q, p) - v_before > threshold)
         k = link[k]
@@ -137,11 +175,12 @@ def push(queue, q_head, q_tail, s, a, v_rose):
 
 @njit(cache=True, inline="always")
 def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-              n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr, n_exp,
+              n_theta, promotable, cell, rho, head, tail, link, ps, pa, pr, n_exp,
               positive, counters, queue, rose, peak_queue):
     # 1. one-step Q-learning, eq. 1
     v_before = value(Q, s)
-    write(Q, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]), positive, counters)
+    pq_write(Q, promotable, cell, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]),
+             positive, counters)
     # 2. remember the experience
     if s2 >= 0:
         remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp)
@@ -156,23 +195,22 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
             rose[0] = u
             n_rose = 1
         if spatial:
-            n_rose = spatial_propagation(Q, u, b, n_theta, terminal, rho, half_width,
+            n_rose = spatial_propagation(Q, promotable, cell, u, b, n_theta, rho,
                                          threshold, positive, counters, rose, n_rose)
         if temporal:
             for k in range(n_rose):
-                q_tail = temporal_propagation(Q, rose[k], alpha, gamma, threshold,
-                                             head, link, ps, pa, pr, positive,
+                q_tail = temporal_propagation(Q, promotable, cell, rose[k], alpha, gamma,
+                                             threshold, head, link, ps, pa, pr, positive,
                                              counters, queue, q_head, q_tail)
     # the queue's slots ever used: its memory in use (each step starts at slot 0)
     peak_queue[0] = max(peak_queue[0], min(q_tail, queue.shape[0]))
 
 
-@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
+@kernel
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
-                 rho, half_width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
+                 rho, promotable, cell, head, tail, link, ps, pa, pr, n_exp, Q, positive,
                  counters, rng, queue, rose, peak_queue, script_starts, script_actions, script_offsets):
-    tally = np.zeros(N_COUNTERS, dtype=np.int64)  # local: cheaper to write than `counters`
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
         d, theta = start_situation(s, world, rng)
@@ -180,14 +218,13 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng,
                             script_actions, script_offsets)
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
-            tally[STEPS] += 1
+            counters[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-                      n_theta, terminal, rho, half_width, head, tail, link, ps, pa, pr,
-                      n_exp, positive, tally, queue, rose, peak_queue)
+                      n_theta, promotable, cell, rho, head, tail, link, ps, pa, pr,
+                      n_exp, positive, counters, queue, rose, peak_queue)
             if s2 < 0 or terminal[s2]:
                 break
             s = s2
-    counters += tally
 
 
 class Learner:
@@ -197,7 +234,8 @@ class Learner:
         S, A = task.next.shape
         grid = task.grid
         self.task, self.p = task, params
-        self.rho, self.half_width = reach(params["beta"], grid.n_d, grid.n_theta)
+        self.rho = reach(params["beta"], grid.n_d, grid.n_theta)
+        self.cell = promotable_cells(grid.n_d, grid.n_theta, self.rho.shape[0] // 2)
         # every distinct (s, a, r, s'): one per (s, a), or one per performed action with slip
         self.model = new_model(S, S * A * (A if task.slip > 0 else 1))
         # 2**k >= 8 S A slots: far more than a step has ever queued at once;
@@ -205,18 +243,26 @@ class Learner:
         self.queue = np.zeros((1 << int(8 * S * A + 1024).bit_length(), 3), dtype=np.int64)
         self.rose = np.zeros(self.rho.size + 1, dtype=np.int64)
         self.peak_queue = np.zeros(1, dtype=np.int64)
+        self.promotable = self.promotable_table(np.zeros((S, A)))
+
+    def promotable_table(self, Q):
+        g = self.task.grid
+        return promotable_table(Q, self.task.terminal, g.n_d, g.n_theta, self.rho.shape[0] // 2)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
+        self.promotable = self.promotable_table(Q)  # Q is the caller's: it may have been set
         run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
                      t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
-                     p["threshold"], p["spatial"], p["temporal"], self.rho, self.half_width,
+                     p["threshold"], p["spatial"], p["temporal"], self.rho,
+                     self.promotable, self.cell,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],
                      m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
                      self.queue, self.rose, self.peak_queue, *script)
 
     def memory_bytes(self):
         """Bytes in use besides Q: the model's per-state heads and the
-        experiences stored, the queue's slots ever used, the neighbourhood."""
+        experiences stored, the queue's slots ever used, the neighbourhood and
+        the promotable table beside Q."""
         return (model_bytes(self.model) + self.queue[0].nbytes * int(self.peak_queue[0])
-                + self.rho.nbytes + self.half_width.nbytes + self.rose.nbytes)
+                + self.rho.nbytes + self.rose.nbytes + self.cell.nbytes + self.promotable.nbytes)

@@ -12,8 +12,8 @@ pop in the order of the pair's id s * 4 + a.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
-                                   episode_start, next_action, start_situation, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
+                                   kernel, next_action, start_situation, value)
 from pqrep.learners.pq import model_bytes, new_model, remember
 
 
@@ -77,13 +77,12 @@ def pop(size, keys, pri, pos):
     return k, size
 
 
-@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
+@kernel
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_backups, threshold,
                  model_r, model_next, head, tail, link, ps, pa, pr, n_exp,
                  keys, pri, pos, size_arr, Q, positive, counters, rng,
                  script_starts, script_actions, script_offsets):
-    tally = np.zeros(3, dtype=np.int64)
     size = size_arr[0]
     for ep in range(n_episodes):
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
@@ -91,7 +90,7 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
-            tally[STEPS] += 1
+            counters[STEPS] += 1
             model_r[s, a], model_next[s, a] = r, s2  # (d) Model(S, A) <- R, S'
             if s2 >= 0:
                 remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp)
@@ -103,9 +102,9 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                 k, size = pop(size, keys, pri, pos)
                 u, b = k // N_ACTIONS, k % N_ACTIONS
                 new = Q[u, b] + alpha * (model_r[u, b] + gamma * value(Q, model_next[u, b]) - Q[u, b])
-                tally[DECREASES] += new < Q[u, b] and positive[u, b]
+                counters[DECREASES] += new < Q[u, b] and positive[u, b]
                 Q[u, b] = new
-                tally[BACKUPS] += 1
+                counters[BACKUPS] += 1
                 done += 1
                 j = head[u]  # every (s_bar, a_bar) predicted to lead to u
                 while j >= 0:
@@ -117,7 +116,6 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                 break
             s = s2
     size_arr[0] = size
-    counters += tally
 
 
 class Learner:

@@ -8,9 +8,8 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step,
-                                   episode_start, greedy_lowest, next_action,
-                                   start_situation, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
+                                   greedy_lowest, kernel, next_action, start_situation, value)
 
 REPLACING, ACCUMULATING = 0, 1
 TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
@@ -26,7 +25,7 @@ def clear_traces(e, traced, in_trace, n_traced):
     return 0
 
 
-@njit(cache=True, nogil=True)  # nogil: runs of one workflow share a process
+@kernel
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
