@@ -31,19 +31,37 @@ def long_table(tables):
                            kind="stable").reset_index(drop=True)
 
 
-def interval(values, confidence, resamples, method, seed):
-    """(low, high) of the bootstrap interval of the mean; NaN for fewer than 2."""
-    x = np.asarray(values, dtype=float)
-    if x.size < 2:
-        return float("nan"), float("nan")
-    if np.all(x == x[0]):
-        return float(x[0]), float(x[0])
+def intervals(samples, confidence, resamples, method, seed):
+    """(low, high) of the bootstrap interval of the mean of each sample; NaN
+    for fewer than 2 values.  Every sample is resampled from the same seed, so
+    its interval does not depend on the others: samples of one size go through
+    scipy in one vectorised call, which draws the same resamples as one call
+    per sample would."""
+    out = [(float("nan"), float("nan"))] * len(samples)
+    by_size = {}
+    for k, x in enumerate(samples):
+        if x.size >= 2 and np.all(x == x[0]):
+            out[k] = (float(x[0]), float(x[0]))
+        elif x.size >= 2:
+            by_size.setdefault(x.size, []).append(k)
+    if not by_size:
+        return out
     from scipy import stats  # 0.3 s to import: only where an interval is drawn
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        r = stats.bootstrap((x,), np.mean, n_resamples=resamples, confidence_level=confidence,
-                            method=method, rng=np.random.default_rng(seed))
-    return float(r.confidence_interval.low), float(r.confidence_interval.high)
+    for ks in by_size.values():
+        for chunk in range(0, len(ks), BATCH):
+            batch = ks[chunk:chunk + BATCH]
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                r = stats.bootstrap((np.stack([samples[k] for k in batch]),), np.mean, axis=-1,
+                                    vectorized=True, n_resamples=resamples,
+                                    confidence_level=confidence, method=method,
+                                    rng=np.random.default_rng(seed))
+            for k, low, high in zip(batch, r.confidence_interval.low, r.confidence_interval.high):
+                out[k] = (float(low), float(high))
+    return out
+
+
+BATCH = 100  # samples per scipy call: 100 x resamples x n means in memory at once
 
 
 def summary(long, confidence=0.95, resamples=10_000, method="percentile", seed=0):
@@ -55,13 +73,13 @@ def summary(long, confidence=0.95, resamples=10_000, method="percentile", seed=0
                              value_vars=list(COUNTER_COLUMNS),
                              var_name="metric", value_name="value")
     both = pd.concat([long[counters.columns], counters], ignore_index=True)
-    rows = []
     keys = ["variant", "regime", "algo", "episode", "metric"]
-    for key, group in both.groupby(keys, sort=True):
-        x = group["value"].dropna().to_numpy(dtype=float)
-        low, high = interval(x, confidence, resamples, method, seed)
-        rows.append({**dict(zip(keys, key)), "n": x.size,
-                     "mean": x.mean() if x.size else np.nan,
-                     "std": x.std(ddof=1) if x.size > 1 else np.nan,
-                     "ci_low": low, "ci_high": high})
+    groups = [(key, group["value"].dropna().to_numpy(dtype=float))
+              for key, group in both.groupby(keys, sort=True)]
+    cis = intervals([x for _, x in groups], confidence, resamples, method, seed)
+    rows = [{**dict(zip(keys, key)), "n": x.size,
+             "mean": x.mean() if x.size else np.nan,
+             "std": x.std(ddof=1) if x.size > 1 else np.nan,
+             "ci_low": low, "ci_high": high}
+            for (key, x), (low, high) in zip(groups, cis)]
     return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))

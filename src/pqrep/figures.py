@@ -72,7 +72,7 @@ def log_x(ax, base):
     are mathtext, which costs most of a figure's drawing time."""
     ax.set_xscale("log", base=base)
     ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
-    ax.xaxis.set_minor_formatter(ticker.NullFormatter())
+    ax.xaxis.set_minor_locator(ticker.NullLocator())  # unlabelled minor ticks: drawing time
 
 
 def log2_episodes(ax, xlabel="learning episodes"):
@@ -133,7 +133,8 @@ def maps_figure(rows, n_d, n_theta, title):
 
 def ablation_figure(summary, long, curves, regimes, metrics, title):
     """A family of variants side by side: rows metrics, columns regimes; one
-    curve per (variant, algo) of `curves`, colour by variant, style by algo."""
+    curve per (variant, algo) of `curves`, colour by variant, style by algo
+    (a family of one variant beside the paper's: colour by algo, style by variant)."""
     fig, axes = subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
                          squeeze=False)
     variants = list(dict.fromkeys(v for v, _ in curves))
@@ -145,9 +146,13 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
             ax = axes[r, c]
             for variant, algo in curves:
                 v = variants.index(variant)
-                color = cmap(0.9 * v / max(1, len(variants) - 1))
+                if len(variants) <= 2:
+                    color, style = COLORS.get(algo), styles[v % len(styles)]
+                else:
+                    color = cmap(0.9 * v / max(1, len(variants) - 1))
+                    style = styles[algos.index(algo) % len(styles)]
                 curve(ax, summary, long, variant, regime, algo, metric,
-                      f"{variant} {LABELS.get(algo, algo)}", color, styles[algos.index(algo) % len(styles)])
+                      f"{variant} {LABELS.get(algo, algo)}", color, style)
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)
@@ -250,7 +255,7 @@ def scale_figure(table, title):
             log_x(ax, 10)
             ax.set_yscale("log", base=2 if column == "episodes_to_90" else 10)
             ax.yaxis.set_major_formatter(ticker.FuncFormatter(lambda y, _: f"{y:g}"))
-            ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+            ax.yaxis.set_minor_locator(ticker.NullLocator())
             ax.set_xlabel("states")
             ax.set_ylabel(label)
             ax.set_title(f"{regime}", fontsize=9)
