@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (STEPS, env_step, episode_start, kernel, next_action,
+from pqrep.learners.common import (BACKUPS, STEPS, env_step, episode_start, kernel, next_action,
                                    start_situation, value, write)
 
 
@@ -118,6 +118,7 @@ def spatial_propagation(Q, promotable, cell, u, b, n_theta, rho, threshold,
     width = rho.shape[0]
     R = width // 2
     row_width = n_theta + 2 * R
+    n_promoted = 0
     for di in range(width):
         # the row's (di, -R) neighbour; unsigned indices, free of numba's
         # negative-index wraparound, let the scan below run in vector registers
@@ -129,14 +130,19 @@ def spatial_propagation(Q, promotable, cell, u, b, n_theta, rho, threshold,
         if n_higher == 0:
             continue
         for k in range(width):
-            f = rho[di, k]
-            if f * q > promotable[b, first + np.uint64(k)]:
+            fq = rho[di, k] * q
+            if fq > promotable[b, first + np.uint64(k)]:
                 n = u + (di - R) * n_theta + k - R
                 v_before = value(Q, n)
-                pq_write(Q, promotable, cell, n, b, f * q, positive, counters)
-                if value(Q, n) - v_before > threshold:
+                # a promotion raises Q(n, b): never a decrease, and V(n) rose
+                # by fq - v_before when that is positive
+                Q[n, b] = fq
+                promotable[b, first + np.uint64(k)] = fq
+                n_promoted += 1
+                if fq - v_before > threshold:
                     rose[n_rose] = n
                     n_rose += 1
+    counters[BACKUPS] += n_promoted
     return n_rose
 
 
@@ -154,7 +160,9 @@ def temporal_propagation(Q, promotable, cell, m, alpha, gamma, threshold, head, 
         pq_write(Q, promotable, cell, p, c, old + alpha * (pr[k] + gamma * value(Q, m) - old),
                  positive, counters)
         if abs(Q[p, c] - old) > threshold:
-            q_tail = push(queue, q_head, q_tail, p, c, value(Q, p) - v_before > threshold)
+            # V(p) rose by Q(p, c) - v_before when that is positive (a lower
+            # Q(p, c) cannot raise it)
+            q_tail = push(queue, q_head, q_tail, p, c, Q[p, c] - v_before > threshold)
         k = link[k]
     return q_tail
 
