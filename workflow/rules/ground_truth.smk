@@ -14,6 +14,8 @@ rule ground_truth:
         require_positive=lambda w: VARIANTS[w.variant]["ground_truth"]["require_positive"],
         code=CODE["ground_truth"],
     cache: "omit-software"
+    # first: every variant's runs wait on it, the largest grids the longest
+    priority: 1
     log:
         "logs/ground_truth/{variant}.log",
     run:
