@@ -43,26 +43,31 @@ def kernel_run(task, truth, algo, regime, epsilon):
     return time.perf_counter() - t0, counters
 
 
-def twin_ratio(task, truth, algo, twin, n_episodes, teacher_share):
-    """Kernel and twin on the same scripted episodes; only the learning is timed."""
+def twin_ratio(task, truth, algo, twin, n_episodes, teacher_share, repeats):
+    """Kernel and twin on the same scripted episodes; only the learning is
+    timed.  Medians of `repeats` runs of each (the twin once when a run of it
+    takes over 5 s)."""
     starts, actions = scripted_experience(task, truth, n_episodes, 200, 0, teacher_share)
     p = P.learner_params(algo, {})
     S, A = task.next.shape
     positive = truth["Q"] > 0
     script = script_arrays(starts, actions)
-    times = []
-    for _ in range(2):  # the first call compiles or loads from cache
+    kernel_times, twin_times = [], []
+    for k in range(repeats + 1):  # the first call compiles or loads from cache
         learner = make_learner(algo, task, p)
         Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
         t0 = time.perf_counter()
         learner.episodes(len(starts), Q, positive, counters, np.zeros(1, dtype=np.uint64), 0, 0.0,
                          truth["policy"], script)
-        times.append(time.perf_counter() - t0)
-    t0 = time.perf_counter()
-    Q_twin, _ = twin(task, p, starts, actions, positive.tolist())
-    t_twin = time.perf_counter() - t0
+        if k:
+            kernel_times.append(time.perf_counter() - t0)
+    while len(twin_times) < repeats and sum(twin_times) < 5.0:
+        t0 = time.perf_counter()
+        Q_twin, _ = twin(task, p, starts, actions, positive.tolist())
+        twin_times.append(time.perf_counter() - t0)
     assert np.max(np.abs(Q - np.array(Q_twin))) <= 1e-12
-    return t_twin / times[-1], times[-1], t_twin, counters
+    tk, tt = statistics.median(kernel_times), statistics.median(twin_times)
+    return tt / tk, tk, tt, len(twin_times), counters
 
 
 def main():
@@ -82,9 +87,10 @@ def main():
               f"{c[STEPS] / secs / 1e6:7.2f} M steps/s  {secs / c[BACKUPS] * 1e9:7.1f} ns/backup  "
               f"({c[STEPS]} steps, {c[BACKUPS]} backups)")
     for algo, twin, n, share in [("pq", pq_twin, 40, 0.8), ("qlambda", qlambda_twin, 5000, 0.2)]:
-        ratio, tk, tt, c = twin_ratio(task, truth, algo, twin, n, share)
+        ratio, tk, tt, n_twin, c = twin_ratio(task, truth, algo, twin, n, share, args.repeats)
         print(f"{algo:8s} vs twin on {n} scripted episodes ({c[STEPS]} steps, {c[BACKUPS]} backups): "
-              f"kernel {tk * 1e3:.2f} ms, twin {tt * 1e3:.0f} ms, ratio {ratio:.0f}x")
+              f"kernel {tk * 1e3:.2f} ms (median of {args.repeats}), twin {tt * 1e3:.0f} ms "
+              f"(median of {n_twin}), ratio {ratio:.0f}x")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,9 @@ mkdir -p "$dir"
 id="job$(date +%s%N)$$"
 target=$(grep -o -- "--target-jobs [^ ]*" "$jobscript" | head -n 1 || true)
 echo "$id $target" >> "$dir/submitted.log"
-setsid bash -c 'bash "$1" > "$2/$3.out" 2>&1; echo $? > "$2/$3.rc"' _ "$jobscript" "$dir" "$id" \
+# the exit code is written under a temporary name and renamed: a status query
+# must never read a created but still empty .rc file (it would say "failed")
+setsid bash -c 'bash "$1" > "$2/$3.out" 2>&1; echo $? > "$2/$3.rc.tmp"; mv "$2/$3.rc.tmp" "$2/$3.rc"' \
+    _ "$jobscript" "$dir" "$id" \
     < /dev/null > /dev/null 2>&1 &
 echo "$id"
