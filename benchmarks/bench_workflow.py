@@ -1,0 +1,79 @@
+"""Wall time of the whole workflow (issue 3), from an empty folder, and of
+`snakemake -n` on the finished folder ("Nothing to be done").
+
+    .venv/bin/python benchmarks/bench_workflow.py [--repeats 3] [--cores 2]
+                                                  [--configs paper issue3 default]
+
+The configs: `paper`, config/config.yaml without ablation families (the paper's
+own DAG); `issue3`, with only the paper's two ablations (beta, switches);
+`default`, config/config.yaml as it is.  Each run is a fresh temporary folder
+with the default workflow profile, as `make replicate` runs it; the numba cache
+is the repository's (the kernels compiled once, as after `make setup`).
+Prints every run's time and the median.
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
+FAMILIES = {"paper": [], "issue3": ["beta", "switches"], "default": None}
+
+
+def config_file(name, folder):
+    """config/config.yaml with only the families of `name` (None: all)."""
+    if FAMILIES[name] is None:
+        return ROOT / "config" / "config.yaml"
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["ablations"] = {k: v for k, v in config["ablations"].items() if k in FAMILIES[name]}
+    path = Path(folder) / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
+    return path
+
+
+def timed(workdir, config, cores, *args):
+    cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
+           "--workflow-profile", str(ROOT / "profiles" / "default"), "--cores", str(cores),
+           "-q", *args, "--config", f"file={config}"]
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache")}
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    seconds = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"bench_workflow: {' '.join(cmd)} failed:\n{p.stderr[-3000:]}")
+    return seconds, p.stdout + p.stderr
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--configs", nargs="+", default=list(FAMILIES), choices=list(FAMILIES))
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="pqrep-bench-") as scratch:
+        for name in args.configs:
+            config = config_file(name, scratch)
+            runs, dry = [], []
+            for k in range(args.repeats):
+                workdir = Path(scratch) / f"{name}-{k}"
+                runs.append(timed(workdir, config, args.cores)[0])
+                print(f"{name}: run {k + 1}: {runs[-1]:.1f} s", flush=True)
+            for k in range(args.repeats):
+                seconds, out = timed(workdir, config, args.cores, "-n")
+                if "Nothing to be done" not in out:
+                    sys.exit(f"bench_workflow: -n on a finished {name} run has work left:\n{out[-2000:]}")
+                dry.append(seconds)
+            print(f"{name}: from empty {statistics.median(runs):.1f} s (median of {len(runs)}: "
+                  f"{', '.join(f'{t:.1f}' for t in runs)}); -n on the finished folder "
+                  f"{statistics.median(dry):.2f} s ({', '.join(f'{t:.2f}' for t in dry)})", flush=True)
+
+
+if __name__ == "__main__":
+    main()
