@@ -27,9 +27,8 @@ def sp_once(Q, u, b, beta, task, threshold=1e-3):
     promotable = promotable_table(Q, task.terminal, n_d, n_theta, R)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rose = np.zeros(rho.size + 1, dtype=np.int64)
-    positive = np.ones_like(Q, dtype=bool)
     n = spatial_propagation(Q, promotable, promotable_cells(n_d, n_theta, R), u, b, n_theta,
-                            rho, threshold, positive, counters, rose, 0)
+                            rho, threshold, counters, rose, 0)
     # the table beside Q follows every write
     assert np.array_equal(promotable, promotable_table(Q, task.terminal, n_d, n_theta, R))
     return rose[:n], counters

@@ -84,7 +84,7 @@ def reducing_factor(beta, dist):
 # so the scan runs in vector registers.  Every write of Q in PQ updates it.
 
 def promotable_cells(n_d, n_theta, R):
-    """cell[s]: the index of grid state s in a row of the promotable table."""
+    """cell[s]: where grid state s sits in one action's (flattened) table."""
     i, j = np.divmod(np.arange(n_d * n_theta), n_theta)
     return ((i + R) * (n_theta + 2 * R) + j + R).astype(np.int64)
 
@@ -108,7 +108,7 @@ def pq_write(Q, promotable, cell, s, a, new, positive, counters):
 
 @njit(cache=True, inline="always")
 def spatial_propagation(Q, promotable, cell, u, b, n_theta, rho, threshold,
-                        positive, counters, rose, n_rose):
+                        counters, rose, n_rose):
     """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
     neighbours taken row by row.  States whose V rose by more than threshold
     are appended to `rose`."""
@@ -204,7 +204,7 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
             n_rose = 1
         if spatial:
             n_rose = spatial_propagation(Q, promotable, cell, u, b, n_theta, rho,
-                                         threshold, positive, counters, rose, n_rose)
+                                         threshold, counters, rose, n_rose)
         if temporal:
             for k in range(n_rose):
                 q_tail = temporal_propagation(Q, promotable, cell, rose[k], alpha, gamma,
