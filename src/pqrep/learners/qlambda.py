@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
-                                   greedy_lowest, kernel, next_action, start_situation, value)
+                                   kernel, next_action, start_situation, value)
 
 REPLACING, ACCUMULATING = 0, 1
 TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
@@ -17,11 +17,11 @@ TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
 
 @njit(cache=True, inline="always")
 def clear_traces(e, traced, in_trace, n_traced):
+    """Zero the traces of the n_traced listed pairs and empty the list."""
     for k in range(n_traced):
-        x = traced[k]
-        for b in range(N_ACTIONS):
-            e[x, b] = 0.0
-        in_trace[x] = False
+        x, b = traced[k] // N_ACTIONS, traced[k] % N_ACTIONS
+        e[x, b] = 0.0
+        in_trace[x, b] = False
     return 0
 
 
@@ -30,6 +30,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
                  script_starts, script_actions, script_offsets):
+    """Figure 7.14 of Sutton & Barto.  The pairs with a trace are listed in
+    traced[:n_traced] (as s * N_ACTIONS + a), so an update visits only them."""
     steps, backups, decreases = 0, 0, 0  # kept local: array counters cost 30 ns a write
     for ep in range(n_episodes):
         n_traced = 0
@@ -41,41 +43,40 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
             steps += 1
             done = s2 < 0 or terminal[s2] or t + 1 == length
-            # choose a' from s'; a* <- argmax_b Q(s', b), a' if it ties
-            a2, a_star = -1, -1
+            v2 = value(Q, s2)  # = Q(s', a*), a* <- argmax_b Q(s', b)
+            # choose a' from s'; it is a* (a' if it ties) exactly when Q(s', a') = V(s')
+            a2, greedy = -1, False
             if not done:
                 a2 = next_action(Q, s2, ep, t + 1, regime, epsilon, teacher, rng,
                                  script_actions, script_offsets)
-                a_star = a2 if Q[s2, a2] == value(Q, s2) else greedy_lowest(Q, s2)
-            # delta <- r + gamma Q(s', a*) - Q(s, a), and Q(s', a*) = V(s')
-            delta = r + gamma * value(Q, s2) - Q[s, a]
+                greedy = Q[s2, a2] == v2
+            # delta <- r + gamma Q(s', a*) - Q(s, a)
+            delta = r + gamma * v2 - Q[s, a]
             if trace == REPLACING:
                 for b in range(N_ACTIONS):
-                    e[s, b] = 0.0
+                    e[s, b] = 0.0  # a pair zeroed here stays listed, skipped below
                 e[s, a] = 1.0
             else:
                 e[s, a] += 1.0
-            if not in_trace[s]:
-                in_trace[s] = True
-                traced[n_traced] = s
+            if not in_trace[s, a]:
+                in_trace[s, a] = True
+                traced[n_traced] = s * N_ACTIONS + a
                 n_traced += 1
             # for all traced (s, a): Q <- Q + alpha delta e
             for k in range(n_traced):
-                x = traced[k]
-                for b in range(N_ACTIONS):
-                    if e[x, b] != 0.0:  # a counted write, as common.write
-                        new = Q[x, b] + alpha * delta * e[x, b]
-                        decreases += new < Q[x, b] and positive[x, b]
-                        Q[x, b] = new
-                        backups += 1
+                x, b = traced[k] // N_ACTIONS, traced[k] % N_ACTIONS
+                if e[x, b] != 0.0:  # a counted write, as common.write
+                    new = Q[x, b] + alpha * delta * e[x, b]
+                    decreases += new < Q[x, b] and positive[x, b]
+                    Q[x, b] = new
+                    backups += 1
             if done:
                 clear_traces(e, traced, in_trace, n_traced)
                 break
             # traces decay after a greedy action, are cut after an exploratory one
-            if naive or a2 == a_star:
+            if naive or greedy:
                 for k in range(n_traced):
-                    for b in range(N_ACTIONS):
-                        e[traced[k], b] *= gamma * lam
+                    e[traced[k] // N_ACTIONS, traced[k] % N_ACTIONS] *= gamma * lam
             else:
                 n_traced = clear_traces(e, traced, in_trace, n_traced)
             s, a = s2, a2
@@ -92,8 +93,8 @@ class Learner:
         self.task, self.p = task, params
         self.trace = TRACE_CODES[params["trace"]]
         self.e = np.zeros((S, A), dtype=np.float64)
-        self.traced = np.zeros(S, dtype=np.int64)
-        self.in_trace = np.zeros(S, dtype=bool)
+        self.traced = np.zeros(S * A, dtype=np.int64)  # the pairs with a trace, s * A + a
+        self.in_trace = np.zeros((S, A), dtype=bool)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
@@ -103,5 +104,5 @@ class Learner:
                      self.e, self.traced, self.in_trace, *script)
 
     def memory_bytes(self):
-        """Bytes in use besides Q: the traces and the list of traced states."""
+        """Bytes in use besides Q: the traces and the list of traced pairs."""
         return self.e.nbytes + self.traced.nbytes + self.in_trace.nbytes
