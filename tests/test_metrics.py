@@ -59,3 +59,20 @@ def test_ground_truth_scores_perfectly(paper_task, paper_truth):
     m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal)
     assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
                  "acc_optimal": 1.0, "acc_semi": 1.0}
+
+
+def test_snapshots_measured_at_once_as_one_by_one():
+    """run_rows measures all snapshots of a run in one pass: the same values,
+    bit for bit, as metrics() on each table, NaN included (an empty snapshot)."""
+    from pqrep.metrics import METRICS, snapshot_metrics
+    Qh, Q_true, V_true, terminal = hand_case()
+    rng = np.random.default_rng(3)
+    Q = np.stack([np.zeros_like(Qh), Qh, Qh + rng.normal(0, 30, Qh.shape), Q_true])
+    together = snapshot_metrics(Q, Q_true, V_true, terminal)
+    for k in range(len(Q)):
+        alone = metrics(Q[k], Q_true, V_true, terminal)
+        for name in METRICS:
+            a, b = together[name][k], alone[name]
+            assert (math.isnan(a) and math.isnan(b)) or a == b, (k, name)
+    assert math.isnan(together["value_error"][0]) and together["pct_learned"][0] == 0
+    assert together["acc_optimal"][3] == 1.0 and together["value_error_all"][3] == 0.0

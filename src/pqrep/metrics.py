@@ -6,32 +6,42 @@ OPTIMAL_TOL = 1e-9
 SEMI_OPTIMAL = 0.9  # semi-optimal: Q* of the chosen action >= 90% of V*
 
 
-def _mean_relative_error(Qh, Q_true, states):
-    q, qt = Qh[states], Q_true[states]
-    pos = qt > 0
-    if not pos.any():
-        return float("nan")
-    return float(np.mean(np.abs(q[pos] - qt[pos]) / qt[pos]))
+def _mean_relative_errors(errors, keep):
+    """Per snapshot, the mean of errors[k] where keep[k] (NaN where none is kept)."""
+    return [float(np.mean(e[m])) if m.any() else float("nan") for e, m in zip(errors, keep)]
 
 
-def _share(mask):
-    return float(mask.mean()) if mask.size else float("nan")
+def _shares(masks, counts):
+    return [float(m.sum() / n) if n else float("nan") for m, n in zip(masks, counts)]
+
+
+def snapshot_metrics(Q, Q_true, V_true, terminal):
+    """The measures of each snapshot Q[k] (Q: [K, S, A]), as lists over k.
+    Relative errors are taken over the pairs with Q* > 0 of non-terminal
+    states, in state-then-action order."""
+    K, S, A = Q.shape
+    N = ~terminal
+    V_hat = Q.max(axis=2)
+    learned = N & (V_hat > 0)  # [K, S]: V(s) > 0
+    pairs = np.flatnonzero((N[:, None] & (Q_true > 0)).ravel())  # (s, a) with Q* > 0, s in N
+    qt = Q_true.ravel()[pairs]
+    errors = np.abs(Q.reshape(K, S * A)[:, pairs] - qt) / qt  # [K, pairs]
+    a_hat = Q.argmax(axis=2)  # ties to the lowest index
+    q_chosen = np.take_along_axis(Q_true[None], a_hat[:, :, None], axis=2)[:, :, 0]  # Q*(s, a_hat)
+    n_learned = learned.sum(axis=1)
+    return {
+        "pct_learned": [n / int(N.sum()) for n in n_learned.tolist()],
+        "value_error": _mean_relative_errors(errors, learned[:, pairs // A]),
+        "value_error_all": _mean_relative_errors(errors, np.ones_like(errors, dtype=bool)),
+        "acc_optimal": _shares(learned & (q_chosen >= V_true - OPTIMAL_TOL), n_learned),
+        "acc_semi": _shares(learned & (q_chosen >= SEMI_OPTIMAL * V_true), n_learned),
+    }
 
 
 def metrics(Qh, Q_true, V_true, terminal):
-    """pct_learned, value errors (figs. 5, 9) and decision accuracies (figs. 7, 10)."""
-    N = np.flatnonzero(~terminal)
-    learned = N[Qh[N].max(axis=1) > 0]  # V(s) > 0
-    a_hat = np.argmax(Qh[learned], axis=1)  # ties to the lowest index
-    q_chosen = Q_true[learned, a_hat]
-    v = V_true[learned]
-    return {
-        "pct_learned": learned.size / N.size,
-        "value_error": _mean_relative_error(Qh, Q_true, learned),
-        "value_error_all": _mean_relative_error(Qh, Q_true, N),
-        "acc_optimal": _share(q_chosen >= v - OPTIMAL_TOL),
-        "acc_semi": _share(q_chosen >= SEMI_OPTIMAL * v),
-    }
+    """pct_learned, value errors (figs. 5, 9) and decision accuracies (figs. 7, 10)
+    of one Q table."""
+    return {name: values[0] for name, values in snapshot_metrics(Qh[None], Q_true, V_true, terminal).items()}
 
 
 COUNTERS = ("steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
@@ -40,8 +50,6 @@ RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
 
 def run_rows(run, Q_true, V_true, terminal):
     """One row per checkpoint of a run's snapshots: its counters and metrics."""
-    rows = []
-    for k, episode in enumerate(run["episodes"]):
-        m = metrics(run["Q"][k], Q_true, V_true, terminal)
-        rows.append([int(episode), *(run[c][k].item() for c in COUNTERS), *(m[c] for c in METRICS)])
-    return rows
+    m = snapshot_metrics(run["Q"], Q_true, V_true, terminal)
+    return [[int(episode), *(run[c][k].item() for c in COUNTERS), *(m[c][k] for c in METRICS)]
+            for k, episode in enumerate(run["episodes"])]
