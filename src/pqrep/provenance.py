@@ -41,27 +41,41 @@ def sha256(path):
 _FINGERPRINTS = {}  # (file, its stat) -> fingerprint: the jobs of one process read the same tables
 
 
+def _stat_key(path):
+    st = os.stat(path)
+    return (os.path.abspath(path), st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+
+
 def fingerprint(path):
     """sha256 of the content without CPU-time measurements (see the module doc)."""
-    st = os.stat(path)
-    key = (os.path.abspath(path), st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+    key = _stat_key(path)
     if key not in _FINGERPRINTS:
         _FINGERPRINTS[key] = _fingerprint(Path(path))
     return _FINGERPRINTS[key]
+
+
+def save_npz(path, arrays):
+    """io.save_npz, and the file's fingerprint taken from the arrays in memory:
+    the next job of this process that reads it need not read it twice."""
+    io.save_npz(path, arrays)
+    _FINGERPRINTS[_stat_key(path)] = _npz_fingerprint(arrays)
+
+
+def _npz_fingerprint(arrays):
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        if name != TIMING:
+            a = np.ascontiguousarray(arrays[name])
+            h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
+            h.update(a.tobytes())
+    return h.hexdigest()
 
 
 def _fingerprint(path):
     if path.name.startswith(TIMING_FIGURES) and path.suffix in (".png", ".pdf"):
         return "drawn-against-cpu-seconds:" + path.name
     if path.suffix == ".npz":
-        arrays = io.load_npz(path)
-        h = hashlib.sha256()
-        for name in sorted(arrays):
-            if name != TIMING:
-                a = np.ascontiguousarray(arrays[name])
-                h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
-                h.update(a.tobytes())
-        return h.hexdigest()
+        return _npz_fingerprint(io.load_npz(path))
     if path.suffix == ".csv":
         lines = path.read_text().splitlines()
         header = lines[0].split(",") if lines else []

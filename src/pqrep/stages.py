@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pqrep import io
+from pqrep import io, provenance
 from pqrep.task import make_task
 
 # Each stage imports what it alone needs (numba, pandas, scipy, matplotlib):
@@ -39,7 +39,7 @@ def ground_truth(out, task_params, gamma, require_positive, code):
     params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
     task = make_task(**task_params)
     truth = solve(task, gamma, require_positive)
-    io.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
+    provenance.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
                       **truth, "params": params_array(params)})
 
 
@@ -78,7 +78,7 @@ def learn(truth_path, out, spec, log=None, threads=1):
 
     result = run(task, truth, algo, params, spec["regime"], spec["epsilon"], spec["seed"],
                  checkpoints, progress=progress)
-    io.save_npz(out, {**result, "params": params_array(spec)})
+    provenance.save_npz(out, {**result, "params": params_array(spec)})
 
 
 def run_metrics(run_path, truth_path, out):
