@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)  # fixed date of every member of an .npz
+_UMASK = os.umask(0o022)  # read once, at import (os.umask sets it too)
+os.umask(_UMASK)
 
 
 class ArtefactError(Exception):
@@ -21,6 +23,7 @@ def _atomic(path, write):
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # as open() would make it, not mkstemp's 0600
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()
