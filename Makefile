@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate test setup clean
+.PHONY: replicate beyond test setup clean
 
 setup: $(STAMP)
 
@@ -19,8 +19,14 @@ replicate: $(STAMP)
 	$(VENV)/bin/snakemake --cores $(CORES)
 	$(VENV)/bin/snakemake --report results/report.html
 
+# the studies beyond the paper (config/beyond.yaml) in a folder of their own:
+# beyond/results/, beyond/results/report.html
+beyond: $(STAMP)
+	$(VENV)/bin/snakemake -s $(CURDIR)/Snakefile --directory beyond --cores $(CORES) --config file=$(CURDIR)/config/beyond.yaml
+	$(VENV)/bin/snakemake -s $(CURDIR)/Snakefile --directory beyond --config file=$(CURDIR)/config/beyond.yaml --report results/report.html
+
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest
 
 clean:
-	rm -rf results logs .snakemake
+	rm -rf results logs .snakemake beyond

@@ -2,11 +2,12 @@
 `snakemake -n` on the finished folder ("Nothing to be done").
 
     .venv/bin/python benchmarks/bench_workflow.py [--repeats 3] [--cores 2]
-                                                  [--configs paper issue3 default]
+                                                  [--configs paper default beyond]
 
 The configs: `paper`, config/config.yaml without ablation families (the paper's
-own DAG); `issue3`, with only the paper's two ablations (beta, switches);
-`default`, config/config.yaml as it is.  Each run is a fresh temporary folder
+own DAG); `default`, config/config.yaml as it is (the paper and its two
+ablations, beta and switches: what `make replicate` runs); `beyond`,
+config/beyond.yaml (the studies beyond the paper: `make beyond`).  Each run is a fresh temporary folder
 with the default workflow profile, as `make replicate` runs it; the numba cache
 is the repository's (the kernels compiled once, as after `make setup`).
 Prints every run's time and the median.
@@ -24,15 +25,15 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
-FAMILIES = {"paper": [], "issue3": ["beta", "switches"], "default": None}
+CONFIGS = ("paper", "default", "beyond")
 
 
 def config_file(name, folder):
-    """config/config.yaml with only the families of `name` (None: all)."""
-    if FAMILIES[name] is None:
-        return ROOT / "config" / "config.yaml"
+    """The config file of `name` (see the module doc)."""
+    if name != "paper":
+        return ROOT / "config" / ("config.yaml" if name == "default" else "beyond.yaml")
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    config["ablations"] = {k: v for k, v in config["ablations"].items() if k in FAMILIES[name]}
+    config["ablations"] = {}
     path = Path(folder) / f"{name}.yaml"
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path
@@ -55,7 +56,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--cores", type=int, default=2)
-    ap.add_argument("--configs", nargs="+", default=list(FAMILIES), choices=list(FAMILIES))
+    ap.add_argument("--configs", nargs="+", default=list(CONFIGS), choices=CONFIGS)
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="pqrep-bench-") as scratch:
         for name in args.configs:

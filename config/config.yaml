@@ -62,7 +62,8 @@ bootstrap:          # the 95% interval over seeds in summary.csv
 # variant's own runs of the same learners (so beta 0.2, the paper's value, and
 # PQ with both propagations are not run twice).  Each variant overrides
 # parameters by dotted path and gets its own ground truth, runs and rows in the
-# tables.  Add a family here to add an ablation: no code to edit.
+# tables.  Add a family here to add an ablation: no code to edit.  The
+# studies beyond the paper are the families of config/beyond.yaml (make beyond).
 ablations:
   beta:
     algos: [pq]
@@ -74,33 +75,3 @@ ablations:
     algos: [pq_sp, pq_tp]
     variants:
       switches: {}
-  baselines:        # beyond the paper (SPEC 3.3): model-based learners beside PQ and Q(lambda)
-    algos: [q, dyna_q, psweep]
-    reference: [pq, qlambda]
-    variants:
-      baselines: {}
-  psweep_inf:       # prioritized sweeping backing up until its queue is empty, as PQ does
-    algos: [psweep]
-    reference: [pq]
-    variants:
-      psweep_inf: {learners.psweep.n: .inf}
-  noise:            # the paper's own named limit (section 4): transitions that slip
-    algos: [pq, qlambda, dyna_q, psweep]
-    regimes: [directed]
-    variants:
-      slip_0.05: {task.slip: 0.05}
-      slip_0.1: {task.slip: 0.1}
-      slip_0.2: {task.slip: 0.2}
-  continuous:       # what the discretisation alone costs: the true (d, theta) evolves, the learner sees its bin
-    algos: [pq, qlambda]
-    variants:
-      continuous: {task.dynamics: continuous}
-  scale:            # cost against the number of states: 1, 2 and 4 times the paper's resolution
-    algos: [pq, qlambda, q, dyna_q, psweep]
-    regimes: [directed]
-    seeds: [0, 1, 2]
-    variants:
-      scale_x1: {}
-      scale_x2: {task.d_bin: 2.5, task.theta_bin: 0.5}
-      # 200 of the 160,000 states cannot avoid failure (V* <= 0) at this resolution
-      scale_x4: {task.d_bin: 1.25, task.theta_bin: 0.25, ground_truth.require_positive: false}

@@ -80,6 +80,13 @@ def test_unmeasured_when_the_run_is_missing():
     assert verdict(3, {("self", "pq", "value_error"): {5120: 0.05}}) == K.UNMEASURED
 
 
+def test_beyond_claims_point_to_their_config_when_not_run():
+    t = K.table(summary({("self", "pq", "value_error"): {5120: 0.05}}), STATES).set_index("id")
+    assert (t.loc[7:11, "verdict"] == K.UNMEASURED).all()
+    assert t.loc[7:11, "measured"].str.contains("config/beyond.yaml").all()
+    assert t.loc[3, "verdict"] == K.UNMEASURED and t.loc[3, "measured"] == ""
+
+
 def test_measured_text_and_markdown():
     t = K.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES)
     row = t.set_index("id").loc[1]

@@ -65,3 +65,16 @@ def test_random_stream_is_splitmix64():
         assert uniform(rng) == (z >> 11) * 2.0 ** -53
     counts = np.bincount([randint(rng, 3) for _ in range(30_000)], minlength=3)
     assert counts.min() > 9_500
+
+
+def test_beyond_config_is_the_default_config_with_other_families():
+    """config/beyond.yaml gives only its families; every other parameter must
+    come out as config/config.yaml's (its values are the schema's defaults)."""
+    from pqrep import config as C
+    from workflow_helpers import ROOT
+    paper = C.load(ROOT / "config" / "config.yaml")
+    beyond = C.load(ROOT / "config" / "beyond.yaml")
+    assert {k: v for k, v in paper.items() if k != "ablations"} == \
+        {k: v for k, v in beyond.items() if k != "ablations"}
+    assert sorted(paper["ablations"]) == ["beta", "switches"]
+    assert sorted(beyond["ablations"]) == ["baselines", "continuous", "noise", "psweep_inf", "scale"]

@@ -13,6 +13,7 @@ import pandas as pd
 from pqrep.config import PAPER
 
 HOLDS, PARTLY, FAILS, UNMEASURED = "holds", "partly", "does not hold", "not measured"
+BEYOND_FIRST = 7  # claims 7 on judge the families of config/beyond.yaml, not the paper
 COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule")
 
 
@@ -237,7 +238,7 @@ CLAIMS = [
     (4, "fig7", "Self-learning: PQ beats Q(lambda) on optimal and on semi-optimal accuracy", claim_4),
     (5, "fig8-10", "Directed: PQ reaches high accuracy and low value error within tens of episodes", claim_5),
     (6, "section 2.2", "PQ's Q values of non-failed actions rise monotonically toward the optimum", claim_6),
-    # beyond the paper (issue 7): not the paper's claims, but what a reader asks next
+    # beyond the paper (issue 7, config/beyond.yaml): not the paper's claims, but what a reader asks next
     (7, "ablation_baselines", "Beyond the paper: PQ learns values better than prioritized sweeping, per episode", claim_7),
     (8, "compute_baselines", "Beyond the paper: PQ is better than prioritized sweeping per backup too", claim_8),
     (9, "sweep_noise", "Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's named limit", claim_9),
@@ -251,6 +252,8 @@ def table(summary, states):
     rows = []
     for cid, figure, words, judge in CLAIMS:
         episode, measured, verdict, rule = judge(summary, states)
+        if verdict == UNMEASURED and cid >= BEYOND_FIRST:
+            measured = "not run by this config: its family is in config/beyond.yaml (make beyond)"
         rows.append({"id": cid, "figure": figure, "claim": words,
                      "episode": "" if episode is None else int(episode),
                      "measured": measured, "verdict": verdict, "rule": rule})
