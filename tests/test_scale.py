@@ -42,7 +42,7 @@ def test_table_from_a_hand_made_summary():
 def test_memory_of_the_table_learners(small_task):
     S_, A = small_task.next.shape  # 400 states
     ql = make_learner("qlambda", small_task, P.learner_params("qlambda", {}))
-    assert ql.memory_bytes() == S_ * A * 8 + S_ * 8 + S_  # traces, traced list, in-trace flags
+    assert ql.memory_bytes() == S_ * A * 8 + S_ * A * 8 + S_ * A  # traces, traced pairs, in-trace flags
     dq = make_learner("dyna_q", small_task, P.learner_params("dyna_q", {}))
     assert dq.memory_bytes() == 2 * S_ * A * 8 + 2 * S_ * 8  # model (r, s'), taken bits, observed
 
