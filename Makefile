@@ -21,9 +21,10 @@ replicate: $(STAMP)
 
 # the studies beyond the paper (config/beyond.yaml) in a folder of their own:
 # beyond/results/, beyond/results/report.html
+BEYOND := -s $(CURDIR)/Snakefile --directory beyond --config file=$(CURDIR)/config/beyond.yaml
 beyond: $(STAMP)
-	$(VENV)/bin/snakemake -s $(CURDIR)/Snakefile --directory beyond --cores $(CORES) --config file=$(CURDIR)/config/beyond.yaml
-	$(VENV)/bin/snakemake -s $(CURDIR)/Snakefile --directory beyond --config file=$(CURDIR)/config/beyond.yaml --report results/report.html
+	$(VENV)/bin/snakemake $(BEYOND) --cores $(CORES)
+	$(VENV)/bin/snakemake $(BEYOND) --report results/report.html
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest

@@ -7,8 +7,8 @@
 The configs: `paper`, config/config.yaml without ablation families (the paper's
 own DAG); `default`, config/config.yaml as it is (the paper and its two
 ablations, beta and switches: what `make replicate` runs); `beyond`,
-config/beyond.yaml (the studies beyond the paper: `make beyond`).  Each run is a fresh temporary folder
-with the default workflow profile, as `make replicate` runs it; the numba cache
+config/beyond.yaml (the studies beyond the paper: `make beyond`).  Each run is
+a fresh temporary folder with the default workflow profile, as `make replicate` runs it; the numba cache
 is the repository's (the kernels compiled once, as after `make setup`).
 Prints every run's time and the median.
 """

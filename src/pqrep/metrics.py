@@ -6,9 +6,9 @@ OPTIMAL_TOL = 1e-9
 SEMI_OPTIMAL = 0.9  # semi-optimal: Q* of the chosen action >= 90% of V*
 
 
-def _mean_relative_errors(errors, keep):
-    """Per snapshot, the mean of errors[k] where keep[k] (NaN where none is kept)."""
-    return [float(np.mean(e[m])) if m.any() else float("nan") for e, m in zip(errors, keep)]
+def _means(samples):
+    """The mean of each sample (NaN for an empty one)."""
+    return [float(np.mean(x)) if x.size else float("nan") for x in samples]
 
 
 def _shares(masks, counts):
@@ -28,11 +28,11 @@ def snapshot_metrics(Q, Q_true, V_true, terminal):
     errors = np.abs(Q.reshape(K, S * A)[:, pairs] - qt) / qt  # [K, pairs]
     a_hat = Q.argmax(axis=2)  # ties to the lowest index
     q_chosen = np.take_along_axis(Q_true[None], a_hat[:, :, None], axis=2)[:, :, 0]  # Q*(s, a_hat)
-    n_learned = learned.sum(axis=1)
+    n_learned, n_states = learned.sum(axis=1), int(N.sum())
     return {
-        "pct_learned": [n / int(N.sum()) for n in n_learned.tolist()],
-        "value_error": _mean_relative_errors(errors, learned[:, pairs // A]),
-        "value_error_all": _mean_relative_errors(errors, np.ones_like(errors, dtype=bool)),
+        "pct_learned": [n / n_states for n in n_learned.tolist()],
+        "value_error": _means(e[m] for e, m in zip(errors, learned[:, pairs // A])),
+        "value_error_all": _means(errors),
         "acc_optimal": _shares(learned & (q_chosen >= V_true - OPTIMAL_TOL), n_learned),
         "acc_semi": _shares(learned & (q_chosen >= SEMI_OPTIMAL * V_true), n_learned),
     }

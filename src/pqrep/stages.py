@@ -40,7 +40,7 @@ def ground_truth(out, task_params, gamma, require_positive, code):
     task = make_task(**task_params)
     truth = solve(task, gamma, require_positive)
     provenance.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
-                      **truth, "params": params_array(params)})
+                              **truth, "params": params_array(params)})
 
 
 def snapshot_episodes(run):
@@ -205,9 +205,8 @@ def claims(summary_path, states, out_csv, out_md):
 
 def manifest(record_paths, truth_paths, out, about):
     """`about`: repo (the checkout), config_file and config (validated)."""
-    from pqrep.provenance import build_manifest
     repo = about["repo"]
-    m = build_manifest(record_paths, truth_paths, repo, Path(repo) / "src" / "pqrep")
+    m = provenance.build_manifest(record_paths, truth_paths, repo, Path(repo) / "src" / "pqrep")
     io.save_json(out, {"config_file": str(about["config_file"]), "config": about["config"], **m})
 
 
@@ -234,8 +233,7 @@ class job_context:
 
     def __exit__(self, kind, error, tb):
         if error is None and hasattr(self.smk.output, "prov"):
-            from pqrep.provenance import write_record
-            write_record(self.smk)
+            provenance.write_record(self.smk)
         if isinstance(error, (io.ArtefactError, ValueError, FloatingPointError)):
             print(f"pqrep: {error}", file=self.log)
         elif error is None:
@@ -268,8 +266,7 @@ class script_context:
             sys.stderr.close()
             sys.stderr = self.terminal
         if error is None and hasattr(self.smk.output, "prov"):
-            from pqrep.provenance import write_record
-            write_record(self.smk)
+            provenance.write_record(self.smk)
         if isinstance(error, (io.ArtefactError, ValueError, FloatingPointError)):
             line = f"pqrep: {error}"
             if self.log_path:

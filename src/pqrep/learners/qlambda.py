@@ -16,10 +16,16 @@ TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
 
 
 @njit(cache=True, inline="always")
+def listed_pair(traced, k):
+    """(s, a) of the k-th listed pair, kept as s * N_ACTIONS + a."""
+    return traced[k] // N_ACTIONS, traced[k] % N_ACTIONS
+
+
+@njit(cache=True, inline="always")
 def clear_traces(e, traced, in_trace, n_traced):
     """Zero the traces of the n_traced listed pairs and empty the list."""
     for k in range(n_traced):
-        x, b = traced[k] // N_ACTIONS, traced[k] % N_ACTIONS
+        x, b = listed_pair(traced, k)
         e[x, b] = 0.0
         in_trace[x, b] = False
     return 0
@@ -64,7 +70,7 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                 n_traced += 1
             # for all traced (s, a): Q <- Q + alpha delta e
             for k in range(n_traced):
-                x, b = traced[k] // N_ACTIONS, traced[k] % N_ACTIONS
+                x, b = listed_pair(traced, k)
                 if e[x, b] != 0.0:  # a counted write, as common.write
                     new = Q[x, b] + alpha * delta * e[x, b]
                     decreases += new < Q[x, b] and positive[x, b]
@@ -76,7 +82,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             # traces decay after a greedy action, are cut after an exploratory one
             if naive or greedy:
                 for k in range(n_traced):
-                    e[traced[k] // N_ACTIONS, traced[k] % N_ACTIONS] *= gamma * lam
+                    x, b = listed_pair(traced, k)
+                    e[x, b] *= gamma * lam
             else:
                 n_traced = clear_traces(e, traced, in_trace, n_traced)
             s, a = s2, a2
