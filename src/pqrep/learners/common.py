@@ -8,7 +8,7 @@ caller owns, and a run cut into chunks draws exactly the same numbers.
 import numpy as np
 from numba import njit
 
-from pqrep import task
+from pqrep import numba_cache, task
 from pqrep.task import ACTIONS, FAILURE, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
 
 SELF, DIRECTED = 0, 1  # regimes
@@ -16,6 +16,8 @@ STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
 N_COUNTERS = 3
 N_ACTIONS = len(ACTIONS)  # a compile-time constant: numba unrolls the action loops
 SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA = range(6)  # slots of Task.world()
+
+numba_cache.use_keyed_cache()  # before the first njit(cache=True) below
 
 # the task's own dynamics (SPEC section 1), compiled: one implementation for the
 # transition table and for the continuous simulation, and pqrep.task (read by
@@ -38,10 +40,12 @@ _TO_UNIT = 1.0 / 9007199254740992.0  # 2**-53
 
 
 @njit(cache=True, inline="always")
-def uniform(rng):
-    """Next float in [0, 1) of the splitmix64 stream held in rng[0]."""
-    rng[0] += _GOLDEN
-    z = rng[0]
+def peek(rng, i):
+    """The i-th next float in [0, 1) of the splitmix64 stream held in rng[0],
+    rng[0] left as it is.  splitmix64 hashes a counter, so a draw can be
+    computed before it is known whether it is taken: the behaviour policy then
+    needs no branch on random outcomes (a mispredicted branch costs more)."""
+    z = rng[0] + _GOLDEN * np.uint64(i)
     z = (z ^ (z >> _S30)) * _MIX1
     z = (z ^ (z >> _S27)) * _MIX2
     z = z ^ (z >> _S31)
@@ -49,10 +53,41 @@ def uniform(rng):
 
 
 @njit(cache=True, inline="always")
+def take(rng, n):
+    """Advance the stream past n draws."""
+    rng[0] += _GOLDEN * np.uint64(n)
+
+
+@njit(cache=True, inline="always")
+def uniform(rng):
+    """Next float in [0, 1) of the stream."""
+    x = peek(rng, 1)
+    take(rng, 1)
+    return x
+
+
+@njit(cache=True, inline="always")
+def scaled(u, n):
+    """The integer in [0, n) that the float u in [0, 1) picks."""
+    return min(np.int64(u * n), n - 1)
+
+
+@njit(cache=True, inline="always")
 def randint(rng, n):
     """Uniform integer in [0, n)."""
-    k = np.int64(uniform(rng) * n)
-    return min(k, n - 1)
+    return scaled(uniform(rng), n)
+
+
+@njit(cache=True, inline="always")
+def at(i):
+    """i >= 0 as an unsigned index: the same element, but numba then skips the
+    check for a negative index (three instructions an index in a hot loop)."""
+    return np.uint64(i)
+
+
+def flat(a):
+    """A 1-D view of the C-contiguous array a (never a copy: writes reach a)."""
+    return np.reshape(a, -1, copy=False)
 
 
 @njit(cache=True, inline="always")
@@ -81,37 +116,38 @@ def greedy_lowest(Q, s):
 
 @njit(cache=True, inline="always")
 def greedy_random(Q, s, rng):
-    """The greedy action, ties broken uniformly at random (a draw only when
-    there is a tie)."""
+    """The greedy action, ties broken uniformly at random: the k-th tied
+    action for k = randint(number of ties), a draw taken only when there is a
+    tie.  Selects, not branches (see peek)."""
     best = greedy_lowest(Q, s)
     v = Q[s, best]
     n_ties = 0
     for a in range(N_ACTIONS):
         n_ties += Q[s, a] == v
-    if n_ties == 1:
-        return best
-    k = randint(rng, n_ties)
-    for a in range(best, N_ACTIONS):
-        if Q[s, a] == v:
-            if k == 0:
-                return a
-            k -= 1
-    return best  # not reached
+    k = scaled(peek(rng, 1), n_ties)
+    take(rng, n_ties > 1)
+    pick, seen = best, 0
+    for a in range(N_ACTIONS):
+        tie = Q[s, a] == v
+        pick = a if tie and seen == k else pick
+        seen += tie
+    return pick
 
 
 @njit(cache=True, inline="always")
 def behaviour_action(Q, s, regime, epsilon, teacher, rng):
     """SPEC 3.4: with probability 1 - epsilon the greedy action (the learner's
     own in `self`, the teacher's pi*(s) in `directed`), otherwise one of the
-    other three actions uniformly."""
+    other three actions uniformly: draw u; if u >= 1 - epsilon, draw k among
+    the three.  Selects, not branches (see peek)."""
     if regime == SELF:
         g = greedy_random(Q, s, rng)
     else:
         g = teacher[s]
-    if uniform(rng) < 1.0 - epsilon:
-        return g
-    k = randint(rng, N_ACTIONS - 1)
-    return k + (k >= g)
+    explore = not (peek(rng, 1) < 1.0 - epsilon)
+    k = scaled(peek(rng, 2), N_ACTIONS - 1)
+    take(rng, 1 + explore)
+    return g + explore * (k + (k >= g) - g)
 
 
 @njit(cache=True, inline="always")
@@ -171,7 +207,7 @@ def env_step(s, a, d, theta, nxt, reward, world, rng):
     """One real step: (next state or outcome code, reward, true d, true theta)."""
     c = performed_action(a, world[SLIP], rng)
     if world[CONTINUOUS] == 0.0:
-        return nxt[s, c], reward[s, c], d, theta
+        return nxt[at(s), at(c)], reward[at(s), at(c)], d, theta
     d2, theta2 = move(d, theta, c)
     code = outcome(d2, theta2)
     if code == FAILURE:

@@ -8,37 +8,36 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
-                                   kernel, next_action, start_situation, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, at, env_step,
+                                   episode_start, flat, kernel, next_action, start_situation,
+                                   value)
 
 REPLACING, ACCUMULATING = 0, 1
 TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
 
 
 @njit(cache=True, inline="always")
-def listed_pair(traced, k):
-    """(s, a) of the k-th listed pair, kept as s * N_ACTIONS + a."""
-    return traced[k] // N_ACTIONS, traced[k] % N_ACTIONS
-
-
-@njit(cache=True, inline="always")
-def clear_traces(e, traced, in_trace, n_traced):
-    """Zero the traces of the n_traced listed pairs and empty the list."""
-    for k in range(n_traced):
-        x, b = listed_pair(traced, k)
-        e[x, b] = 0.0
-        in_trace[x, b] = False
-    return 0
+def update(Q_pairs, e, positive, p, step, backups, decreases):
+    """Q(p) <- Q(p) + step e(p), with the counters of common.write.  A pair
+    whose trace was zeroed is written unchanged (Q + 0 is Q) but not counted.
+    Selects, not branches: whether e(p) is 0 looks random."""
+    old = Q_pairs[p]
+    new = old + step * e[p]
+    Q_pairs[p] = new
+    return backups + (e[p] != 0.0), decreases + ((new < old) & positive[p])
 
 
 @kernel
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
-                 script_starts, script_actions, script_offsets):
-    """Figure 7.14 of Sutton & Barto.  The pairs with a trace are listed in
-    traced[:n_traced] (as s * N_ACTIONS + a), so an update visits only them."""
+                 script_starts, script_actions, script_offsets, Q_pairs):
+    """Figure 7.14 of Sutton & Barto.  The traces and the Q values they update
+    are read pair by pair, flat: pair (s, a) is p = s * N_ACTIONS + a in e,
+    in_trace, positive and Q_pairs (a 1-D view of Q).  The pairs with a trace
+    are listed in traced[:n_traced], so an update visits only them."""
     steps, backups, decreases = 0, 0, 0  # kept local: array counters cost 30 ns a write
+    decay = gamma * lam
     for ep in range(n_episodes):
         n_traced = 0
         s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
@@ -55,37 +54,37 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             if not done:
                 a2 = next_action(Q, s2, ep, t + 1, regime, epsilon, teacher, rng,
                                  script_actions, script_offsets)
-                greedy = Q[s2, a2] == v2
+                greedy = Q[at(s2), at(a2)] == v2
+            row = at(s * N_ACTIONS)
+            pair = row + at(a)
             # delta <- r + gamma Q(s', a*) - Q(s, a)
-            delta = r + gamma * v2 - Q[s, a]
+            delta = r + gamma * v2 - Q_pairs[pair]
             if trace == REPLACING:
                 for b in range(N_ACTIONS):
-                    e[s, b] = 0.0  # a pair zeroed here stays listed, skipped below
-                e[s, a] = 1.0
+                    e[row + at(b)] = 0.0  # a pair zeroed here stays listed
+                e[pair] = 1.0
             else:
-                e[s, a] += 1.0
-            if not in_trace[s, a]:
-                in_trace[s, a] = True
-                traced[n_traced] = s * N_ACTIONS + a
+                e[pair] += 1.0
+            if not in_trace[pair]:
+                in_trace[pair] = True
+                traced[n_traced] = pair
                 n_traced += 1
-            # for all traced (s, a): Q <- Q + alpha delta e
-            for k in range(n_traced):
-                x, b = listed_pair(traced, k)
-                if e[x, b] != 0.0:  # a counted write, as common.write
-                    new = Q[x, b] + alpha * delta * e[x, b]
-                    decreases += new < Q[x, b] and positive[x, b]
-                    Q[x, b] = new
-                    backups += 1
-            if done:
-                clear_traces(e, traced, in_trace, n_traced)
-                break
-            # traces decay after a greedy action, are cut after an exploratory one
-            if naive or greedy:
+            # for all traced (s, a): Q <- Q + alpha delta e; then the traces
+            # decay after a greedy action and are cut after an exploratory one
+            if not done and (naive or greedy):
                 for k in range(n_traced):
-                    x, b = listed_pair(traced, k)
-                    e[x, b] *= gamma * lam
+                    backups, decreases = update(Q_pairs, e, positive, traced[k], alpha * delta,
+                                                backups, decreases)
+                    e[traced[k]] *= decay
             else:
-                n_traced = clear_traces(e, traced, in_trace, n_traced)
+                for k in range(n_traced):
+                    backups, decreases = update(Q_pairs, e, positive, traced[k], alpha * delta,
+                                                backups, decreases)
+                    e[traced[k]] = 0.0
+                    in_trace[traced[k]] = False
+                n_traced = 0
+            if done:
+                break
             s, a = s2, a2
     counters[STEPS] += steps
     counters[BACKUPS] += backups
@@ -99,16 +98,16 @@ class Learner:
         S, A = task.next.shape
         self.task, self.p = task, params
         self.trace = TRACE_CODES[params["trace"]]
-        self.e = np.zeros((S, A), dtype=np.float64)
-        self.traced = np.zeros(S * A, dtype=np.int64)  # the pairs with a trace, s * A + a
-        self.in_trace = np.zeros((S, A), dtype=bool)
+        self.e = np.zeros(S * A, dtype=np.float64)  # flat: pair (s, a) is s * A + a
+        self.traced = np.zeros(S * A, dtype=np.uint64)  # the pairs with a trace
+        self.in_trace = np.zeros(S * A, dtype=bool)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
         run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
                      regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
-                     self.trace, p["naive"], Q, positive, counters, rng,
-                     self.e, self.traced, self.in_trace, *script)
+                     self.trace, p["naive"], Q, flat(positive), counters, rng,
+                     self.e, self.traced, self.in_trace, *script, flat(Q))
 
     def memory_bytes(self):
         """Bytes in use besides Q: the traces and the list of traced pairs."""

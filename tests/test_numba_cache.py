@@ -1,0 +1,35 @@
+"""numba's cache is kept per version of the compiled sources (numba_cache.py):
+its own check sees only the file holding a kernel, not the helpers it inlines."""
+import os
+from pathlib import Path
+
+import numba
+
+from pqrep import numba_cache
+from pqrep.learners import common  # noqa: F401  (keys the cache on import)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_kernels_cache_in_the_folder_of_the_current_sources():
+    folder = Path(numba.config.CACHE_DIR)
+    assert folder.name == numba_cache.key()
+    assert folder.parent == ROOT / ".numba_cache"  # the base conftest sets
+    assert os.environ["NUMBA_CACHE_DIR"] == str(folder)
+
+
+def test_keying_twice_does_not_nest():
+    before = os.environ["NUMBA_CACHE_DIR"]
+    numba_cache.use_keyed_cache()
+    assert os.environ["NUMBA_CACHE_DIR"] == before
+
+
+def test_key_covers_the_inlined_helpers(tmp_path):
+    names = [p.name for p in numba_cache.compiled_sources()]
+    assert {"common.py", "pq.py", "qlambda.py", "task.py"} <= set(names)
+    files = [tmp_path / "common.py", tmp_path / "pq.py"]
+    files[0].write_text("def helper(): return 1\n")
+    files[1].write_text("kernel\n")
+    k1 = numba_cache.key(files)
+    files[0].write_text("def helper(): return 2\n")  # an edit of the helper alone
+    assert numba_cache.key(files) != k1
