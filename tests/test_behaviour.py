@@ -69,3 +69,19 @@ def test_exploration_takes_only_the_other_actions():
     acts = np.bincount([behaviour_action(Q, 4, SELF, 1.0, Q[:, 0].astype(np.int64), rng)
                         for _ in range(30_000)], minlength=4)
     assert acts[0] == 0 and acts[1:].min() > 9_500  # greedy is 0
+
+
+def test_prefetch_changes_no_value_and_never_faults():
+    from numba import njit
+
+    from pqrep.learners.common import prefetch
+
+    @njit
+    def fetch_all(a, far):
+        for i in range(-4, a.size + far):  # also outside the array: a hint, never a fault
+            prefetch(a, i)
+        return a.sum()
+
+    a = np.arange(12.0).reshape(3, 4)
+    assert fetch_all(a, 1 << 20) == 66.0
+    assert (a == np.arange(12.0).reshape(3, 4)).all()

@@ -6,7 +6,10 @@ a one-element uint64 array, so a run's whole state lives in arrays that the
 caller owns, and a run cut into chunks draws exactly the same numbers.
 """
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from pqrep import numba_cache, task
 from pqrep.task import ACTIONS, FAILURE, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
@@ -83,6 +86,23 @@ def at(i):
     """i >= 0 as an unsigned index: the same element, but numba then skips the
     check for a negative index (three instructions an index in a hot loop)."""
     return np.uint64(i)
+
+
+@intrinsic
+def prefetch(typingctx, a, i):
+    """Ask the CPU for the cache line of the i-th element of the C-contiguous
+    array a (counted flat): LLVM's prefetch, which changes no value and never
+    faults.  The kernels' steps wait mostly on loads of rows of new states."""
+    def codegen(context, builder, sig, args):
+        data = context.make_array(sig.args[0])(context, builder, args[0]).data
+        i8p, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
+        fn = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32]), "llvm.prefetch.p0i8")
+        # read, keep in all cache levels, data cache
+        builder.call(fn, [builder.bitcast(builder.gep(data, [args[1]]), i8p),
+                          ir.Constant(i32, 0), ir.Constant(i32, 3), ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+    return types.void(a, i), codegen
 
 
 def flat(a):
@@ -207,7 +227,11 @@ def env_step(s, a, d, theta, nxt, reward, world, rng):
     """One real step: (next state or outcome code, reward, true d, true theta)."""
     c = performed_action(a, world[SLIP], rng)
     if world[CONTINUOUS] == 0.0:
-        return nxt[at(s), at(c)], reward[at(s), at(c)], d, theta
+        s2 = nxt[at(s), at(c)]
+        # the next step reads the rows of s2: fetch them while this one goes on
+        prefetch(nxt, max(s2, 0) * N_ACTIONS)
+        prefetch(reward, max(s2, 0) * N_ACTIONS)
+        return s2, reward[at(s), at(c)], d, theta
     d2, theta2 = move(d, theta, c)
     code = outcome(d2, theta2)
     if code == FAILURE:
