@@ -7,9 +7,7 @@ Bad input gets one line naming the field or file, and exit status 2; a failed
 audit exits 1.
 """
 import argparse
-import os
 import sys
-from pathlib import Path
 
 from pqrep import config as C
 from pqrep.io import ArtefactError
@@ -48,7 +46,6 @@ def parser():
 
 
 def main(argv=None):
-    os.environ.setdefault("NUMBA_CACHE_DIR", str(Path.home() / ".cache" / "pqrep-numba"))
     args = parser().parse_args(argv)
     try:
         return args.func(args)

@@ -71,17 +71,16 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                 n_traced += 1
             # for all traced (s, a): Q <- Q + alpha delta e; then the traces
             # decay after a greedy action and are cut after an exploratory one
-            if not done and (naive or greedy):
-                for k in range(n_traced):
-                    backups, decreases = update(Q_pairs, e, positive, traced[k], alpha * delta,
-                                                backups, decreases)
+            keep = not done and (naive or greedy)
+            for k in range(n_traced):
+                backups, decreases = update(Q_pairs, e, positive, traced[k], alpha * delta,
+                                            backups, decreases)
+                if keep:
                     e[traced[k]] *= decay
-            else:
-                for k in range(n_traced):
-                    backups, decreases = update(Q_pairs, e, positive, traced[k], alpha * delta,
-                                                backups, decreases)
+                else:
                     e[traced[k]] = 0.0
                     in_trace[traced[k]] = False
+            if not keep:
                 n_traced = 0
             if done:
                 break
