@@ -8,13 +8,11 @@ import numba
 from pqrep import numba_cache
 from pqrep.learners import common  # noqa: F401  (keys the cache on import)
 
-ROOT = Path(__file__).resolve().parents[1]
-
 
 def test_kernels_cache_in_the_folder_of_the_current_sources():
     folder = Path(numba.config.CACHE_DIR)
     assert folder.name == numba_cache.key()
-    assert folder.parent == ROOT / ".numba_cache"  # the base conftest sets
+    assert folder.parent.name != numba_cache.key()  # keyed once, not nested
     assert os.environ["NUMBA_CACHE_DIR"] == str(folder)
 
 

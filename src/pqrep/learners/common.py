@@ -229,8 +229,9 @@ def env_step(s, a, d, theta, nxt, reward, world, rng):
     if world[CONTINUOUS] == 0.0:
         s2 = nxt[at(s), at(c)]
         # the next step reads the rows of s2: fetch them while this one goes on
-        prefetch(nxt, max(s2, 0) * N_ACTIONS)
-        prefetch(reward, max(s2, 0) * N_ACTIONS)
+        row = max(s2, 0) * N_ACTIONS
+        prefetch(nxt, row)
+        prefetch(reward, row)
         return s2, reward[at(s), at(c)], d, theta
     d2, theta2 = move(d, theta, c)
     code = outcome(d2, theta2)

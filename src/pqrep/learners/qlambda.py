@@ -72,9 +72,10 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             # for all traced (s, a): Q <- Q + alpha delta e; then the traces
             # decay after a greedy action and are cut after an exploratory one
             keep = not done and (naive or greedy)
+            step = alpha * delta
             for k in range(n_traced):
-                backups, decreases = update(Q_pairs, e, positive, traced[k], alpha * delta,
-                                            backups, decreases)
+                backups, decreases = update(Q_pairs, e, positive, traced[k], step, backups,
+                                            decreases)
                 if keep:
                     e[traced[k]] *= decay
                 else:
