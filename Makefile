@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate beyond test setup clean
+.PHONY: replicate beyond test setup clean browser
 
 setup: $(STAMP)
 
@@ -21,13 +21,19 @@ replicate: $(STAMP)
 
 # the studies beyond the paper (config/beyond.yaml) in a folder of their own:
 # beyond/results/, beyond/results/report.html
-BEYOND := -s $(CURDIR)/Snakefile --directory beyond --config file=$(CURDIR)/config/beyond.yaml
+BEYOND := -s $(CURDIR)/Snakefile --directory beyond --configfile $(CURDIR)/config/beyond.yaml
 beyond: $(STAMP)
 	$(VENV)/bin/snakemake $(BEYOND) --cores $(CORES)
 	$(VENV)/bin/snakemake $(BEYOND) --report results/report.html
 
-test: $(STAMP)
+# the report's browser test renders it in Debian's Chromium, installed here
+# when missing and this is root (elsewhere the test says it is skipped)
+test: $(STAMP) browser
 	$(VENV)/bin/python -m pytest
+
+browser:
+	@command -v chromium >/dev/null || [ "$$(id -u)" != 0 ] || \
+		{ apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
 
 clean:
 	rm -rf results logs .snakemake beyond

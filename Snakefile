@@ -1,10 +1,14 @@
 # pqrep: one command replicates every figure of PQ-learning (Zhu & Levinson).
 #
-#   snakemake --cores all                                  # config/config.yaml
-#   snakemake --cores all --config file=config/test.yaml   # another config
+#   snakemake --cores all                                 # config/config.yaml
+#   snakemake --cores all --configfile config/test.yaml   # another config, merged over it
+#   snakemake --cores all --config gamma=0.95             # one value changed
 #
-# The config is read by pqrep.config with a safe YAML loader and validated
-# against workflow/schemas/config.schema.yaml before any job starts.
+# The config files are read again by pqrep.config (a safe YAML loader that
+# refuses a key given twice), merged in order as Snakemake merges them (but
+# `ablations` is taken whole from the last file that declares it), the
+# --config values put on top, and the result validated against
+# workflow/schemas/config.schema.yaml before any job starts.
 import os
 import sys
 from pathlib import Path
@@ -22,14 +26,26 @@ os.environ.update(PYTHONPATH=str(BASE / "src"))
 
 from pqrep import config as C  # noqa: E402
 
-CONFIG_FILE = Path(config.get("file", BASE / "config" / "config.yaml"))
+
+
+configfile: str(BASE / "config" / "config.yaml")  # the default; --configfile FILE ... selects others
+
+
+# Snakemake has merged its own `config` already; it is replaced by the validated one
+CONFIG_FILES = [BASE / "config" / "config.yaml", *workflow.config_settings.configfiles]
 try:
-    CFG = C.load(CONFIG_FILE)
+    CONFIG_OVERRIDES = C.overrides(workflow.config_settings.config)
+    CFG = C.load(CONFIG_FILES, CONFIG_OVERRIDES)
 except C.ConfigError as e:
     sys.exit(f"pqrep: config error: {e}")
+config.clear()
+config.update(CFG)
 VARIANTS = C.variants(CFG)
 RUNS = [run for name, v in VARIANTS.items() for run in C.runs(name, v)]
 FAMILIES = sorted(CFG["ablations"])
+
+
+report: "workflow/report/workflow.rst"  # the report's front page
 
 
 include: "workflow/rules/common.smk"

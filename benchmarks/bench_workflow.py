@@ -42,7 +42,7 @@ def config_file(name, folder):
 def timed(workdir, config, cores, *args):
     cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
            "--workflow-profile", str(ROOT / "profiles" / "default"), "--cores", str(cores),
-           "-q", *args, "--config", f"file={config}"]
+           "-q", *args, "--configfile", str(config)]
     env = {**os.environ, "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache")}
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)

@@ -1,5 +1,5 @@
 # A tiny replication for the test suite: a 20 x 20 grid, 80 episodes, two
-# seeds, one ablation family.  Run with: snakemake --config file=config/test.yaml
+# seeds, one ablation family.  Run with: snakemake --configfile config/test.yaml
 task:
   d_bin: 25
   theta_bin: 5

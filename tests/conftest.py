@@ -32,10 +32,12 @@ def small_truth(small_task):
 
 
 @pytest.fixture(scope="session")
-def done(tmp_path_factory):
-    """The workflow run once on config/test.yaml in a temporary folder (and its report)."""
-    from workflow_helpers import snakemake
-    work = tmp_path_factory.mktemp("replication")
-    snakemake(work, "--cores", "2")
-    snakemake(work, "--report", "results/report.html")
+def done(tmp_path_factory, worker_id):
+    """The workflow run once on config/test.yaml in a temporary folder (and
+    its report), shared by every pytest-xdist worker; tests only read it."""
+    from workflow_helpers import shared, snakemake
+    with shared(tmp_path_factory, worker_id, "replication") as (work, made):
+        if not made:
+            snakemake(work, "--cores", "2")
+            snakemake(work, "--report", "results/report.html")
     return work

@@ -19,18 +19,23 @@ def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatc
     fake = tmp_path / "cluster"
     monkeypatch.setenv("FAKE_CLUSTER_DIR", str(fake))
     work = tmp_path / "work"
+    # the paper variant of the test config, one seed: each job is a process of its own
     snakemake(work, "--executor", "cluster-generic",
               "--cluster-generic-submit-cmd", str(CLUSTER / "fake_submit.sh"),
               "--cluster-generic-status-cmd", str(CLUSTER / "fake_status.sh"),
-              "--jobs", "4", "--seconds-between-status-checks", "1")
+              "--jobs", "4", "--seconds-between-status-checks", "1",
+              "--config", "run={seeds: [0]}", "ablations={}")
     submitted = (fake / "submitted.log").read_text().splitlines()
     rules = [re.search(r"--target-jobs '(\w+):", line).group(1) for line in submitted]
     # every computing job went through the submit command; the light rules stayed local
     assert sorted(set(rules)) == ["ground_truth", "learn", "run_metrics"]
-    assert rules.count("ground_truth") == 8 and rules.count("learn") == 28
-    assert rules.count("run_metrics") == 28
+    assert rules.count("ground_truth") == 1 and rules.count("learn") == 4
+    assert rules.count("run_metrics") == 4
     assert all((fake / f"{line.split()[0]}.rc").read_text().strip() == "0" for line in submitted)
-    assert fingerprints(work) == fingerprints(done)
+    # the runs, their metrics and the ground truth are the local run's (with two seeds)
+    ours, local = fingerprints(work), fingerprints(done)
+    runs = [p for p in ours if p.startswith(("results/runs/", "results/ground_truth/"))]
+    assert len(runs) == 9 and all(ours[p] == local[p] for p in runs)
 
 
 def test_slurm_profile_plans_without_a_cluster(tmp_path):

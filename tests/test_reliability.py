@@ -1,6 +1,7 @@
 """Bad input, interruption, corruption, determinism and safety (issue 5)."""
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -17,7 +18,7 @@ from pqrep.provenance import TIMING_FIGURES
 from pqrep.run import run
 from pqrep.stages import run_metrics
 
-from workflow_helpers import ROOT, SNAKEMAKE, TEST_CONFIG, snakemake
+from workflow_helpers import ROOT, SNAKEMAKE, TEST_CONFIG, forked_snakemake, snakemake
 
 TEST = yaml.safe_load(TEST_CONFIG.read_text())
 
@@ -60,26 +61,109 @@ def test_bad_config_console_script(tmp_path, capsys, name, text, field):
     assert err.count("\n") == 1 and field in err and "Traceback" not in err
 
 
+# Snakemake reads --configfile files itself before the workflow starts, and
+# refuses these with its own message (the workflow never sees them)
+SNAKEMAKE_REFUSES = {"not a mapping": "keys at top level", "python tag": "not valid JSON or YAML"}
+
+
+def workflow_lines(p):
+    assert "Traceback" not in p.stdout + p.stderr
+    return [line for line in p.stderr.splitlines() if line.startswith("pqrep:")]
+
+
 @pytest.mark.parametrize("name, text, field", BAD, ids=[b[0] for b in BAD])
-def test_bad_config_stops_the_workflow_before_any_job(tmp_path, name, text, field):
+def test_bad_configfile_stops_the_workflow_before_any_job(tmp_path, capsys, name, text, field):
     bad = tmp_path / "bad.yaml"
     bad.write_text(text)
     work = tmp_path / "work"
-    p = snakemake(work, "--cores", "1", config=bad, check=False)
+    p = forked_snakemake(work, "--cores", "1", "--configfile", str(bad))
     assert p.returncode != 0
-    assert "Traceback" not in p.stderr + p.stdout
-    lines = [line for line in p.stderr.splitlines() if line.startswith("pqrep:")]
+    assert not (work / "results").exists()
+    if name in SNAKEMAKE_REFUSES:
+        assert SNAKEMAKE_REFUSES[name] in p.stderr and not workflow_lines(p)
+        return
+    lines = workflow_lines(p)
     assert len(lines) == 1 and lines[0].startswith("pqrep: config error: ") and field in lines[0]
+    # the very line `pqrep validate` prints for the same file
+    main(["validate", str(bad)])
+    assert lines[0].removeprefix("pqrep: config error: ") == capsys.readouterr().err.strip().removeprefix("pqrep: ")
+
+
+def as_config_values(text):
+    """A config text as `--config KEY=VALUE` arguments, one per top-level key."""
+    def flow(v):
+        if isinstance(v, (dict, list)):
+            return yaml.safe_dump(v, default_flow_style=True, width=10**6).strip()
+        return str(v)
+    return [f"{k}={flow(v)}" for k, v in yaml.safe_load(text).items()]
+
+
+# cases a --config value can say (not: a key given twice, a YAML tag, a list)
+BAD_VALUES = [b for b in BAD if b[0] not in ("two ablations one name", "not a mapping", "python tag")]
+
+
+@pytest.mark.parametrize("name, text, field", BAD_VALUES, ids=[b[0] for b in BAD_VALUES])
+def test_bad_config_value_stops_the_workflow_before_any_job(tmp_path, name, text, field):
+    work = tmp_path / "work"
+    p = forked_snakemake(work, "--cores", "1", "--configfile", str(TEST_CONFIG),
+                         "--config", *as_config_values(text))
+    assert p.returncode != 0
+    lines = workflow_lines(p)
+    assert len(lines) == 1 and lines[0].startswith("pqrep: config error: ") and field in lines[0]
+    assert lines[0].endswith("(set by --config)")
     assert not (work / "results").exists()
 
 
-def test_yte_templates_are_not_run(tmp_path):
+def planned(p):
+    """rule -> number of jobs, from the table of a dry run."""
+    assert p.returncode == 0, p.stderr[-2000:]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", p.stdout, re.M)}
+
+
+def test_no_config_flag_is_ignored(tmp_path):
+    """--configfile and --config each change what runs; several files merge in
+    order; the old --config file= stops with one line."""
+    work = tmp_path / "work"
+    default = planned(forked_snakemake(work, "-n"))
+    test = planned(forked_snakemake(work, "-n", "--configfile", str(TEST_CONFIG)))
+    one_seed = tmp_path / "one_seed.yaml"
+    one_seed.write_text("run: {seeds: [0]}\n")
+    merged = planned(forked_snakemake(work, "-n", "--configfile", str(TEST_CONFIG), str(one_seed)))
+    reversed_ = planned(forked_snakemake(work, "-n", "--configfile", str(one_seed), str(TEST_CONFIG)))
+    value = planned(forked_snakemake(work, "-n", "--configfile", str(TEST_CONFIG),
+                                     "--config", "run={seeds: [0]}"))
+    no_ablations = planned(forked_snakemake(work, "-n", "--config", "ablations={}"))
+    # config/config.yaml: paper 20 runs + beta 3 x 10 + switches 2 x 10; test.yaml: 28 runs
+    assert default["learn"] == 70 and test["learn"] == 28
+    # one seed instead of two for every family but scale (which fixes its own): 28 -> 16
+    assert merged["learn"] == value["learn"] == 16
+    assert reversed_["learn"] == 28  # the later file wins
+    assert no_ablations["learn"] == 20 and no_ablations["ground_truth"] == 1
+    p = forked_snakemake(work, "-n", "--config", f"file={TEST_CONFIG}")
+    assert p.returncode != 0 and workflow_lines(p) == [
+        "pqrep: config error: --config file=...: not read any more; select a config with --configfile FILE"]
+
+
+def test_a_key_given_twice_in_a_second_file_is_refused(tmp_path):
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("gamma: 0.9\ngamma: 0.95\n")
+    p = forked_snakemake(tmp_path / "work", "-n", "--configfile", str(TEST_CONFIG), str(twice))
+    assert workflow_lines(p) == [f"pqrep: config error: {twice}: not a valid config at line 2: "
+                                 "the key 'gamma' is given twice"]
+
+
+def test_yte_templates_are_not_run_by_pqrep(tmp_path, capsys):
+    """pqrep's own loader runs nothing.  Snakemake reads a --configfile first
+    and runs its YTE templates by design: the workflow then refuses the file,
+    but after the template ran (docs/REPLICATION.md says so)."""
     marker = tmp_path / "pwned"
     bad = tmp_path / "bad.yaml"
     bad.write_text(f'__use_yte__: true\ngamma: ?f"{{__import__(\'os\').system(\'touch {marker}\')}}"\n')
-    p = snakemake(tmp_path / "work", "-n", config=bad, check=False)
-    assert p.returncode != 0 and "__use_yte__: unknown key" in p.stderr
+    assert main(["validate", str(bad)]) == 2
+    assert "__use_yte__: unknown key" in capsys.readouterr().err
     assert not marker.exists()
+    p = forked_snakemake(tmp_path / "work", "-n", "--configfile", str(bad))
+    assert p.returncode != 0 and workflow_lines(p) == ["pqrep: config error: __use_yte__: unknown key"]
 
 
 def manifest_fingerprints(work):
@@ -91,7 +175,7 @@ def test_sigkill_mid_learning_then_rerun_gives_the_same_results(done, tmp_path):
     work = tmp_path / "killed"
     work.mkdir()
     cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(work), "--cores", "2",
-           "--config", f"file={TEST_CONFIG}"]
+           "--configfile", str(TEST_CONFIG)]
     env = {**os.environ, "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache")}
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True, env=env)
@@ -214,7 +298,7 @@ def test_two_fresh_clones_give_the_same_results(tmp_path):
         clone = tmp_path / name
         subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
         cmd = [SNAKEMAKE, "-s", str(clone / "Snakefile"), "--directory", str(clone), "--cores", "2",
-               "--config", f"file={clone / 'config/test.yaml'}"]
+               "--configfile", str(clone / "config/test.yaml")]
         p = subprocess.run(cmd, capture_output=True, text=True,
                            env={**os.environ, "NUMBA_CACHE_DIR": str(clone / ".numba_cache")})
         assert p.returncode == 0, p.stderr[-3000:]

@@ -204,7 +204,10 @@ def run_audit(results, config_path=None, rerun=0, runs=(), seed=0):
         raise io.ArtefactError(f"{manifest_path}: missing (run the workflow first)") from None
     except ValueError:
         raise io.ArtefactError(f"{manifest_path}: corrupt (not JSON)") from None
-    cfg = C.load(config_path or manifest["config_file"])
+    if config_path:
+        cfg = C.load(C.workflow_files([config_path] if isinstance(config_path, (str, Path)) else config_path))
+    else:  # the files and --config values the run was given, read again
+        cfg = C.load(manifest["config_files"], manifest["config_overrides"])
     check_files(root, manifest, audit)
     expected = check_params(root, cfg, audit)
     long = check_metrics(root, audit)

@@ -7,6 +7,7 @@ rule written in its row: "holds", "partly" or "does not hold" ("not measured"
 when the config did not run what the claim needs).
 """
 import math
+from html import escape
 
 import pandas as pd
 
@@ -267,3 +268,33 @@ def markdown(claims):
         lines.append(f"| {r.id} | {r.figure} | {r.claim} | {r.episode} | {r.measured} | "
                      f"**{r.verdict}** | {r.rule} |")
     return "\n".join(lines) + "\n"
+
+
+VERDICT_COLOURS = {HOLDS: "#1a7f37", PARTLY: "#9a6700", FAILS: "#cf222e", UNMEASURED: "#57606a"}
+
+
+def _badge(verdict):
+    return (f'<span class="verdict" style="background:{VERDICT_COLOURS.get(verdict, "#57606a")};'
+            f'color:#fff;border-radius:4px;padding:1px 6px;white-space:nowrap">{escape(verdict)}</span>')
+
+
+def html(claims, columns=COLUMNS):
+    """The claims as an HTML table (a fragment), each verdict a coloured badge."""
+    names = {"id": "#", "figure": "figure", "claim": "the paper claims", "episode": "episode",
+             "measured": "we measured (mean [95% CI])", "verdict": "verdict", "rule": "rule"}
+    cell = 'style="border-bottom:1px solid #d0d7de;padding:4px 6px;vertical-align:top;text-align:left"'
+    head = "".join(f"<th {cell}>{names[c]}</th>" for c in columns)
+    rows = []
+    for r in claims.to_dict("records"):
+        cells = "".join(f"<td {cell}>{_badge(r[c]) if c == 'verdict' else escape(str(r[c]))}</td>"
+                        for c in columns)
+        rows.append(f'<tr class="claim" data-verdict="{escape(r["verdict"])}">{cells}</tr>')
+    return (f'<table class="claims" style="border-collapse:collapse;font-size:13px">'
+            f"<thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>\n")
+
+
+def html_page(claims, title):
+    """A standalone page of the whole table, for the report's Claims category."""
+    return (f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{escape(title)}</title></head>'
+            f'<body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'
+            f"<h1 style='font-size:18px'>{escape(title)}</h1>{html(claims)}</body></html>\n")

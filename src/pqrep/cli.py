@@ -1,6 +1,7 @@
 """The `pqrep` console script.
 
-    pqrep validate [CONFIG]            check a config; print the variants and runs it makes
+    pqrep validate [CONFIG ...]        check what `snakemake --configfile CONFIG ...` runs:
+                                       the variants and runs it makes
     pqrep audit [RESULTS] [--config CONFIG] [--rerun N] [--run VARIANT/REGIME/ALGO/seedK]
 
 Bad input gets one line naming the field or file, and exit status 2; a failed
@@ -14,10 +15,11 @@ from pqrep.io import ArtefactError
 
 
 def validate(args):
-    cfg = C.load(args.config)
+    cfg = C.load(C.workflow_files(args.config))
     variants = C.variants(cfg)
     n_runs = sum(len(C.runs(name, v)) for name, v in variants.items())
-    print(f"{args.config}: valid; {len(variants)} variants ({', '.join(variants)}), {n_runs} runs")
+    names = " + ".join(map(str, args.config)) or str(C.DEFAULT_FILE)
+    print(f"{names}: valid; {len(variants)} variants ({', '.join(variants)}), {n_runs} runs")
     return 0
 
 
@@ -32,11 +34,13 @@ def parser():
     p = argparse.ArgumentParser(prog="pqrep", description="PQ-learning replication tools")
     sub = p.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate", help="check a config file")
-    v.add_argument("config", nargs="?", default="config/config.yaml")
+    v.add_argument("config", nargs="*", help="config files merged over config/config.yaml, "
+                   "as --configfile merges them")
     v.set_defaults(func=validate)
     a = sub.add_parser("audit", help="check a results/ folder from its cached outputs")
     a.add_argument("results", nargs="?", default="results")
-    a.add_argument("--config", help="the config to compare with (default: the one the manifest names)")
+    a.add_argument("--config", nargs="+", help="config files to compare with, merged over "
+                   "config/config.yaml (default: the files and --config values the manifest names)")
     a.add_argument("--rerun", type=int, default=0, metavar="N", help="recompute N runs picked at random")
     a.add_argument("--run", action="append", default=[], metavar="VARIANT/REGIME/ALGO/seedK",
                    help="recompute this run (repeatable)")

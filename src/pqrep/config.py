@@ -17,6 +17,8 @@ from pqrep.learners import family
 from pqrep.task import make_grid
 
 SCHEMA_PATH = Path(__file__).parent / "schemas" / "config.schema.yaml"
+# the Snakefile's `configfile:`, which every other config file is merged over
+DEFAULT_FILE = Path(__file__).resolve().parents[2] / "config" / "config.yaml"
 PAPER = "paper"
 SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path component
 VARIANT_KEYS = ("task", "ground_truth", "gamma", "learners", "regimes", "run")  # what ablations may override
@@ -85,8 +87,8 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
-def load(path):
-    """Read a YAML config safely (nothing in it is run) and validate it."""
+def read(path):
+    """One YAML config file as a mapping, read safely (nothing in it is run)."""
     try:
         raw = yaml.load(Path(path).read_text(), Loader=_UniqueKeyLoader)
     except FileNotFoundError:
@@ -95,7 +97,70 @@ def load(path):
         mark = getattr(e, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark else ""
         raise ConfigError(f"{path}: not a valid config{where}: {getattr(e, 'problem', None) or e}") from None
-    return validate(raw if raw is not None else {})
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: config: must be a mapping of keys to values")
+    return raw
+
+
+def merge(base, over):
+    """`over` merged into a copy of `base` key by key, as Snakemake merges its
+    config files, except `ablations`: the studies a config runs are taken
+    whole from the last file that declares them, never patched family by
+    family."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict) and key != "ablations":
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _yaml_leaves(value):
+    """--config values: Snakemake reads nested ones as strings (its YAML
+    BaseLoader); each string is read again as a YAML scalar."""
+    if isinstance(value, dict):
+        return {k: _yaml_leaves(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_yaml_leaves(v) for v in value]
+    if isinstance(value, str):
+        try:
+            return yaml.safe_load(value) if value else value
+        except yaml.YAMLError:
+            return value
+    return value
+
+
+def overrides(values):
+    """`--config KEY=VALUE ...` as Snakemake parsed them, checked and typed."""
+    values = {str(k): _yaml_leaves(v) for k, v in dict(values or {}).items()}
+    if "file" in values:
+        raise ConfigError("--config file=...: not read any more; select a config with --configfile FILE")
+    return values
+
+
+def workflow_files(paths):
+    """The files a workflow given `--configfile PATHS` reads: the default, then those."""
+    return [DEFAULT_FILE, *paths]
+
+
+def load(paths, overrides_=None):
+    """The config of one or several YAML files, merged in order (see merge),
+    then `overrides_` (from `--config`) on top; validated, defaults filled in."""
+    paths = [paths] if isinstance(paths, (str, Path)) else list(paths)
+    raw = {}
+    for path in paths:
+        raw = merge(raw, read(path))
+    raw = merge(raw, overrides_ or {})
+    try:
+        return validate(raw)
+    except ConfigError as e:
+        field = str(e).split(":")[0].split(".")[0]
+        if field in (overrides_ or {}):
+            raise ConfigError(f"{e} (set by --config)") from None
+        raise
 
 
 def validate(raw):

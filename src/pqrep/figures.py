@@ -38,12 +38,16 @@ def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
-def legend_corner(metric):
-    """Where the legends of the many-panel figures go: rising metrics (learned
-    states, accuracy) mostly leave the lower right empty, falling ones (value
-    error) the upper right.  A fixed corner, because loc="best" costs a search
-    on every draw (the single-panel figures of the paper keep "best")."""
-    return "upper right" if metric.startswith("value_error") else "lower right"
+def legend_below(fig, axes, title):
+    """One legend for all panels, below them, out of the data (every panel of
+    these figures draws the same curves), then the layout around it."""
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    ncol = min(len(labels), 3)
+    rows = -(-len(labels) // ncol)
+    bottom = (0.2 * rows + 0.15) / fig.get_figheight()
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, bottom, 1, 1))
 
 
 def _scale(metric):
@@ -65,6 +69,9 @@ def curve(ax, summary, long, variant, regime, algo, metric, label, color, linest
     ax.fill_between(s.episode, k * s.ci_low, k * s.ci_high, color=color, alpha=0.2, lw=0)
     ax.plot(s.episode, k * s["mean"], color=color, linestyle=linestyle, marker="o", ms=3,
             lw=1.5, label=label)
+    # the episodes span the x axis even where nothing was measured (all NaN):
+    # a log axis without data cannot place its ticks
+    ax.update_datalim(np.column_stack([s.episode, np.zeros(len(s))]), updatey=False)
 
 
 def log_x(ax, base):
@@ -83,7 +90,7 @@ def log2_episodes(ax, xlabel="learning episodes"):
 
 def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
     """One axes: a curve per (algo, metric); several metrics get line styles."""
-    fig, ax = subplots(figsize=(5.5, 3.8))
+    fig, ax = subplots(figsize=(7.2, 3.8))
     styles = ["-", "--", ":", "-."]
     for m, metric in enumerate(metrics):
         for algo in algos:
@@ -96,7 +103,9 @@ def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds
     log2_episodes(ax)
     ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
     ax.set_title(title, fontsize=10)
-    ax.legend(loc="best", fontsize=8, title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7)
+    # beside the axes, never over a curve
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=8, frameon=False,
+              title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7, alignment="left")
     fig.tight_layout()
     return fig
 
@@ -156,9 +165,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)
-            ax.legend(loc=legend_corner(metric), fontsize=6)
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    legend_below(fig, axes, title)
     return fig
 
 
@@ -187,9 +194,7 @@ def sweep_figure(summary, points, regimes, metrics, parameter, title):
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}, episode {int(last.episode.max())}", fontsize=9)
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7)
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    legend_below(fig, axes, title)
     return fig
 
 
@@ -220,9 +225,7 @@ def compute_figure(summary, curves, regimes, metric, title):
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.grid(True, alpha=0.3)
             ax.set_title(regime, fontsize=9)
-            ax.legend(loc=legend_corner(metric), fontsize=6)
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    legend_below(fig, axes, title)
     return fig
 
 

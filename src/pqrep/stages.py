@@ -194,20 +194,25 @@ def scale(summary_path, spec, out):
         figures.save(fig, out.png, out.pdf)
 
 
-def claims(summary_path, states, out_csv, out_md):
-    """`states`: variant -> its number of states."""
+def claims(summary_path, states, out):
+    """The claims table as `out.csv`, `out.md`, `out.html` (a page of its own)
+    and `out.landing` (the short table the report opens on).  `states`:
+    variant -> its number of states."""
     from pqrep import aggregate
     from pqrep import claims as K
     table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), states)
-    io.save_csv(out_csv, table)
-    io.save_text(out_md, K.markdown(table))
+    io.save_csv(out.csv, table)
+    io.save_text(out.md, K.markdown(table))
+    io.save_text(out.html, K.html_page(table, "The paper's claims beside what this replication measured"))
+    io.save_text(out.landing, K.html(table, ("id", "claim", "verdict", "measured")))
 
 
 def manifest(record_paths, truth_paths, out, about):
-    """`about`: repo (the checkout), config_file and config (validated)."""
+    """`about`: repo (the checkout), config_files and config_overrides (what
+    --configfile and --config gave), config (validated)."""
     repo = about["repo"]
     m = provenance.build_manifest(record_paths, truth_paths, repo, Path(repo) / "src" / "pqrep")
-    io.save_json(out, {"config_file": str(about["config_file"]), "config": about["config"], **m})
+    io.save_json(out, {k: about[k] for k in ("config_files", "config_overrides", "config")} | m)
 
 
 class StageError(Exception):

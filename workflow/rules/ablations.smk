@@ -20,12 +20,13 @@ rule ablation_figure:
         **TABLES,
     output:
         png=report("results/figures/ablation_{family}.png", caption="../report/ablation.rst",
-                   category="Ablations"),
+                   category="Ablations", subcategory="{family}", labels={"shows": "1 metrics against episodes"}),
         pdf="results/figures/ablation_{family}.pdf",
         table=report("results/tables/ablation_{family}.csv", caption="../report/ablation_table.rst",
-                     category="Ablations"),
+                     category="Ablations", subcategory="{family}", labels={"shows": "5 table at the last checkpoint"}),
         compute_png=report("results/figures/compute_{family}.png", caption="../report/compute.rst",
-                           category="Ablations"),
+                           category="Ablations", subcategory="{family}",
+                           labels={"shows": "2 value error against steps, backups, CPU seconds"}),
         compute_pdf="results/figures/compute_{family}.pdf",
         prov=prov("results/figures/ablation_{family}.png"),
     params:
@@ -45,7 +46,7 @@ rule sweep_figure:
         summary="results/tables/summary.csv",
     output:
         png=report("results/figures/sweep_{family}.png", caption="../report/sweep.rst",
-                   category="Ablations"),
+                   category="Ablations", subcategory="{family}", labels={"shows": "3 final metrics against the swept value"}),
         pdf="results/figures/sweep_{family}.pdf",
         prov=prov("results/figures/sweep_{family}.png"),
     params:
@@ -65,10 +66,10 @@ rule scale_figure:
         summary="results/tables/summary.csv",
     output:
         png=report("results/figures/scale_{family}.png", caption="../report/scale.rst",
-                   category="Ablations"),
+                   category="Ablations", subcategory="{family}", labels={"shows": "4 cost against the number of states"}),
         pdf="results/figures/scale_{family}.pdf",
         table=report("results/tables/scale_{family}.csv", caption="../report/scale_table.rst",
-                     category="Ablations"),
+                     category="Ablations", subcategory="{family}", labels={"shows": "6 scale table"}),
         prov=prov("results/figures/scale_{family}.png"),
     params:
         spec=scale_spec,

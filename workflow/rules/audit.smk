@@ -8,8 +8,12 @@ rule claims:
     input:
         summary="results/tables/summary.csv",
     output:
-        csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Claims"),
+        csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Claims",
+                   labels={"table": "the same, as CSV"}),
         md="results/tables/claims.md",
+        html=report("results/tables/claims.html", caption="../report/claims.rst", category="Claims",
+                    labels={"table": "the paper's claims, with verdicts"}),
+        landing="results/tables/claims_landing.html",
         prov=prov("results/tables/claims.csv"),
     params:
         states=STATES,
@@ -18,7 +22,7 @@ rule claims:
         "logs/claims.log",
     run:
         with job(rule, input, output, params, wildcards, log):
-            stages.claims(input.summary, params.states, output.csv, output.md)
+            stages.claims(input.summary, params.states, output)
 
 
 rule manifest:
@@ -30,7 +34,8 @@ rule manifest:
     output:
         "results/manifest.json",
     params:
-        about={"repo": str(BASE), "config_file": str(CONFIG_FILE.resolve()), "config": CFG},
+        about={"repo": str(BASE), "config_files": [str(Path(f).resolve()) for f in CONFIG_FILES],
+               "config_overrides": CONFIG_OVERRIDES, "config": CFG},
         code=code("provenance.py", "stages.py"),
     log:
         "logs/manifest.log",
@@ -47,8 +52,7 @@ rule audit:
     output:
         "logs/audit.txt",
     params:
-        config_file=str(CONFIG_FILE.resolve()),
-        rerun=config.get("audit_rerun", 2),
+        rerun=CFG["audit_rerun"],
     log:
         "logs/audit.log",
     conda:

@@ -21,6 +21,12 @@ MAPS = {
 MAP_ALGOS = [a for a in ("qlambda", "pq") if a in PAPER_RUN["algos"]]
 
 FIGURES = []
+
+
+def figure_labels(fig, title):
+    """The report lists figures by their labels, sorted as text: 04, 05, 06a, ... 10."""
+    number = fig.removeprefix("fig")
+    return {"figure": number.zfill(2 + number[-1].isalpha()), "caption": title}
 for fig, (regime, metrics, title) in CURVES.items():
     if regime not in PAPER_RUN["regimes"]:
         continue
@@ -34,7 +40,7 @@ for fig, (regime, metrics, title) in CURVES.items():
             **TABLES,
         output:
             png=report(f"results/figures/{fig}.png", caption=f"../report/{fig}.rst",
-                       category="Figures of the paper"),
+                       category="Figures of the paper", labels=figure_labels(fig, title)),
             pdf=f"results/figures/{fig}.pdf",
             prov=prov(f"results/figures/{fig}.png"),
         params:
@@ -63,7 +69,7 @@ for fig, (regime, episode, title) in MAPS.items():
             runs=[run_path(C.PAPER, regime, a, CFG["maps"]["seed"]) for a in MAP_ALGOS],
         output:
             png=report(f"results/figures/{fig}.png", caption=f"../report/{fig}.rst",
-                       category="Figures of the paper"),
+                       category="Figures of the paper", labels=figure_labels(fig, title)),
             pdf=f"results/figures/{fig}.pdf",
             prov=prov(f"results/figures/{fig}.png"),
         params:

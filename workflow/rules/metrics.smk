@@ -23,8 +23,10 @@ rule aggregate:
     input:
         [run_path(*run, ext="csv") for run in RUNS],
     output:
-        metrics=report("results/tables/metrics.csv", category="Tables", caption="../report/metrics.rst"),
-        summary=report("results/tables/summary.csv", category="Tables", caption="../report/summary.rst"),
+        metrics=report("results/tables/metrics.csv", category="Tables", caption="../report/metrics.rst",
+                       labels={"table": "2 every run's metrics, long form"}),
+        summary=report("results/tables/summary.csv", category="Tables", caption="../report/summary.rst",
+                       labels={"table": "1 over seeds: mean, std, 95% CI"}),
         prov=prov("results/tables/metrics.csv"),
     params:
         runs=RUNS,

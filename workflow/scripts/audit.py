@@ -3,7 +3,7 @@ from pqrep.io import save_text
 from pqrep.stages import script_context
 
 with script_context(snakemake):
-    result = run_audit("results", snakemake.params.config_file, snakemake.params.rerun)
+    result = run_audit("results", rerun=snakemake.params.rerun)
     save_text(snakemake.output[0], result.report() + "\n")
     if not result.ok:
         raise ValueError(f"audit failed: see {snakemake.output[0]}")

@@ -133,6 +133,7 @@ properties:
       resamples: {type: integer, minimum: 100, default: 10000}
       method: {enum: [percentile, basic, BCa], default: percentile}
       seed: {type: integer, minimum: 0, default: 0}
+  audit_rerun: {type: integer, minimum: 0, default: 2, description: "runs that `snakemake audit` recomputes from scratch"}
   ablations:
     description: "families of variants; each variant overrides parameters by dotted path"
     type: object
