@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate beyond test setup clean browser
+.PHONY: replicate beyond test test-slow setup clean browser
 
 setup: $(STAMP)
 
@@ -29,7 +29,11 @@ beyond: $(STAMP)
 # the report's browser test renders it in Debian's Chromium, installed here
 # when missing and this is root (elsewhere the test says it is skipped)
 test: $(STAMP) browser
-	$(VENV)/bin/python -m pytest
+	$(VENV)/bin/python -m pytest -m "not slow"
+
+# the tests of over a minute each (two fresh clones, each compiling every kernel)
+test-slow: $(STAMP)
+	$(VENV)/bin/python -m pytest -m slow
 
 browser:
 	@command -v chromium >/dev/null || [ "$$(id -u)" != 0 ] || \

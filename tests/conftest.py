@@ -10,6 +10,12 @@ from pqrep.ground_truth import solve  # noqa: E402
 from pqrep.task import make_task  # noqa: E402
 
 
+def pytest_collection_modifyitems(items):
+    """The tests of the shared end-to-end run last: while one worker makes
+    it, the other runs the unit tests instead of waiting on it."""
+    items.sort(key=lambda item: "done" in getattr(item, "fixturenames", ()))
+
+
 @pytest.fixture(scope="session")
 def paper_task():
     return make_task(5, 1)

@@ -290,6 +290,7 @@ def test_cores_1_and_cores_2_give_the_same_results(done, tmp_path):
             assert (work / p).read_bytes() == (done / p).read_bytes(), p
 
 
+@pytest.mark.slow
 def test_two_fresh_clones_give_the_same_results(tmp_path):
     if subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True).returncode:
         pytest.skip("not a git checkout")
