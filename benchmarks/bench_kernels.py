@@ -5,7 +5,8 @@ on the same scripted work, in one invocation.
     .venv/bin/python benchmarks/bench_kernels.py [--repeats 5]
 
 Prints medians over the repeats.  Targets (issue 2): PQ <= 20 ns per backup,
-Q(lambda) >= 20 million steps per second, each kernel >= 100x its twin.
+Q(lambda) >= 20 million steps per second, each kernel >= 100x its twin;
+(issue 15) PQ at beta 0.02 at most 3 times its time at beta 0.2.
 """
 import argparse
 import os
@@ -29,9 +30,9 @@ from pqrep.twins.scripts import scripted_experience  # noqa: E402
 EPISODES = 5120
 
 
-def kernel_run(task, truth, algo, regime, epsilon):
+def kernel_run(task, truth, algo, regime, epsilon, params=None):
     """One timed run of EPISODES episodes in a single kernel call."""
-    learner = make_learner(algo, task, P.learner_params(algo, {}))
+    learner = make_learner(algo, task, P.learner_params(algo, params or {}))
     S, A = task.next.shape
     Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.zeros(1, dtype=np.uint64)
@@ -86,6 +87,13 @@ def main():
         print(f"{algo:8s} {regime:8s} {secs * 1e3:8.2f} ms  {EPISODES / secs:10.0f} episodes/s  "
               f"{c[STEPS] / secs / 1e6:7.2f} M steps/s  {secs / c[BACKUPS] * 1e9:7.1f} ns/backup  "
               f"({c[STEPS]} steps, {c[BACKUPS]} backups)")
+    # PQ's neighbourhood has (2 ceil(1 / beta) + 1)^2 cells (issue 15)
+    base = None
+    for beta in (0.2, 0.05, 0.02):
+        secs = statistics.median(kernel_run(task, truth, "pq", "self", 0.8, {"beta": beta})[0]
+                                 for _ in range(args.repeats))
+        base = base or secs
+        print(f"pq       self     beta {beta:<4}  {secs * 1e3:8.2f} ms  ({secs / base:.2f} x beta 0.2)")
     for algo, twin, n, share in [("pq", pq_twin, 40, 0.8), ("qlambda", qlambda_twin, 5000, 0.2)]:
         ratio, tk, tt, n_twin, c = twin_ratio(task, truth, algo, twin, n, share, args.repeats)
         print(f"{algo:8s} vs twin on {n} scripted episodes ({c[STEPS]} steps, {c[BACKUPS]} backups): "

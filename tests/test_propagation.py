@@ -34,6 +34,44 @@ def sp_once(Q, u, b, beta, task, threshold=1e-3):
     return rose[:n], counters
 
 
+def fig1(Q, u, b, beta, task):
+    """Figure 1 cell by cell, row-major: the promoted Q and the states whose V rose."""
+    Q = Q.copy()
+    n_d, n_theta = task.grid.n_d, task.grid.n_theta
+    iu, ju = divmod(u, n_theta)
+    rose = []
+    for i in range(n_d):
+        for j in range(n_theta):
+            n = i * n_theta + j
+            rho = 1 - min(1, beta * math.hypot(i - iu, j - ju))
+            if n == u or task.terminal[n] or rho <= 0 or Q[n, b] < 0 or rho * Q[u, b] <= Q[n, b]:
+                continue
+            before = Q[n].max()
+            Q[n, b] = rho * Q[u, b]
+            if Q[n, b] - before > 1e-3:
+                rose.append(n)
+    return Q, rose
+
+
+@pytest.mark.parametrize("beta", [0.2, 0.05, 0.02])
+def test_spatial_propagation_is_figure_1_at_any_radius(paper_task, beta):
+    """On a table of random values (some failed, some unlearned), the kernel
+    promotes the cells figure 1 promotes, in the same order, at the paper's
+    beta and at the small ones where the neighbourhood covers most of the grid."""
+    rng = np.random.default_rng(7)
+    Q = rng.uniform(0, 900, size=(paper_task.grid.n_states, 4))
+    Q[rng.random(Q.shape) < 0.1] = -5.0
+    Q[rng.random(Q.shape) < 0.1] = 0.0
+    for u, b in [(5050, 0), (120, 2), (9979, 3)]:
+        Q[u, b] = 1000.0
+        want, want_rose = fig1(Q, u, b, beta, paper_task)
+        got = Q.copy()
+        rose, counters = sp_once(got, u, b, beta, paper_task)
+        assert np.array_equal(got, want) and rose.tolist() == want_rose
+        assert counters[BACKUPS] == np.count_nonzero(got != Q) > 0
+        Q = want
+
+
 def test_offsets_of_beta_0_2():
     di, dj, rho = neighbour_offsets(0.2, 100, 100)
     # every (di, dj) != 0 with distance < 5 bins: 68 of them
