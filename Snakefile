@@ -59,7 +59,7 @@ include: "workflow/rules/ablations.smk"
 # every artefact with a provenance record (with the ground truths, which carry
 # their own parameters, the manifest's contents)
 ARTEFACTS = (
-    [run_path(*run, ext=ext) for run in RUNS for ext in ("npz", "csv")]
+    [run_path(*run) for run in RUNS]  # a run's record covers its .npz and .csv
     + ["results/tables/metrics.csv", "results/tables/claims.csv"]
     + [f for f in FIGURES if f.endswith(".png")]
     + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]

@@ -2,18 +2,22 @@
 `snakemake -n` on the finished folder ("Nothing to be done").
 
     .venv/bin/python benchmarks/bench_workflow.py [--repeats 3] [--cores 2]
-                                                  [--configs paper default beyond]
+                                                  [--configs paper default beyond sweep]
 
 The configs: `paper`, config/config.yaml without ablation families (the paper's
 own DAG); `default`, config/config.yaml as it is (the paper and its two
 ablations, beta and switches: what `make replicate` runs); `beyond`,
-config/beyond.yaml (the studies beyond the paper: `make beyond`).  Each run is
+config/beyond.yaml (the studies beyond the paper: `make beyond`); `sweep`
+(issue 15), 100 variants x PQ and Q(lambda) x 2 regimes x 2 seeds on the test
+grid of config/test.yaml, 808 runs whose kernels take milliseconds: what the
+pipeline costs per run (printed as wall time per run).  Each run is
 a fresh temporary folder with the default workflow profile, as `make replicate` runs it; the numba cache
 is the repository's (the kernels compiled once, as after `make setup`).
 Prints every run's time and the median.
 """
 import argparse
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -25,15 +29,22 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
-CONFIGS = ("paper", "default", "beyond")
+CONFIGS = ("paper", "default", "beyond", "sweep")
+SWEEP_VARIANTS = 100
 
 
 def config_file(name, folder):
     """The config file of `name` (see the module doc)."""
-    if name != "paper":
+    if name in ("default", "beyond"):
         return ROOT / "config" / ("config.yaml" if name == "default" else "beyond.yaml")
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    config["ablations"] = {}
+    if name == "paper":
+        config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+        config["ablations"] = {}
+    else:
+        config = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
+        variants = {f"alpha_{0.3 + 0.005 * k:.3f}": {"learners.pq.alpha": round(0.3 + 0.005 * k, 3)}
+                    for k in range(SWEEP_VARIANTS)}
+        config["ablations"] = {"sweep": {"algos": ["pq", "qlambda"], "variants": variants}}
     path = Path(folder) / f"{name}.yaml"
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path
@@ -50,6 +61,12 @@ def timed(workdir, config, cores, *args):
     if p.returncode != 0:
         sys.exit(f"bench_workflow: {' '.join(cmd)} failed:\n{p.stderr[-3000:]}")
     return seconds, p.stdout + p.stderr
+
+
+def runs_listed(workdir):
+    """One line per learning run of a finished folder."""
+    return "\n".join(str(p.relative_to(workdir / "results/runs").with_suffix(""))
+                     for p in sorted((Path(workdir) / "results/runs").glob("*/*/*/seed*.npz")))
 
 
 def main():
@@ -71,6 +88,8 @@ def main():
                 if "Nothing to be done" not in out:
                     sys.exit(f"bench_workflow: -n on a finished {name} run has work left:\n{out[-2000:]}")
                 dry.append(seconds)
+            n_runs = len(re.findall(r"^\S+/seed\d+$", runs_listed(workdir), re.M))
+            print(f"{name}: {n_runs} runs, {statistics.median(runs) / n_runs * 1e3:.0f} ms of wall time per run")
             print(f"{name}: from empty {statistics.median(runs):.1f} s (median of {len(runs)}: "
                   f"{', '.join(f'{t:.1f}' for t in runs)}); -n on the finished folder "
                   f"{statistics.median(dry):.2f} s ({', '.join(f'{t:.2f}' for t in dry)})", flush=True)

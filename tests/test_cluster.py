@@ -28,9 +28,8 @@ def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatc
     submitted = (fake / "submitted.log").read_text().splitlines()
     rules = [re.search(r"--target-jobs '(\w+):", line).group(1) for line in submitted]
     # every computing job went through the submit command; the light rules stayed local
-    assert sorted(set(rules)) == ["ground_truth", "learn", "run_metrics"]
+    assert sorted(set(rules)) == ["ground_truth", "learn"]
     assert rules.count("ground_truth") == 1 and rules.count("learn") == 4
-    assert rules.count("run_metrics") == 4
     assert all((fake / f"{line.split()[0]}.rc").read_text().strip() == "0" for line in submitted)
     # the runs, their metrics and the ground truth are the local run's (with two seeds)
     ours, local = fingerprints(work), fingerprints(done)

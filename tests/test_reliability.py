@@ -218,7 +218,9 @@ def test_truncated_npz_fails_its_stage_and_names_the_file(workdir_copy):
     assert "pqrep: results/runs/paper/self/pq/seed0.npz: corrupt or truncated" in out
     assert "Traceback" not in out
     assert (work / "results/tables/metrics.csv").read_bytes() == before  # nothing downstream rewritten
-    assert not (work / "results/runs/paper/self/pq/seed0.csv").exists()  # the failed job's output is removed
+    # its reader, figure 6(a) (the run's metrics were written by its learn
+    # job, from memory), failed, and its outputs are removed
+    assert "Error in rule fig6a" in out and not (work / "results/figures/fig6a.png").exists()
 
 
 def test_truncated_csv_fails_aggregation_and_names_the_file(workdir_copy):
@@ -305,3 +307,17 @@ def test_two_fresh_clones_give_the_same_results(tmp_path):
         assert p.returncode == 0, p.stderr[-3000:]
         prints.append(manifest_fingerprints(clone))
     assert prints[0] == prints[1]
+
+
+def test_snapshots_are_stored_compressed_and_lossless(tmp_path, small_task, small_truth):
+    out = run(small_task, small_truth, "pq", {}, "directed", 0.4, 0, [10, 20, 40])
+    a, b = tmp_path / "a.npz", tmp_path / "b.npz"
+    io.save_npz(a, out)
+    io.save_npz(b, out)
+    assert a.read_bytes() == b.read_bytes()  # byte-stable
+    back = io.load_npz(a)
+    for k, v in out.items():  # bit for bit, dtype and shape included
+        assert back[k].dtype == v.dtype and back[k].shape == v.shape and back[k].tobytes() == v.tobytes()
+    assert a.stat().st_size < 0.75 * sum(v.nbytes for v in out.values())  # 0.65 here, 0.03-0.4 on the paper grid
+    with np.load(a) as z:  # any numpy reads it
+        assert np.array_equal(z["Q"], out["Q"])

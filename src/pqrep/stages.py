@@ -57,9 +57,11 @@ def load_truth(path, task_params):
     return task, truth
 
 
-def learn(truth_path, out, spec, log=None, threads=1):
+def learn(truth_path, out, spec, log=None, threads=1, table=None):
     """One run.  `spec`: variant, regime, algo, seed, task, gamma, learners,
     epsilon, episodes, checkpoints (as the workflow's learn rule passes them).
+    With `table`, the run's metrics are written there too, from the snapshots
+    in memory (the same rows as run_metrics reads back from the file).
     Numba's threads (of this thread) are capped to the job's `threads`."""
     import numba
 
@@ -79,9 +81,14 @@ def learn(truth_path, out, spec, log=None, threads=1):
     result = run(task, truth, algo, params, spec["regime"], spec["epsilon"], spec["seed"],
                  checkpoints, progress=progress)
     provenance.save_npz(out, {**result, "params": params_array(spec)})
+    if table is not None:
+        from pqrep.metrics import RUN_COLUMNS, run_rows
+        io.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"]))
 
 
 def run_metrics(run_path, truth_path, out):
+    """A run's metrics table from its .npz alone (the workflow's learn job
+    writes it from memory; this reads a cached run back)."""
     from pqrep.metrics import RUN_COLUMNS, run_rows
     truth = io.load_npz(truth_path, TRUTH_KEYS)
     result = io.load_npz(run_path, RUN_KEYS)

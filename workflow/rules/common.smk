@@ -43,10 +43,9 @@ def learner_files(fam):
 CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
 CODE = {
     "ground_truth": code(*CODE_TASK),
-    "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py",
+    "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py", "metrics.py",
                          *learner_files(family(algo)))
               for algo in ALGOS},
-    "run_metrics": code("metrics.py", "aggregate.py", "io.py", "stages.py"),
     "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
     "figures": code("figures.py", "io.py"),
 }

@@ -1,4 +1,5 @@
-# SPEC section 3: one learning run per (variant, regime, algo, seed).
+# SPEC sections 3 and 4: one learning run per (variant, regime, algo, seed),
+# and its metrics, measured on the snapshots while they are in memory.
 
 
 rule learn:
@@ -6,6 +7,7 @@ rule learn:
         truth="results/ground_truth/{variant}.npz",
     output:
         run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
+        table="results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
         prov=prov("results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"),
     params:
         spec=lambda w: C.run_spec(VARIANTS, w.variant, w.regime, w.algo, w.seed),
@@ -18,4 +20,5 @@ rule learn:
         "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log",
     run:
         with job(rule, input, output, params, wildcards, log) as progress:
-            stages.learn(input.truth, output.run, params.spec, log=progress, threads=threads)
+            stages.learn(input.truth, output.run, params.spec, log=progress, threads=threads,
+                         table=output.table)

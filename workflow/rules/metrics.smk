@@ -1,20 +1,5 @@
-# SPEC section 4: metrics per run, then every run in long form and over seeds.
-
-
-rule run_metrics:
-    input:
-        run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
-        truth="results/ground_truth/{variant}.npz",
-    output:
-        table="results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
-        prov=prov("results/runs/{variant}/{regime}/{algo}/seed{seed}.csv"),
-    params:
-        code=CODE["run_metrics"],
-    log:
-        "logs/run_metrics/{variant}/{regime}/{algo}/seed{seed}.log",
-    run:
-        with job(rule, input, output, params, wildcards, log):
-            stages.run_metrics(input.run, input.truth, output.table)
+# SPEC section 4: every run's metrics (written by its learn job) in long form
+# and over seeds.
 
 
 rule aggregate:
