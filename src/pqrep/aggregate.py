@@ -17,16 +17,14 @@ SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 def long_table(tables):
     """`tables`: (variant, regime, algo, seed, run_table) -> metrics.csv."""
-    parts = []
-    for variant, regime, algo, seed, t in tables:
-        part = t.melt(id_vars=["episode", *COUNTER_COLUMNS],
-                      value_vars=list(LONG_METRICS), var_name="metric", value_name="value")
-        part.insert(0, "seed", seed)
-        part.insert(0, "algo", algo)
-        part.insert(0, "regime", regime)
-        part.insert(0, "variant", variant)
-        parts.append(part)
-    out = pd.concat(parts, ignore_index=True)[list(LONG_COLUMNS)]
+    # one melt of all runs (one per run costs milliseconds each in a sweep)
+    wide = pd.concat([t[["episode", *COUNTER_COLUMNS, *LONG_METRICS]] for *_, t in tables],
+                     ignore_index=True)
+    sizes = [len(t) for *_, t in tables]
+    for k, name in enumerate(("variant", "regime", "algo", "seed")):
+        wide.insert(k, name, np.repeat([run[k] for run in tables], sizes))
+    out = wide.melt(id_vars=list(LONG_COLUMNS[:-2]), value_vars=list(LONG_METRICS),
+                    var_name="metric", value_name="value")[list(LONG_COLUMNS)]
     return out.sort_values(["variant", "regime", "algo", "seed", "metric", "episode"],
                            kind="stable").reset_index(drop=True)
 
@@ -64,6 +62,21 @@ def intervals(samples, confidence, resamples, method, seed):
 BATCH = 100  # samples per scipy call: 100 x resamples x n means in memory at once
 
 
+def _groups(frame, keys):
+    """(key, its values without NaN) per group, keys in sorted order and values
+    in the frame's order, as groupby(keys, sort=True) gives them; found with
+    one sort instead of a filter per group (a sweep has tens of thousands)."""
+    frame = frame.sort_values(keys, kind="stable", ignore_index=True)
+    columns = [frame[k].to_numpy() for k in keys]
+    starts = np.flatnonzero(np.r_[True, np.any([c[1:] != c[:-1] for c in columns], axis=0)])
+    values = frame["value"].to_numpy(dtype=float)
+    out = []
+    for a, b in zip(starts, np.r_[starts[1:], len(frame)]):
+        x = values[a:b]
+        out.append((tuple(c[a] for c in columns), x[~np.isnan(x)]))
+    return out
+
+
 def summary(long, confidence=0.95, resamples=10_000, method="percentile", seed=0):
     """Over seeds, for every (variant, regime, algo, episode, metric): n (seeds
     with a defined value), mean, std (ddof 1) and the bootstrap interval."""
@@ -74,8 +87,7 @@ def summary(long, confidence=0.95, resamples=10_000, method="percentile", seed=0
                              var_name="metric", value_name="value")
     both = pd.concat([long[counters.columns], counters], ignore_index=True)
     keys = ["variant", "regime", "algo", "episode", "metric"]
-    groups = [(key, group["value"].dropna().to_numpy(dtype=float))
-              for key, group in both.groupby(keys, sort=True)]
+    groups = _groups(both, keys)
     cis = intervals([x for _, x in groups], confidence, resamples, method, seed)
     rows = [{**dict(zip(keys, key)), "n": x.size,
              "mean": x.mean() if x.size else np.nan,

@@ -38,10 +38,18 @@ def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
+MANY = 12  # curves in a panel beyond which seeds are not drawn and the legend is thinned
+
+
 def legend_below(fig, axes, title):
     """One legend for all panels, below them, out of the data (every panel of
-    these figures draws the same curves), then the layout around it."""
+    these figures draws the same curves), then the layout around it.  Of many
+    curves (a sweep's family), every k-th is named, MANY at most."""
     handles, labels = axes.flat[0].get_legend_handles_labels()
+    if len(labels) > MANY:
+        k = -(-len(labels) // MANY)
+        title = f"{title} ({len(labels)} curves, every {k}th named)"
+        handles, labels = handles[::k], labels[::k]
     ncol = min(len(labels), 3)
     rows = -(-len(labels) // ncol)
     bottom = (0.2 * rows + 0.15) / fig.get_figheight()
@@ -54,21 +62,32 @@ def _scale(metric):
     return 100.0 if metric in PERCENT else 1.0
 
 
-def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-"):
-    """Mean over seeds, its confidence band, and each seed faintly."""
-    s = summary[(summary.variant == variant) & (summary.regime == regime)
-                & (summary.algo == algo) & (summary.metric == metric)].sort_values("episode")
-    if s.empty:
+CURVE_KEYS = ["variant", "regime", "algo", "metric"]
+
+
+def by_curve(frame, keys=CURVE_KEYS):
+    """The rows of each curve, found once: a figure of a sweep draws hundreds,
+    and filtering the whole table for each costs milliseconds."""
+    return {key: rows for key, rows in frame.groupby(keys, sort=False)}
+
+
+def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-", detail=True):
+    """Mean over seeds, its confidence band, and each seed faintly (the mean
+    alone without `detail`: one curve of many); `summary` and `long` as
+    by_curve gives them."""
+    key = (variant, regime, algo, metric)
+    if key not in summary:
         raise ValueError(f"summary has no rows for {variant}/{regime}/{algo}/{metric}")
+    s = summary[key].sort_values("episode")
     k = _scale(metric)
-    runs = long[(long.variant == variant) & (long.regime == regime)
-                & (long.algo == algo) & (long.metric == metric)]
-    for _, r in runs.groupby("seed"):
+    runs = long.get(key) if detail else None
+    for _, r in runs.groupby("seed") if runs is not None else ():
         r = r.sort_values("episode")
         ax.plot(r.episode, k * r.value, color=color, linestyle=linestyle, alpha=0.2, lw=0.7)
-    ax.fill_between(s.episode, k * s.ci_low, k * s.ci_high, color=color, alpha=0.2, lw=0)
-    ax.plot(s.episode, k * s["mean"], color=color, linestyle=linestyle, marker="o", ms=3,
-            lw=1.5, label=label)
+    if detail:
+        ax.fill_between(s.episode, k * s.ci_low, k * s.ci_high, color=color, alpha=0.2, lw=0)
+    ax.plot(s.episode, k * s["mean"], color=color, linestyle=linestyle, marker="o" if detail else None,
+            ms=3, lw=1.5 if detail else 1.0, label=label)
     # the episodes span the x axis even where nothing was measured (all NaN):
     # a log axis without data cannot place its ticks
     ax.update_datalim(np.column_stack([s.episode, np.zeros(len(s))]), updatey=False)
@@ -91,6 +110,7 @@ def log2_episodes(ax, xlabel="learning episodes"):
 def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
     """One axes: a curve per (algo, metric); several metrics get line styles."""
     fig, ax = subplots(figsize=(7.2, 3.8))
+    summary, long = by_curve(summary), by_curve(long)
     styles = ["-", "--", ":", "-."]
     for m, metric in enumerate(metrics):
         for algo in algos:
@@ -148,6 +168,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
                          squeeze=False)
     variants = list(dict.fromkeys(v for v, _ in curves))
     algos = list(dict.fromkeys(a for _, a in curves))
+    summary, long = by_curve(summary), by_curve(long)
     cmap = matplotlib.colormaps["viridis"]
     styles = ["-", "--", ":", "-."]
     for c, regime in enumerate(regimes):
@@ -161,7 +182,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
                     color = cmap(0.9 * v / max(1, len(variants) - 1))
                     style = styles[algos.index(algo) % len(styles)]
                 curve(ax, summary, long, variant, regime, algo, metric,
-                      f"{variant} {LABELS.get(algo, algo)}", color, style)
+                      f"{variant} {LABELS.get(algo, algo)}", color, style, detail=len(curves) <= MANY)
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)
@@ -208,18 +229,20 @@ def compute_figure(summary, curves, regimes, metric, title):
     fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
                          squeeze=False)
     k = _scale(metric)
+    summary = by_curve(summary)
     for c, regime in enumerate(regimes):
         for r, (x, xlabel) in enumerate(COMPUTE.items()):
             ax = axes[r, c]
             for i, (variant, algo) in enumerate(curves):
-                rows = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)]
-                y = rows[rows.metric == metric].set_index("episode").sort_index()
+                y = summary[(variant, regime, algo, metric)].set_index("episode").sort_index()
                 xs = y.index.to_numpy() if x == "episode" else \
-                    rows[rows.metric == x].set_index("episode").sort_index()["mean"].to_numpy()
+                    summary[(variant, regime, algo, x)].set_index("episode").sort_index()["mean"].to_numpy()
                 color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
-                ax.fill_between(xs, k * y.ci_low, k * y.ci_high, color=color, alpha=0.15, lw=0)
-                ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3,
-                        label=f"{LABELS.get(algo, algo)} ({variant})")
+                detail = len(curves) <= MANY
+                if detail:
+                    ax.fill_between(xs, k * y.ci_low, k * y.ci_high, color=color, alpha=0.15, lw=0)
+                ax.plot(xs, k * y["mean"], color=color, marker="o" if detail else None, ms=3,
+                        lw=1.3 if detail else 0.8, label=f"{LABELS.get(algo, algo)} ({variant})")
             log_x(ax, 2 if x == "episode" else 10)
             ax.set_xlabel(xlabel)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))

@@ -2,6 +2,7 @@
 rules' run: blocks, the audit script and the `pqrep` console script call
 these.  Each reads only the artefacts of SPEC section 7 and writes its outputs
 atomically."""
+import functools
 import json
 import sys
 import time
@@ -35,12 +36,24 @@ def read_params(path):
 def ground_truth(out, task_params, gamma, require_positive, code):
     """The ground truth of a task; `code`, the hash of the code that made it,
     is kept with the task, gamma and the V* > 0 check in the .npz's params."""
-    from pqrep.ground_truth import solve
     params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
     task = make_task(**task_params)
-    truth = solve(task, gamma, require_positive)
+    truth = _solved(json.dumps([task_params, gamma, require_positive], sort_keys=True))
     provenance.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
                               **truth, "params": params_array(params)})
+
+
+@functools.lru_cache(maxsize=16)
+def _solved(key):
+    """Policy iteration once per (task, gamma) in a process: a sweep's variants
+    that change only the learners share one ground truth (their files are
+    written each, with the same arrays).  Read-only, since it is shared."""
+    from pqrep.ground_truth import solve
+    task_params, gamma, require_positive = json.loads(key)
+    truth = solve(make_task(**task_params), gamma, require_positive)
+    for a in truth.values():
+        a.flags.writeable = False
+    return truth
 
 
 def snapshot_episodes(run):
