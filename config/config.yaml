@@ -8,6 +8,7 @@ task:
   theta_bin: 1      # degrees (paper: 1 degree); must divide 100
   max_steps: 1000   # an episode is cut after this many steps
   slip: 0           # probability of performing one of the other three actions (noise)
+  start: states     # states: uniform over the non-terminal states; ground: robot and goal uniform on the ground (SPEC 8)
 
 ground_truth:
   require_positive: true  # refuse a noise-free task with a non-terminal V* <= 0 (SPEC 2)
@@ -37,8 +38,10 @@ learners:
 regimes:
   self:
     epsilon: 0.8    # (paper)
+    explore: others # with probability epsilon one of the other three actions (SPEC 8: or any of the four)
   directed:
     epsilon: 0.4    # (paper)
+    explore: others
 
 run:
   algos: [pq, qlambda]

@@ -31,6 +31,18 @@ def test_metrics_hand_case():
     assert m["value_error_all"] == pytest.approx(np.mean(errs_all), abs=1e-15)
     assert m["acc_optimal"] == 0.5  # state 1 only
     assert m["acc_semi"] == 0.5
+    # SPEC 8: V of the learned states (50 vs 100, 150 vs 200), and Q at the
+    # greedy action (state 0: fwd60, 50 vs 50; state 1: fwd30, 150 vs 200)
+    assert m["value_error_v"] == pytest.approx((50 / 100 + 50 / 200) / 2, abs=1e-15)
+    assert m["value_error_greedy"] == pytest.approx((0 / 50 + 50 / 200) / 2, abs=1e-15)
+
+
+def test_greedy_error_skips_a_greedy_action_whose_optimum_is_not_positive():
+    Qh, Q_true, V_true, terminal = hand_case()
+    Qh[1] = [0.0, 0.0, 0.0, 7.0]  # greedy right: Q* = -1000, left out of value_error_greedy
+    m = metrics(Qh, Q_true, V_true, terminal)
+    assert m["value_error_greedy"] == 0.0  # state 0 alone: 50 vs 50
+    assert m["value_error_v"] == pytest.approx((50 / 100 + 193 / 200) / 2, abs=1e-15)
 
 
 def test_semi_optimal_threshold():
@@ -58,7 +70,7 @@ def test_nothing_learned_gives_nan_not_zero():
 def test_ground_truth_scores_perfectly(paper_task, paper_truth):
     m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal)
     assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
-                 "acc_optimal": 1.0, "acc_semi": 1.0}
+                 "acc_optimal": 1.0, "acc_semi": 1.0, "value_error_v": 0.0, "value_error_greedy": 0.0}
 
 
 def test_snapshots_measured_at_once_as_one_by_one():

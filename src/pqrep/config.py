@@ -270,6 +270,7 @@ def run_spec(variants_, variant, regime, algo, seed):
         "gamma": v["gamma"],
         "learners": {fam: v["learners"][fam]},
         "epsilon": v["regimes"][regime]["epsilon"],
+        "explore": v["regimes"][regime]["explore"],
         "episodes": v["run"]["episodes"],
         "checkpoints": v["run"]["checkpoints"],
     }

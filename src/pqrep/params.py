@@ -55,12 +55,19 @@ def learner_params(algo, given):
     return p
 
 
-def regime_params(regime, epsilon):
+EXPLORES = ("others", "any")  # SPEC 8: explore among the other three actions, or all four
+
+
+def regime_params(regime, epsilon, explore="others"):
+    """(regime code of learners.common, epsilon); explore "any" sets the
+    code's EXPLORE_ANY flag (2)."""
     if regime not in REGIMES:
         raise ValueError(f"unknown regime {regime!r}; known: {', '.join(REGIMES)}")
     if not 0 <= _number("epsilon", epsilon) <= 1:
         raise ValueError(f"epsilon must lie in [0, 1], got {epsilon!r}")
-    return REGIMES.index(regime), float(epsilon)
+    if explore not in EXPLORES:
+        raise ValueError(f"explore must be one of {', '.join(EXPLORES)}, got {explore!r}")
+    return REGIMES.index(regime) + 2 * (explore == "any"), float(epsilon)
 
 
 def checkpoints(episodes):

@@ -16,7 +16,7 @@ def make_learner(algo, task, learner_params):
 
 
 def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
-        progress=None):
+        progress=None, explore="others"):
     """Run `algo` for max(checkpoints) episodes; snapshot Q at each checkpoint.
 
     `truth` supplies the teacher's pi* (directed regime) and the mask Q* > 0,
@@ -24,7 +24,7 @@ def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
     `progress(episode, total, counters)` is called every PROGRESS_CHUNK episodes.
     """
     p = P.learner_params(algo, learner_params)
-    regime_code, epsilon = P.regime_params(regime, epsilon)
+    regime_code, epsilon = P.regime_params(regime, epsilon, explore)
     checkpoints = P.checkpoints(checkpoints)
     learner = make_learner(algo, task, p)
     S, A = task.next.shape

@@ -38,7 +38,9 @@ def ground_truth(out, task_params, gamma, require_positive, code):
     is kept with the task, gamma and the V* > 0 check in the .npz's params."""
     params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
     task = make_task(**task_params)
-    truth = _solved(json.dumps([task_params, gamma, require_positive], sort_keys=True))
+    # the start distribution changes no value: one solve for both
+    same = {k: v for k, v in task_params.items() if k != "start"}
+    truth = _solved(json.dumps([same, gamma, require_positive], sort_keys=True))
     provenance.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
                               **truth, "params": params_array(params)})
 
@@ -92,7 +94,7 @@ def learn(truth_path, out, spec, log=None, threads=1, table=None):
               file=log or sys.stderr, flush=True)
 
     result = run(task, truth, algo, params, spec["regime"], spec["epsilon"], spec["seed"],
-                 checkpoints, progress=progress)
+                 checkpoints, progress=progress, explore=spec["explore"])
     provenance.save_npz(out, {**result, "params": params_array(spec)})
     if table is not None:
         from pqrep.metrics import RUN_COLUMNS, run_rows

@@ -134,11 +134,13 @@ class Task:
     max_steps: int
     slip: float = 0.0  # probability of performing one of the other three actions
     continuous: bool = False  # the robot's true (d, theta) evolves; the learner sees its bin
+    ground_start: bool = False  # start: robot and goal uniform on the ground (SPEC 8), not uniform states
 
     def world(self):
         """What the kernels need to step the robot (slots: learners.common.SLIP ...)."""
         g = self.grid
-        return np.array([self.slip, float(self.continuous), g.d_bin, g.theta_bin, g.n_d, g.n_theta])
+        return np.array([self.slip, float(self.continuous), g.d_bin, g.theta_bin, g.n_d, g.n_theta,
+                         float(self.ground_start)])
 
     @property
     def nonterminal(self):
@@ -146,22 +148,31 @@ class Task:
         return np.flatnonzero(~self.terminal).astype(np.int64)
 
 
-def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="discrete"):
+STARTS = ("states", "ground")
+GROUND = 500.0  # cm: the side of the square playing ground (paper, section 3.1)
+
+
+def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="discrete", start="states"):
     """The task; with `slip` > 0 the robot performs, with that probability, one
     of the other three actions instead of the chosen one (the paper's named
     limit, section 4: noise in the state transitions).  With dynamics
     "continuous" the robot's true situation evolves by SPEC section 1 from a
     point drawn uniformly in the start bin, and the learner sees only its bin;
-    the transition table (and so the ground truth) stays the discrete one."""
+    the transition table (and so the ground truth) stays the discrete one.
+    `start`: "states", uniform over the non-terminal states (SPEC 1), or
+    "ground", robot and goal placed on the 5 m x 5 m ground (SPEC 8)."""
     if dynamics not in ("discrete", "continuous"):
         raise ValueError(f"dynamics must be discrete or continuous, got {dynamics!r}")
+    if start not in STARTS:
+        raise ValueError(f"start must be one of {', '.join(STARTS)}, got {start!r}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
     if isinstance(slip, bool) or not isinstance(slip, (int, float)) or not 0 <= slip < 1:
         raise ValueError(f"slip must lie in [0, 1), got {slip!r}")
     grid = make_grid(d_bin, theta_bin)
     nxt, reward, terminal = shared_transition_table(grid)
-    return Task(grid, nxt, reward, terminal, max_steps, float(slip), dynamics == "continuous")
+    return Task(grid, nxt, reward, terminal, max_steps, float(slip), dynamics == "continuous",
+                start == "ground")
 
 
 @functools.lru_cache(maxsize=8)

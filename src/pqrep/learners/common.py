@@ -12,13 +12,16 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from pqrep import numba_cache, task
-from pqrep.task import ACTIONS, FAILURE, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
+from pqrep.task import ACTIONS, FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
 N_COUNTERS = 3
 N_ACTIONS = len(ACTIONS)  # a compile-time constant: numba unrolls the action loops
-SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA = range(6)  # slots of Task.world()
+SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA, GROUND_START = range(7)  # slots of Task.world()
+# a flag of the regime code: explore among all four actions (SPEC 8, explore
+# "any"), not only the three other than the greedy or the teacher's
+EXPLORE_ANY = 2
 
 numba_cache.use_keyed_cache()  # before the first njit(cache=True) below
 
@@ -159,15 +162,18 @@ def behaviour_action(Q, s, regime, epsilon, teacher, rng):
     """SPEC 3.4: with probability 1 - epsilon the greedy action (the learner's
     own in `self`, the teacher's pi*(s) in `directed`), otherwise one of the
     other three actions uniformly: draw u; if u >= 1 - epsilon, draw k among
-    the three.  Selects, not branches (see peek)."""
-    if regime == SELF:
-        g = greedy_random(Q, s, rng)
-    else:
+    the three (among all four with the EXPLORE_ANY flag, SPEC 8).  Selects,
+    not branches (see peek)."""
+    if regime & DIRECTED:
         g = teacher[s]
+    else:
+        g = greedy_random(Q, s, rng)
     explore = not (peek(rng, 1) < 1.0 - epsilon)
-    k = scaled(peek(rng, 2), N_ACTIONS - 1)
+    any_action = (regime & EXPLORE_ANY) != 0
+    k = scaled(peek(rng, 2), N_ACTIONS - 1 + any_action)
     take(rng, 1 + explore)
-    return g + explore * (k + (k >= g) - g)
+    pick = k if any_action else k + (k >= g)
+    return g + explore * (pick - g)
 
 
 @njit(cache=True, inline="always")
@@ -186,11 +192,49 @@ def write(Q, s, a, new, positive, counters):
 
 
 @njit(cache=True, inline="always")
-def episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps):
-    """Start state and length cap of episode ep: scripted when a script is given."""
+def episode_start(ep, nonterminal, terminal, world, rng, script_starts, script_offsets, max_steps):
+    """(start state, length cap, true d, true theta) of episode ep: scripted
+    when a script is given; else uniform over the non-terminal states (SPEC 1,
+    the true situation uniform in its bin) or drawn on the ground (SPEC 8)."""
     if script_starts.shape[0] > 0:
-        return script_starts[ep], script_offsets[ep + 1] - script_offsets[ep]
-    return start_state(nonterminal, rng), max_steps
+        s = script_starts[ep]
+        d, theta = start_situation(s, world, rng)
+        return s, script_offsets[ep + 1] - script_offsets[ep], d, theta
+    if world[GROUND_START] != 0.0:
+        s, d, theta = ground_start(terminal, world, rng)
+        return s, max_steps, d, theta
+    s = start_state(nonterminal, rng)
+    d, theta = start_situation(s, world, rng)
+    return s, max_steps, d, theta
+
+
+@njit(cache=True, inline="always")
+def ground_start(terminal, world, rng):
+    """SPEC 8's start: robot and goal each uniform on the GROUND x GROUND cm
+    square, the body heading uniform in [0, 360) degrees; d is their distance,
+    theta the goal's bearing from the heading in (-180, 180], positive to the
+    left.  Drawn again (five draws each time) until d < 500, |theta| < 50, it
+    is not a success, and its bin is not terminal.  (state, d, theta)."""
+    while True:
+        xr, yr = GROUND * uniform(rng), GROUND * uniform(rng)
+        xg, yg = GROUND * uniform(rng), GROUND * uniform(rng)
+        heading = 360.0 * uniform(rng)
+        d = np.hypot(xg - xr, yg - yr)
+        theta = np.degrees(np.arctan2(yg - yr, xg - xr)) - heading
+        theta = theta - 360.0 * np.ceil((theta - 180.0) / 360.0)  # into (-180, 180]
+        if d < world[N_D] * world[D_BIN] and abs(theta) < THETA_MAX and outcome(d, theta) != SUCCESS:
+            s = bin_of(d, theta, world)
+            if not terminal[s]:
+                return s, d, theta
+
+
+@njit(cache=True, inline="always")
+def bin_of(d, theta, world):
+    """The grid state of a continuous situation inside the grid (SPEC 1)."""
+    n_d, n_theta = np.int64(world[N_D]), np.int64(world[N_THETA])
+    i = min(np.int64(np.floor(d / world[D_BIN])), n_d - 1)
+    j = min(np.int64(np.floor((theta + THETA_MAX) / world[THETA_BIN])), n_theta - 1)
+    return i * n_theta + j
 
 
 @njit(cache=True, inline="always")
@@ -239,10 +283,7 @@ def env_step(s, a, d, theta, nxt, reward, world, rng):
         return FAILURE, REWARD_FAILURE, d2, theta2
     if code == SUCCESS:
         return SUCCESS, REWARD_SUCCESS, d2, theta2
-    n_d, n_theta = np.int64(world[N_D]), np.int64(world[N_THETA])
-    i = min(np.int64(np.floor(d2 / world[D_BIN])), n_d - 1)
-    j = min(np.int64(np.floor((theta2 + THETA_MAX) / world[THETA_BIN])), n_theta - 1)
-    return i * n_theta + j, 0.0, d2, theta2
+    return bin_of(d2, theta2, world), 0.0, d2, theta2
 
 
 def no_script():

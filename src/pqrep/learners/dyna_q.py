@@ -8,7 +8,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
-                                   kernel, next_action, randint, start_situation, value)
+                                   kernel, next_action, randint, value)
 
 
 @njit(cache=True, inline="always")
@@ -51,8 +51,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                  Q, positive, counters, rng, script_starts, script_actions, script_offsets):
     n_observed = n_observed_arr[0]
     for ep in range(n_episodes):
-        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
-        d, theta = start_situation(s, world, rng)
+        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+                                            script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)

@@ -11,7 +11,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, STEPS, env_step, episode_start, kernel, next_action,
-                                   start_situation, value, write)
+                                   value, write)
 
 
 # --- the experience model: every distinct (s, a, r) -> s' ever seen ----------
@@ -220,8 +220,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                  rho, promotable, cell, head, tail, link, ps, pa, pr, n_exp, Q, positive,
                  counters, rng, queue, rose, peak_queue, script_starts, script_actions, script_offsets):
     for ep in range(n_episodes):
-        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
-        d, theta = start_situation(s, world, rng)
+        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+                                            script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng,
                             script_actions, script_offsets)

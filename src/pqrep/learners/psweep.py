@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
-                                   kernel, next_action, start_situation, value)
+                                   kernel, next_action, value)
 from pqrep.learners.pq import model_bytes, new_model, remember
 
 
@@ -85,8 +85,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                  script_starts, script_actions, script_offsets):
     size = size_arr[0]
     for ep in range(n_episodes):
-        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
-        d, theta = start_situation(s, world, rng)
+        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+                                            script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)

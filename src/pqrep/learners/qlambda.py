@@ -9,8 +9,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, at, env_step,
-                                   episode_start, flat, kernel, next_action, start_situation,
-                                   value)
+                                   episode_start, flat, kernel, next_action, value)
 
 REPLACING, ACCUMULATING = 0, 1
 TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
@@ -40,8 +39,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
     decay = gamma * lam
     for ep in range(n_episodes):
         n_traced = 0
-        s, length = episode_start(ep, nonterminal, rng, script_starts, script_offsets, max_steps)
-        d, theta = start_situation(s, world, rng)
+        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+                                            script_offsets, max_steps)
         a = next_action(Q, s, ep, 0, regime, epsilon, teacher, rng, script_actions, script_offsets)
         for t in range(length):
             # take action a, observe r, s'

@@ -16,6 +16,7 @@ properties:
       max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
       dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
       slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
+      start: {enum: [states, ground], default: states, description: "start states: uniform over the non-terminal states (SPEC 1), or robot and goal uniform on the 5 m x 5 m ground (SPEC 8)"}
   ground_truth:
     description: the ground truth of SPEC section 2
     type: object
@@ -78,12 +79,14 @@ properties:
         default: {}
         properties:
           epsilon: {type: number, minimum: 0, maximum: 1, default: 0.8}
+          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the greedy one, or of all four (SPEC 8)"}
       directed:
         type: object
         additionalProperties: false
         default: {}
         properties:
           epsilon: {type: number, minimum: 0, maximum: 1, default: 0.4}
+          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the teacher's, or of all four (SPEC 8)"}
   run:
     type: object
     additionalProperties: false
