@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate beyond test test-slow setup clean browser
+.PHONY: replicate beyond readings test test-slow setup clean browser
 
 setup: $(STAMP)
 
@@ -28,6 +28,12 @@ beyond: $(STAMP)
 
 # the report's browser test renders it in Debian's Chromium, installed here
 # when missing and this is root (elsewhere the test says it is skipped)
+# the reading search of SPEC 8 (config/readings.yaml) into readings/results/
+READINGS := -s $(CURDIR)/Snakefile --directory readings --configfile $(CURDIR)/config/readings.yaml
+readings: $(STAMP)
+	$(VENV)/bin/snakemake $(READINGS) --cores $(CORES)
+	$(VENV)/bin/snakemake $(READINGS) --report results/report.html
+
 test: $(STAMP) browser
 	$(VENV)/bin/python -m pytest -m "not slow"
 
@@ -40,4 +46,4 @@ browser:
 		{ apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
 
 clean:
-	rm -rf results logs .snakemake beyond
+	rm -rf results logs .snakemake beyond readings

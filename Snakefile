@@ -54,6 +54,7 @@ include: "workflow/rules/learn.smk"
 include: "workflow/rules/metrics.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/ablations.smk"
+include: "workflow/rules/readings.smk"
 
 
 # every artefact with a provenance record (with the ground truths, which carry
@@ -65,6 +66,7 @@ ARTEFACTS = (
     + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]
     + [f"results/figures/sweep_{fam}.png" for fam in SWEEPS]
     + [f"results/figures/scale_{fam}.png" for fam in SCALES]
+    + READINGS_OUTPUTS[:1]
 )
 
 
@@ -85,6 +87,7 @@ rule all:
         "results/tables/claims.csv",
         FIGURES,
         ABLATION_OUTPUTS,
+        READINGS_OUTPUTS,
         "results/manifest.json",
     default_target: True
     localrule: True

@@ -6,6 +6,7 @@ Every problem is a ConfigError whose one-line message names the field.
 """
 import copy
 import functools
+import json
 import re
 from pathlib import Path
 
@@ -168,11 +169,68 @@ def validate(raw):
     if not isinstance(raw, dict):
         raise ConfigError("config: must be a mapping of keys to values")
     cfg = copy.deepcopy(raw)
+    _option_names_as_text(cfg)
     _validate_schema(cfg)
     _check_variant(cfg)
     _check_maps(cfg)
+    if "readings" in cfg:
+        _add_reading_families(cfg)
     variants(cfg)  # checks every ablation
     return cfg
+
+
+def _option_names_as_text(cfg):
+    """Options of a reading search are named by text (YAML reads `0.9:` as a number)."""
+    spec = cfg.get("readings")
+    if isinstance(spec, dict):
+        for kind in ("decisions", "measures"):
+            if isinstance(spec.get(kind), dict):
+                spec[kind] = {d: {str(o): t for o, t in opts.items()} if isinstance(opts, dict) else opts
+                              for d, opts in spec[kind].items()}
+
+
+def _run_setting(v, algo):
+    """What every run of `algo` in variant v depends on, whatever its name."""
+    fam = family(algo)
+    return {"algo": algo, "task": v["task"], "gamma": v["gamma"], "learners": {fam: v["learners"][fam]},
+            "regimes": {r: v["regimes"][r] for r in v["run"]["regimes"]},
+            **{k: v["run"][k] for k in ("seeds", "episodes", "checkpoints")}}
+
+
+def reading_plan(cfg):
+    """(readings, assignment): the readings of cfg's search (decision ->
+    option each) and, for each, the variant whose runs each learner reads."""
+    from pqrep import readings as R
+    base = {k: copy.deepcopy(cfg[k]) for k in VARIANT_KEYS}
+    made = {}
+
+    def make_variant(sets):
+        key = json.dumps(sets, sort_keys=True)
+        if key not in made:
+            made[key] = _variant(base, sets, "readings", {"maps": cfg["maps"]})
+        return made[key]
+
+    spec = cfg["readings"]
+    try:
+        R.check(spec, lambda dotted, value, where: _override(copy.deepcopy(base), dotted, value, where))
+        families, assignment = R.run_settings(spec, make_variant, _run_setting,
+                                              lambda algo: _run_setting(base, algo))
+    except R.ReadingsError as e:
+        raise ConfigError(str(e)) from None
+    return R.expand(spec), assignment, families
+
+
+def _add_reading_families(cfg):
+    """Every distinct run setting of the reading search becomes a variant of
+    the family readings_<algo>, which runs that learner alone."""
+    from pqrep import readings as R
+    _, _, families = reading_plan(cfg)
+    for algo, variants_ in families.items():
+        name = R.FAMILY.format(algo=algo)
+        if name in cfg["ablations"]:
+            raise ConfigError(f"ablations.{name}: the name is the reading search's")
+        if variants_:
+            cfg["ablations"][name] = {"algos": [algo], "variants": variants_}
 
 
 def _check_variant(v, prefix=""):
@@ -217,6 +275,16 @@ def _override(base, dotted, value, where):
     node[keys[-1]] = value
 
 
+def _variant(base, overrides, where, extra):
+    """A copy of `base` with `overrides` (dotted path -> value), validated."""
+    v = copy.deepcopy(base)
+    for dotted, value in overrides.items():
+        _override(v, str(dotted), value, where)
+    _validate_schema({**v, **extra}, prefix=f"{where}: ")
+    _check_variant(v, prefix=f"{where}: ")
+    return v
+
+
 def variants(cfg):
     """name -> variant: the paper's and one per ablation variant.  A variant holds
     task, gamma, learners, regimes, run (algos, regimes, seeds, episodes,
@@ -236,11 +304,7 @@ def variants(cfg):
             for k in ("algos", "regimes", "seeds"):
                 if k in spec:
                     v["run"][k] = list(spec[k])
-            for dotted, value in overrides.items():
-                _override(v, str(dotted), value, where)
-            _validate_schema({**v, "maps": cfg["maps"]}, prefix=f"{where}: ")
-            _check_variant(v, prefix=f"{where}: ")
-            out[name] = {**v, "family": fam}
+            out[name] = {**_variant(v, overrides, where, {"maps": cfg["maps"]}), "family": fam}
     return out
 
 

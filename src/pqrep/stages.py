@@ -229,6 +229,56 @@ def claims(summary_path, states, out):
     io.save_text(out.landing, K.html(table, ("id", "claim", "verdict", "measured")))
 
 
+def reading_variants(plan):
+    """variant, algo and, per run decision, the option its runs were made
+    with (empty where the learner ignores the decision: readings with several
+    of its options share the runs)."""
+    import pandas as pd
+    decisions = plan["run_decisions"]
+    pairs = list(zip(plan["readings"], plan["assignment"]))
+    used = {}
+    for reading, chosen in pairs:
+        for algo, variant in chosen.items():
+            used.setdefault((variant, algo), reading)
+
+    def ignored(algo, d):
+        """Readings that differ in d alone always share algo's runs."""
+        runs = {}
+        for reading, chosen in pairs:
+            others = tuple(reading[x] for x in decisions if x != d)
+            runs.setdefault(others, set()).add(chosen[algo])
+        return all(len(v) == 1 for v in runs.values())
+
+    skip = {(algo, d) for algo in {a for _, a in used} for d in decisions if ignored(algo, d)}
+    rows = [{"variant": variant, "algo": algo, **{d: "" if (algo, d) in skip else r[d] for d in decisions}}
+            for (variant, algo), r in used.items()]
+    return pd.DataFrame(rows, columns=["variant", "algo", *decisions])
+
+
+def readings(summary_path, plan, out):
+    """SPEC 8: every reading judged on claims 1 to 6 (`out.table`), what
+    decides them (`out.summary`, `out.md`, `out.shares`), the run setting
+    each learner's runs belong to (`out.variants`) and the specification
+    curves (`out.png`, `out.pdf`).  `plan`: readings, assignment (see
+    config.reading_plan), run_decisions, decisions (all, measures last)."""
+    from pqrep import aggregate, figures
+    from pqrep import readings_judge as J
+    summary = io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    table = J.judge(summary, plan["readings"], plan["assignment"])
+    words = {cid: w for cid, _, w, _ in J.PAPER_CLAIMS}
+    brief, shares = J.summary_table(table, plan["decisions"], words)
+    io.save_csv(out.table, table)
+    io.save_csv(out.summary, brief)
+    io.save_csv(out.shares, shares)
+    io.save_text(out.md, J.markdown(brief))
+    io.save_text(out.landing, brief.drop(columns=["the paper claims"]).to_html(index=False, border=0))
+    io.save_csv(out.variants, reading_variants(plan))
+    with figures.DRAWING:
+        fig = figures.specification_figure(table, plan["decisions"], J.THRESHOLDS,
+                                           {cid: f"claim {cid}: {w[:48]}" for cid, w in words.items()})
+        figures.save(fig, out.png, out.pdf)
+
+
 def manifest(record_paths, truth_paths, out, about):
     """`about`: repo (the checkout), config_files and config_overrides (what
     --configfile and --config gave), config (validated)."""

@@ -136,6 +136,21 @@ properties:
       resamples: {type: integer, minimum: 100, default: 10000}
       method: {enum: [percentile, basic, BCa], default: percentile}
       seed: {type: integer, minimum: 0, default: 0}
+  readings:
+    description: "a reading search (SPEC 8): decisions with named options, each option the config paths it sets; see pqrep.readings"
+    type: object
+    additionalProperties: false
+    required: [decisions]
+    properties:
+      decisions:
+        type: object
+        additionalProperties: {type: object, additionalProperties: {type: object}}
+      measures:
+        type: object
+        additionalProperties: {type: object, additionalProperties: {enum: [value_error, value_error_v, value_error_greedy, value_error_all]}}
+      exclude:
+        type: array
+        items: {type: object}
   audit_rerun: {type: integer, minimum: 0, default: 2, description: "runs that `snakemake audit` recomputes from scratch"}
   ablations:
     description: "families of variants; each variant overrides parameters by dotted path"

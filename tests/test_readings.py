@@ -1,0 +1,112 @@
+"""The reading search of SPEC 8: its declaration, its expansion into shared
+run settings, and a tiny search run end to end on the test grid."""
+import pandas as pd
+import pytest
+import yaml
+
+from pqrep import config as C
+from pqrep import readings as R
+from pqrep.audit import run_audit
+from pqrep.cli import main
+
+from workflow_helpers import ROOT, TEST_CONFIG, forked_snakemake, shared, snakemake
+
+TINY = ROOT / "config" / "test_readings.yaml"
+
+
+def tiny_cfg(**change):
+    raw = C.merge(C.merge(C.read(C.DEFAULT_FILE), C.read(TEST_CONFIG)), C.read(TINY))
+    raw["readings"].update(change)
+    return C.validate(raw)
+
+
+def test_the_full_space_of_spec_8():
+    cfg = C.load(C.workflow_files([ROOT / "config" / "readings.yaml"]))
+    readings, assignment, families = C.reading_plan(cfg)
+    # SPEC 8 writes "3 x 2 x 4 x 2 x 2 x 2 x 3 = 1,152": the product is 576
+    assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 3 == 576
+    # 96 PQ and 48 Q(lambda) run settings, the paper variant's among them
+    assert len({a["pq"] for a in assignment}) == 96 and len({a["qlambda"] for a in assignment}) == 48
+    assert len(families["pq"]) == 95 and len(families["qlambda"]) == 47
+    assert readings[0] == {"gamma": "0.9", "alpha": "0.5", "beta": "0.2", "explore": "others",
+                           "start": "states", "trace": "watkins", "error": "q"}
+    assert assignment[0] == {"pq": "paper", "qlambda": "paper"}  # the spec reading is the paper's runs
+    # Q(lambda) ignores beta, PQ the trace: readings that differ only there share runs
+    by = {tuple(r.values()): a for r, a in zip(readings, assignment)}
+    spec = tuple(readings[0].values())
+    assert by[spec[:2] + ("0.02",) + spec[3:]]["qlambda"] == "paper"
+    assert by[spec[:5] + ("naive", "q")]["pq"] == "paper"
+    # 3 ground truths: gamma alone changes the task's values
+    variants = C.variants(cfg)
+    assert len({(str(v["task"] | {"start": None}), v["gamma"]) for v in variants.values()}) == 3
+
+
+def test_an_exclusion_removes_exactly_its_readings():
+    spec = tiny_cfg()["readings"]
+    everything = R.expand({**spec, "exclude": []})
+    kept = R.expand(spec)
+    gone = [r for r in everything if r not in kept]
+    assert len(everything) == 16 and len(kept) == 12
+    assert gone == [r for r in everything if r["gamma"] == "0.95" and r["beta"] == "0.1"]
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"exclude": [{"gama": "0.9"}]}, "readings.exclude[0]: unknown decision 'gama'"),
+    ({"exclude": [{"gamma": "0.8"}]}, "readings.exclude[0]: gamma has no option '0.8'"),
+    ({"decisions": {"beta": {"0.2": {}}}}, "readings.decisions.beta.0.2: sets no config path"),
+    ({"decisions": {"beta": {"0.2": {"learners.pq.betta": 0.2}}}}, "unknown parameter 'learners.pq.betta'"),
+    ({"decisions": {"beta": {}}}, "readings.decisions.beta: no option"),
+    ({"exclude": [{"gamma": "0.9"}, {"gamma": "0.95"}]}, "readings: every reading is excluded"),
+])
+def test_a_bad_declaration_stops_with_one_line(tmp_path, capsys, change, words):
+    spec = yaml.safe_load(TINY.read_text())
+    spec["readings"].update(change)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(spec))
+    assert main(["validate", str(TEST_CONFIG), str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err
+    p = forked_snakemake(tmp_path / "work", "-n", "--configfile", str(TEST_CONFIG), str(bad))
+    lines = [line for line in p.stderr.splitlines() if line.startswith("pqrep:")]
+    assert p.returncode != 0 and len(lines) == 1 and words in lines[0]
+
+
+@pytest.fixture(scope="session")
+def searched(tmp_path_factory, worker_id):
+    with shared(tmp_path_factory, worker_id, "readings") as (work, made):
+        if not made:
+            p = snakemake(work, "--cores", "2", "--configfile", str(TEST_CONFIG), str(TINY), config=None)
+            assert p.returncode == 0
+    return work
+
+
+def test_tiny_search_end_to_end(searched, done):
+    t = pd.read_csv(searched / "results/tables/readings.csv")
+    assert len(t) == 12 * 6 and sorted(t.claim.unique()) == [1, 2, 3, 4, 5, 6]
+    assert list(t.columns[:4]) == ["gamma", "beta", "trace", "error"]
+    summary = pd.read_csv(searched / "results/tables/readings_summary.csv")
+    assert summary.readings.tolist() == [12] * 6
+    assert (summary[["holds", "partly", "does not hold", "not measured"]].sum(axis=1) == 12).all()
+    variants = pd.read_csv(searched / "results/tables/reading_variants.csv", dtype=str, keep_default_na=False)
+    # Q(lambda) ignores beta, PQ the trace
+    assert (variants[variants.algo == "qlambda"].beta == "").all()
+    assert (variants[variants.algo == "pq"].trace == "").all()
+    assert len(variants) == 3 + 4
+    png = (searched / "results/figures/readings.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+
+
+def test_the_spec_reading_is_the_claims_table(searched, done):
+    """Judged by the same functions on the same runs: the spec reading's
+    verdicts and figures are the claims table's, word for word."""
+    t = pd.read_csv(searched / "results/tables/readings.csv", keep_default_na=False)
+    claims = pd.read_csv(done / "results/tables/claims.csv", keep_default_na=False)
+    spec = t[(t.reading == 0)].sort_values("claim")
+    paper = claims[claims.id <= 6].sort_values("id")
+    assert spec.verdict.tolist() == paper.verdict.tolist()
+    assert spec.measured.tolist() == paper.measured.tolist()
+
+
+def test_the_search_passes_the_audit(searched):
+    audit = run_audit(searched / "results")
+    assert audit.ok, audit.report()
