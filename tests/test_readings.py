@@ -94,6 +94,13 @@ def test_tiny_search_end_to_end(searched, done):
     assert len(variants) == 3 + 4
     png = (searched / "results/figures/readings.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+    # the paper's figures from the runs of the reading holding the most claims
+    held = (t.verdict == "holds").groupby(t.reading).sum()
+    best = int(held.idxmax())
+    name = (searched / "results/figures/best/reading.txt").read_text()
+    assert name.startswith(f"reading {best}: ") and f"holds {held.max()} of 6" in name
+    for fig in ("fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"):
+        assert (searched / f"results/figures/best/{fig}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_the_spec_reading_is_the_claims_table(searched, done):

@@ -62,13 +62,18 @@ def statistic(cid, summary, episode):
 THRESHOLDS = {1: [0.5], 2: [0.35, 0.65], 3: [0.08], 4: [0.0], 5: [0.2], 6: [0.01]}
 
 
+def by_setting(frame):
+    """(variant, algo) -> its rows: found once for every reading."""
+    return {key: rows for key, rows in frame.groupby(["variant", "algo"], sort=False)}
+
+
 def judge(summary, readings, assignment, error_decision="error"):
     """One row per (reading, claim): TABLE_COLUMNS, plus the reading's options."""
-    by_setting = {key: rows for key, rows in summary.groupby(["variant", "algo"], sort=False)}
+    by_setting_ = by_setting(summary)
     rows = []
     for k, (reading, chosen) in enumerate(zip(readings, assignment)):
         metric = ERRORS.get(reading.get(error_decision, "q"), "value_error")
-        s = reading_summary(by_setting, chosen, metric)
+        s = reading_summary(by_setting_, chosen, metric)
         for cid, _, _, claim in PAPER_CLAIMS:
             episode, measured, verdict, _ = claim(s, {})
             stat, low, high = statistic(cid, s, episode)

@@ -16,6 +16,7 @@ from pqrep.task import make_task
 # Each stage imports what it alone needs (numba, pandas, scipy, matplotlib):
 # a workflow job pays for its own imports only.
 
+PAPER_VARIANT = "paper"
 TRUTH_KEYS = ("next", "reward", "terminal", "V", "Q", "policy")
 RUN_KEYS = ("episodes", "Q", "steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 
@@ -275,8 +276,43 @@ def readings(summary_path, plan, out):
     io.save_csv(out.variants, reading_variants(plan))
     with figures.DRAWING:
         fig = figures.specification_figure(table, plan["decisions"], J.THRESHOLDS,
-                                           {cid: f"claim {cid}: {w[:48]}" for cid, w in words.items()})
+                                           {cid: f"claim {cid}: {w}" for cid, w in words.items()})
         figures.save(fig, out.png, out.pdf)
+
+
+def best_reading(summary_path, metrics_path, table_path, plan, out_dir):
+    """The paper's figures 4, 5 and 7 to 10 (and 6 from the seed-0 snapshots)
+    drawn from the runs of the reading that holds the most claims, into
+    `out_dir` (fig4.png ...), with reading.txt naming it.  `plan` as for
+    readings, with `curves` (figure -> regime, metrics, title), `maps`
+    (figure -> regime, episode, title), `seed`, `n_seeds`, `grid` (n_d, n_theta)."""
+    from pqrep import claims as K
+    from pqrep import figures
+    from pqrep import readings_judge as J
+    summary, long = load_tables(summary_path, metrics_path)
+    table = io.load_csv(table_path)
+    held = (table.verdict == K.HOLDS).groupby(table.reading).sum()
+    k = int(held.idxmax())  # the first of those that hold the most
+    reading, chosen = plan["readings"][k], plan["assignment"][k]
+    metric = J.ERRORS.get(reading.get("error", "q"), "value_error")
+    s = J.reading_summary(J.by_setting(summary), chosen, metric)
+    m = J.reading_summary(J.by_setting(long), chosen, metric)
+    out_dir = Path(out_dir)
+    name = ", ".join(f"{d} {o}" for d, o in reading.items())
+    with figures.DRAWING:
+        for fig, (regime, metrics, title) in plan["curves"].items():
+            f = figures.curves_figure(s, m, PAPER_VARIANT, regime, metrics, ["pq", "qlambda"],
+                                      f"{title}\n(reading: {name})", plan["n_seeds"])
+            figures.save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
+        for fig, (regime, episode, title) in plan["maps"].items():
+            truth = io.load_npz(f"results/ground_truth/{chosen['pq']}.npz", TRUTH_KEYS)
+            rows = [("ground truth", truth["Q"])]
+            for label, algo in (("Q(λ)", "qlambda"), ("PQ", "pq")):
+                run = io.load_npz(f"results/runs/{chosen[algo]}/{regime}/{algo}/seed{plan['seed']}.npz", RUN_KEYS)
+                rows.append((label, run["Q"][list(run["episodes"]).index(episode)]))
+            f = figures.maps_figure(rows, *plan["grid"], f"{title} in {episode} episodes (reading: {name})")
+            figures.save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
+    io.save_text(out_dir / "reading.txt", f"reading {k}: {name}; holds {int(held[k])} of 6 claims\n")
 
 
 def manifest(record_paths, truth_paths, out, about):

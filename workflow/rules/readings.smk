@@ -39,3 +39,35 @@ if "readings" in CFG:
         run:
             with job(rule, input, output, params, wildcards, log):
                 stages.readings(input.summary, params.plan, output)
+
+    BEST = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]
+    READINGS_OUTPUTS += [f"results/figures/best/{f}.png" for f in BEST]
+    MAP_SEED = CFG["maps"]["seed"]
+
+    rule best_reading:
+        # the paper's figures from the runs of the reading holding the most claims
+        localrule: True
+        input:
+            **TABLES,
+            table="results/tables/readings.csv",
+            # the seed-0 snapshots of every reading variant, for figure 6
+            runs=sorted({run_path(v, r, a, MAP_SEED) for chosen in ASSIGNMENT for a, v in chosen.items()
+                         for r in PAPER_RUN["regimes"]}),
+            truths=sorted({f"results/ground_truth/{v}.npz" for chosen in ASSIGNMENT for v in chosen.values()}),
+        output:
+            figures=[report(f"results/figures/best/{f}.png", category="Readings",
+                            labels={"shows": f"best reading: {f}"}) for f in BEST],
+            pdfs=[f"results/figures/best/{f}.pdf" for f in BEST],
+            name="results/figures/best/reading.txt",
+            prov=prov("results/figures/best/fig4.png"),
+        params:
+            plan={**READING_PLAN, "curves": {f: c for f, c in CURVES.items()},
+                  "maps": {f: m for f, m in MAPS.items()}, "seed": MAP_SEED,
+                  "n_seeds": len(PAPER_RUN["seeds"]), "grid": [GRID.n_d, GRID.n_theta]},
+            code=code("readings_judge.py", "figures.py", "stages.py"),
+        log:
+            "logs/best_reading.log",
+        run:
+            with job(rule, input, output, params, wildcards, log):
+                stages.best_reading(input.summary, input.metrics, input.table, params.plan,
+                                    "results/figures/best")
