@@ -42,15 +42,17 @@ ROWS = [[0.0, 0.0, 0.0, 0.0], [1.0, 5.0, 5.0, -2.0], [3.0, 1.0, 3.0, 3.0],
 
 @pytest.mark.parametrize("regime", [SELF, DIRECTED])
 @pytest.mark.parametrize("epsilon", [0.0, 0.4, 0.8, 1.0])
-def test_behaviour_is_its_twin_draw_for_draw(regime, epsilon):
+@pytest.mark.parametrize("explore", ["others", "any"])
+def test_behaviour_is_its_twin_draw_for_draw(regime, epsilon, explore):
     Q = np.array(ROWS)
     teacher = np.array([3, 0, 1, 2, 0])
     rng = np.array([12345], dtype=np.uint64)
     stream = Stream(12345)
+    code, twin = (regime, twin_behaviour) if explore == "others" else (regime | EXPLORE_ANY, twin_behaviour_any)
     for i in range(3000):
         s = i % len(ROWS)
-        a = behaviour_action(Q, s, regime, epsilon, teacher, rng)
-        assert a == twin_behaviour(ROWS[s], regime, epsilon, teacher[s], stream)
+        a = behaviour_action(Q, s, code, epsilon, teacher, rng)
+        assert a == twin(ROWS[s], regime, epsilon, teacher[s], stream)
         assert int(rng[0]) == stream.state  # the same number of draws taken
 
 
@@ -93,20 +95,6 @@ def twin_behaviour_any(row, regime, epsilon, teacher_action, stream):
     if stream.uniform() < 1.0 - epsilon:
         return g
     return stream.randint(4)
-
-
-@pytest.mark.parametrize("regime", [SELF, DIRECTED])
-@pytest.mark.parametrize("epsilon", [0.4, 0.8, 1.0])
-def test_explore_any_is_its_twin_draw_for_draw(regime, epsilon):
-    Q = np.array(ROWS)
-    teacher = np.array([3, 0, 1, 2, 0])
-    rng = np.array([999], dtype=np.uint64)
-    stream = Stream(999)
-    for i in range(3000):
-        s = i % len(ROWS)
-        a = behaviour_action(Q, s, regime | EXPLORE_ANY, epsilon, teacher, rng)
-        assert a == twin_behaviour_any(ROWS[s], regime, epsilon, teacher[s], stream)
-        assert int(rng[0]) == stream.state
 
 
 def test_explore_any_takes_every_action_the_greedy_one_included():
