@@ -66,7 +66,7 @@ ARTEFACTS = (
     + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]
     + [f"results/figures/sweep_{fam}.png" for fam in SWEEPS]
     + [f"results/figures/scale_{fam}.png" for fam in SCALES]
-    + READINGS_OUTPUTS[:1]
+    + READINGS_ARTEFACTS
 )
 
 

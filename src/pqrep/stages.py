@@ -5,6 +5,7 @@ atomically."""
 import functools
 import json
 import sys
+import textwrap
 import time
 from pathlib import Path
 
@@ -302,7 +303,8 @@ def best_reading(summary_path, metrics_path, table_path, plan, out_dir):
     with figures.DRAWING:
         for fig, (regime, metrics, title) in plan["curves"].items():
             f = figures.curves_figure(s, m, PAPER_VARIANT, regime, metrics, ["pq", "qlambda"],
-                                      f"{title}\n(reading: {name})", plan["n_seeds"])
+                                      "\n".join(textwrap.wrap(f"{title} (reading: {name})", 60)),
+                                      plan["n_seeds"])
             figures.save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
         for fig, (regime, episode, title) in plan["maps"].items():
             truth = io.load_npz(f"results/ground_truth/{chosen['pq']}.npz", TRUTH_KEYS)
@@ -310,7 +312,8 @@ def best_reading(summary_path, metrics_path, table_path, plan, out_dir):
             for label, algo in (("Q(λ)", "qlambda"), ("PQ", "pq")):
                 run = io.load_npz(f"results/runs/{chosen[algo]}/{regime}/{algo}/seed{plan['seed']}.npz", RUN_KEYS)
                 rows.append((label, run["Q"][list(run["episodes"]).index(episode)]))
-            f = figures.maps_figure(rows, *plan["grid"], f"{title} in {episode} episodes (reading: {name})")
+            f = figures.maps_figure(rows, *plan["grid"], "\n".join(
+                textwrap.wrap(f"{title} in {episode} episodes (reading: {name})", 90)))
             figures.save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
     io.save_text(out_dir / "reading.txt", f"reading {k}: {name}; holds {int(held[k])} of 6 claims\n")
 

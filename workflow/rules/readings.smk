@@ -4,6 +4,7 @@
 # readings_pq and readings_qlambda (config.reading_plan).
 
 READINGS_OUTPUTS = []
+READINGS_ARTEFACTS = []  # the outputs whose provenance records the manifest reads
 if "readings" in CFG:
     READINGS, ASSIGNMENT, _ = C.reading_plan(CFG)
     READING_PLAN = {"readings": READINGS, "assignment": ASSIGNMENT,
@@ -42,6 +43,7 @@ if "readings" in CFG:
 
     BEST = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]
     READINGS_OUTPUTS += [f"results/figures/best/{f}.png" for f in BEST]
+    READINGS_ARTEFACTS = ["results/tables/readings.csv", "results/figures/best/fig4.png"]
     MAP_SEED = CFG["maps"]["seed"]
 
     rule best_reading:
