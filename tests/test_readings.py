@@ -117,3 +117,16 @@ def test_the_spec_reading_is_the_claims_table(searched, done):
 def test_the_search_passes_the_audit(searched):
     audit = run_audit(searched / "results")
     assert audit.ok, audit.report()
+
+
+def test_variance_shares_by_hand():
+    """A full 2 x 2 factorial whose statistic is 10 * A + B: A's options move it
+    by 10, B's by 1, so A holds 100 / 101 of the variance and B 1 / 101."""
+    from pqrep.readings_judge import shares
+    rows = [{"A": a, "B": b, "claim": 1, "statistic": 10 * a + b, "verdict": "holds" if a else "partly"}
+            for a in (0, 1) for b in (0, 1)]
+    sh = shares(pd.DataFrame(rows), ["A", "B"])
+    share = sh.groupby("decision").variance_share.first()
+    assert share["A"] == pytest.approx(100 / 101) and share["B"] == pytest.approx(1 / 101)
+    holds = sh.set_index(["decision", "option"]).holds
+    assert holds[("A", 1)] == 1.0 and holds[("A", 0)] == 0.0 and holds[("B", 0)] == 0.5

@@ -110,8 +110,8 @@ def shares(table, decisions):
 
 def summary_table(table, decisions, paper_words):
     """Per claim: readings that hold / partly / do not, the decision that
-    matters most (its share of the statistic's variance), and the reading
-    whose statistic is nearest the paper's threshold side (the best)."""
+    matters most (its share of the statistic's variance), and the first
+    reading under which the claim holds; and the shares (see shares)."""
     sh = shares(table, decisions)
     rows = []
     for cid, t in table.groupby("claim"):
