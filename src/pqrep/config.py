@@ -198,9 +198,20 @@ def _run_setting(v, algo):
 
 
 def reading_plan(cfg):
-    """(readings, assignment): the readings of cfg's search (decision ->
-    option each) and, for each, the variant whose runs each learner reads."""
+    """(readings, assignment, families): the readings of cfg's search
+    (decision -> option each), for each the variant whose runs each learner
+    reads, and the run settings as ablation families.  Made once per search
+    (validating the config and planning the workflow both ask)."""
+    # in declaration order: the first option of each decision is the spec reading
+    key = json.dumps([cfg["readings"], cfg["maps"], *(cfg[k] for k in VARIANT_KEYS)])
+    return copy.deepcopy(_reading_plan(key))
+
+
+@functools.lru_cache(maxsize=4)
+def _reading_plan(key):
     from pqrep import readings as R
+    spec, maps, *parts = json.loads(key)
+    cfg = {"readings": spec, "maps": maps, **dict(zip(VARIANT_KEYS, parts))}
     base = {k: copy.deepcopy(cfg[k]) for k in VARIANT_KEYS}
     made = {}
 
