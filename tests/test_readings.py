@@ -114,6 +114,18 @@ def test_the_spec_reading_is_the_claims_table(searched, done):
     assert spec.measured.tolist() == paper.measured.tolist()
 
 
+def test_a_measure_option_reads_the_metric_the_config_names(searched, done):
+    """error v (readings.measures: value_error_v) under the spec's run decisions:
+    claim 5's statistic is PQ's directed value_error_v of the paper's runs."""
+    t = pd.read_csv(searched / "results/tables/readings.csv", dtype={"gamma": str, "beta": str})
+    row = t[(t.gamma == "0.9") & (t.beta == "0.2") & (t.trace == "watkins") & (t.error == "v")
+            & (t.claim == 5)].iloc[0]
+    s = pd.read_csv(done / "results/tables/summary.csv")
+    want = s[(s.variant == "paper") & (s.regime == "directed") & (s.algo == "pq")
+             & (s.episode == 80) & (s.metric == "value_error_v")]["mean"].item()
+    assert row.episode == 80 and row.statistic == pytest.approx(want, abs=1e-12)
+
+
 def test_the_search_passes_the_audit(searched):
     audit = run_audit(searched / "results")
     assert audit.ok, audit.report()

@@ -67,13 +67,22 @@ def by_setting(frame):
     return {key: rows for key, rows in frame.groupby(["variant", "algo"], sort=False)}
 
 
-def judge(summary, readings, assignment, error_decision="error"):
-    """One row per (reading, claim): TABLE_COLUMNS, plus the reading's options."""
+def error_metric(reading, measures):
+    """The metric a reading takes for value_error: its measure decision's
+    option, as the config declares it (readings.measures), else value_error."""
+    for decision, options in measures.items():
+        if decision in reading:
+            return options[reading[decision]]
+    return "value_error"
+
+
+def judge(summary, readings, assignment, measures):
+    """One row per (reading, claim): TABLE_COLUMNS, plus the reading's options.
+    `measures`: the search's readings.measures (decision -> option -> metric)."""
     by_setting_ = by_setting(summary)
     rows = []
     for k, (reading, chosen) in enumerate(zip(readings, assignment)):
-        metric = ERRORS.get(reading.get(error_decision, "q"), "value_error")
-        s = reading_summary(by_setting_, chosen, metric)
+        s = reading_summary(by_setting_, chosen, error_metric(reading, measures))
         for cid, _, _, claim in PAPER_CLAIMS:
             episode, measured, verdict, _ = claim(s, {})
             stat, low, high = statistic(cid, s, episode)
@@ -81,9 +90,6 @@ def judge(summary, readings, assignment, error_decision="error"):
                          "statistic": stat, "low": low, "high": high,
                          "measured": measured, "verdict": verdict})
     return pd.DataFrame(rows, columns=[*readings[0], *TABLE_COLUMNS])
-
-
-ERRORS = {"q": "value_error", "v": "value_error_v", "greedy": "value_error_greedy"}
 
 
 def shares(table, decisions):

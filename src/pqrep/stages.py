@@ -17,7 +17,6 @@ from pqrep.task import make_task
 # Each stage imports what it alone needs (numba, pandas, scipy, matplotlib):
 # a workflow job pays for its own imports only.
 
-PAPER_VARIANT = "paper"
 TRUTH_KEYS = ("next", "reward", "terminal", "V", "Q", "policy")
 RUN_KEYS = ("episodes", "Q", "steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 
@@ -262,11 +261,12 @@ def readings(summary_path, plan, out):
     decides them (`out.summary`, `out.md`, `out.shares`), the run setting
     each learner's runs belong to (`out.variants`) and the specification
     curves (`out.png`, `out.pdf`).  `plan`: readings, assignment (see
-    config.reading_plan), run_decisions, decisions (all, measures last)."""
+    config.reading_plan), run_decisions, decisions (all, measures last),
+    measures (decision -> option -> metric)."""
     from pqrep import aggregate, figures
     from pqrep import readings_judge as J
     summary = io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
-    table = J.judge(summary, plan["readings"], plan["assignment"])
+    table = J.judge(summary, plan["readings"], plan["assignment"], plan["measures"])
     words = {cid: w for cid, _, w, _ in J.PAPER_CLAIMS}
     brief, shares = J.summary_table(table, plan["decisions"], words)
     io.save_csv(out.table, table)
@@ -290,19 +290,20 @@ def best_reading(summary_path, metrics_path, table_path, plan, out_dir):
     from pqrep import claims as K
     from pqrep import figures
     from pqrep import readings_judge as J
+    from pqrep.config import PAPER
     summary, long = load_tables(summary_path, metrics_path)
     table = io.load_csv(table_path)
     held = (table.verdict == K.HOLDS).groupby(table.reading).sum()
     k = int(held.idxmax())  # the first of those that hold the most
     reading, chosen = plan["readings"][k], plan["assignment"][k]
-    metric = J.ERRORS.get(reading.get("error", "q"), "value_error")
+    metric = J.error_metric(reading, plan["measures"])
     s = J.reading_summary(J.by_setting(summary), chosen, metric)
     m = J.reading_summary(J.by_setting(long), chosen, metric)
     out_dir = Path(out_dir)
     name = ", ".join(f"{d} {o}" for d, o in reading.items())
     with figures.DRAWING:
         for fig, (regime, metrics, title) in plan["curves"].items():
-            f = figures.curves_figure(s, m, PAPER_VARIANT, regime, metrics, ["pq", "qlambda"],
+            f = figures.curves_figure(s, m, PAPER, regime, metrics, ["pq", "qlambda"],
                                       "\n".join(textwrap.wrap(f"{title} (reading: {name})", 60)),
                                       plan["n_seeds"])
             figures.save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")

@@ -9,7 +9,8 @@ if "readings" in CFG:
     READINGS, ASSIGNMENT, _ = C.reading_plan(CFG)
     READING_PLAN = {"readings": READINGS, "assignment": ASSIGNMENT,
                     "run_decisions": list(CFG["readings"]["decisions"]),
-                    "decisions": list(CFG["readings"]["decisions"]) + list(CFG["readings"].get("measures", {}))}
+                    "decisions": list(CFG["readings"]["decisions"]) + list(CFG["readings"].get("measures", {})),
+                    "measures": CFG["readings"].get("measures", {})}
     READINGS_OUTPUTS = ["results/tables/readings.csv", "results/tables/readings_summary.csv",
                         "results/tables/readings_summary.md", "results/tables/readings_shares.csv",
                         "results/tables/reading_variants.csv", "results/figures/readings.png",
