@@ -6,7 +6,7 @@ on the same scripted work, in one invocation.
 
 Prints medians over the repeats.  Targets (issue 2): PQ <= 20 ns per backup,
 Q(lambda) >= 20 million steps per second, each kernel >= 100x its twin;
-(issue 15) PQ at beta 0.02 at most 3 times its time at beta 0.2.
+(issue 15) PQ at beta 0.02 at most 3 times its time at beta 0.2 (not met: 24 times).
 """
 import argparse
 import os

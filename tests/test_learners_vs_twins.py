@@ -14,6 +14,7 @@ from pqrep.twins.scripts import scripted_experience
 
 PQ_CASES = [
     ("pq", {}), ("pq", {"beta": 0.5}), ("pq", {"beta": 0.1, "alpha": 1.0}),
+    ("pq", {"beta": 0.02}),  # a radius of 20 bins: the scan by tiles
     ("pq_sp", {}), ("pq_tp", {}),
 ]
 QL_CASES = [
@@ -52,12 +53,13 @@ def test_qlambda_kernel_equals_twin_small_grid(small_task, small_truth, algo, gi
     assert (Q > 0).any()
 
 
-def test_pq_kernel_equals_twin_paper_grid(paper_task, paper_truth):
+@pytest.mark.parametrize("beta", [0.2, 0.02])
+def test_pq_kernel_equals_twin_paper_grid(paper_task, paper_truth, beta):
     # start near the goal so that successes happen and propagation runs
     near = [s for s in paper_task.nonterminal if s // 100 < 12 and abs(s % 100 - 50) < 6]
     starts, actions = scripted_experience(paper_task, paper_truth, 4, 6, seed=3, teacher_share=1.0,
                                           starts_from=near)
-    Q, counters = compare(paper_task, paper_truth, "pq", {}, pq_twin, starts, actions)
+    Q, counters = compare(paper_task, paper_truth, "pq", {"beta": beta}, pq_twin, starts, actions)
     assert (Q > 0).sum() > 50
 
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, no_script
-from pqrep.learners.pq import promotable_cells, promotable_table, reach, spatial_propagation
+from pqrep.learners.pq import (TILED_FROM, promotable_cells, promotable_table, promotable_width,
+                               reach, spatial_propagation)
 from pqrep.params import learner_params
 from pqrep.run import make_learner, run, run_script
 from pqrep.task import make_task
@@ -27,11 +28,19 @@ def sp_once(Q, u, b, beta, task, threshold=1e-3):
     promotable = promotable_table(Q, task.terminal, n_d, n_theta, R)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rose = np.zeros(rho.size + 1, dtype=np.int64)
-    n = spatial_propagation(Q, promotable, promotable_cells(n_d, n_theta, R), u, b, n_theta,
-                            rho, threshold, counters, rose, 0)
-    # the table beside Q follows every write
-    assert np.array_equal(promotable, promotable_table(Q, task.terminal, n_d, n_theta, R))
+    width = promotable_width(n_theta, R)
+    n = spatial_propagation(Q, promotable, promotable_cells(n_d, n_theta, R), width, u, b,
+                            n_theta, rho, threshold, counters, rose, 0,
+                            np.zeros(width, dtype=np.int64))
+    # the table beside Q, and its minima, follow every write
+    assert_same_tables(promotable, promotable_table(Q, task.terminal, n_d, n_theta, R))
     return rose[:n], counters
+
+
+def assert_same_tables(kept, rebuilt):
+    assert len(kept) == len(rebuilt) == 3
+    for a, b in zip(kept, rebuilt):
+        assert np.array_equal(a, b)
 
 
 def fig1(Q, u, b, beta, task):
@@ -221,11 +230,18 @@ def test_a_full_queue_raises_rather_than_loses_work(paper_task, paper_truth):
                          no_script())
 
 
-def test_the_promotable_table_follows_q_through_a_run(paper_task, paper_truth):
-    learner = make_learner("pq", paper_task, learner_params("pq", {}))
+@pytest.mark.parametrize("beta", [0.2, 0.02])
+def test_the_promotable_table_follows_q_through_a_run(paper_task, paper_truth, beta):
+    """The table and (at beta 0.02, a radius of 50 bins) its segment and tile
+    minima stay exact through every kind of write of a run, decreases included."""
+    learner = make_learner("pq", paper_task, learner_params("pq", {"beta": beta}))
+    tiled = learner.rho.shape[0] // 2 >= TILED_FROM
+    assert tiled == (beta == 0.02)
     Q = np.zeros((paper_task.grid.n_states, 4))
-    learner.episodes(100, Q, paper_truth["Q"] > 0, np.zeros(N_COUNTERS, dtype=np.int64),
-                     np.zeros(1, dtype=np.uint64), DIRECTED, 0.4, paper_truth["policy"],
-                     no_script())
-    assert np.count_nonzero(Q) > 1000
-    assert np.array_equal(learner.promotable, learner.promotable_table(Q))
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    learner.episodes(100, Q, paper_truth["Q"] > 0, counters, np.zeros(1, dtype=np.uint64),
+                     DIRECTED, 0.4, paper_truth["policy"], no_script())
+    assert np.count_nonzero(Q) > 1000 and counters[DECREASES] > 0
+    # 100 grid rows and columns, a border of 50 each side, padded to 208: 13 x 13 tiles of 16 x 16
+    assert learner.promotable[2].size == (13 * 13 * 4 if tiled else 0)
+    assert_same_tables(learner.promotable, learner.promotable_table(Q))

@@ -79,65 +79,158 @@ def reducing_factor(beta, dist):
 
 # The values spatial propagation may raise, kept beside Q for its scan: an
 # action-major copy of Q(n, b) where Q(n, b) >= 0 and n is a non-terminal grid
-# state, +inf elsewhere and on a border R bins wide.  "rho * Q(u, b) > it" is
-# then the whole test of fig. 1, and a row of the neighbourhood is contiguous,
-# so the scan runs in vector registers.  Every write of Q in PQ updates it.
+# state, +inf elsewhere and on a border at least R bins wide.  "rho * Q(u, b) >
+# it" is then the whole test of fig. 1.  Its rows are cut into segments of
+# SEGMENT cells and its segment columns into tiles of SEGMENT rows, and the
+# minimum of each segment and each tile is kept current on every write: a
+# segment (a tile) where even its largest reducing factor times Q(u, b) cannot
+# beat its minimum promotes nothing and is skipped whole (issue 15).  The scan
+# still goes row by row, left to right, so it promotes what fig. 1 promotes in
+# fig. 1's order.  Every write of Q in PQ goes through `set_promotable`.
+SEGMENT = 16  # cells; a power of two, so a cell's segment is cell >> SHIFT
+SHIFT = 4
+TILED_FROM = 20  # bins of radius (beta <= 0.05); below, every row is scanned
+
+
+def padded(n):
+    return -(-n // SEGMENT) * SEGMENT
+
+
+def promotable_width(n_theta, R):
+    """Cells per row of one action's table: the grid's columns and a border of
+    R on each side, padded to whole segments when minima are kept."""
+    return padded(n_theta + 2 * R) if R >= TILED_FROM else n_theta + 2 * R
+
 
 def promotable_cells(n_d, n_theta, R):
     """cell[s]: where grid state s sits in one action's (flattened) table."""
     i, j = np.divmod(np.arange(n_d * n_theta), n_theta)
-    return ((i + R) * (n_theta + 2 * R) + j + R).astype(np.int64)
+    return ((i + R) * promotable_width(n_theta, R) + j + R).astype(np.int64)
 
 
 def promotable_table(Q, terminal, n_d, n_theta, R):
+    """(table, segment minima, tile minima) of Q, each flattened per action;
+    the minima are empty below a radius of TILED_FROM bins."""
     A = Q.shape[1]
-    table = np.full((A, n_d + 2 * R, n_theta + 2 * R), np.inf)
+    H, W = n_d + 2 * R, promotable_width(n_theta, R)
+    if R >= TILED_FROM:
+        H = padded(H)
+    table = np.full((A, H, W), np.inf)
     grid_values = Q.T.reshape(A, n_d, n_theta)
     raisable = (grid_values >= 0) & ~terminal.reshape(1, n_d, n_theta)
     table[:, R:R + n_d, R:R + n_theta] = np.where(raisable, grid_values, np.inf)
-    return table.reshape(A, -1)
+    if R < TILED_FROM:
+        return table.reshape(A, -1), np.zeros((A, 0)), np.zeros((A, 0))
+    segments = table.reshape(A, H, W // SEGMENT, SEGMENT).min(axis=3)
+    tiles = segments.reshape(A, H // SEGMENT, SEGMENT, W // SEGMENT).min(axis=2)
+    return table.reshape(A, -1), segments.reshape(A, -1), tiles.reshape(A, -1)
 
 
 @njit(cache=True, inline="always")
-def pq_write(Q, promotable, cell, s, a, new, positive, counters):
+def segment_min(table, a, first):
+    m = table[a, first]
+    for k in range(1, SEGMENT):
+        m = min(m, table[a, first + k])
+    return m
+
+
+@njit(cache=True, inline="always")
+def tile_min(seg_min, a, segment, n_segments):
+    """The minimum over the SEGMENT segments of the tile that holds `segment`."""
+    first = ((segment // n_segments) >> SHIFT << SHIFT) * n_segments + segment % n_segments
+    m = seg_min[a, first]
+    for r in range(1, SEGMENT):
+        m = min(m, seg_min[a, first + r * n_segments])
+    return m
+
+
+@njit(cache=True, inline="always")
+def tile_of(segment, n_segments):
+    return ((segment // n_segments) >> SHIFT) * n_segments + segment % n_segments
+
+
+@njit(cache=True, inline="always")
+def set_promotable(promotable, a, c, v, n_segments):
+    """table[a, c] = v with its segment's and tile's minima kept exact."""
+    table, seg_min, tiles = promotable
+    old = table[a, c]
+    table[a, c] = v
+    if tiles.shape[1] == 0:  # no minima kept: a small neighbourhood
+        return
+    g = c >> SHIFT
+    t = tile_of(g, n_segments)
+    if v <= seg_min[a, g]:
+        seg_min[a, g] = v
+        tiles[a, t] = min(tiles[a, t], v)
+    elif old == seg_min[a, g]:  # the minimum may have risen
+        seg_min[a, g] = segment_min(table, a, g << SHIFT)
+        tiles[a, t] = tile_min(seg_min, a, g, n_segments)
+
+
+@njit(cache=True, inline="always")
+def pq_write(Q, promotable, cell, width, s, a, new, positive, counters):
     """A counted write of Q(s, a) (s is never terminal here), mirrored in the
     promotable table."""
     write(Q, s, a, new, positive, counters)
-    promotable[a, cell[s]] = new if new >= 0.0 else np.inf
+    set_promotable(promotable, a, cell[s], new if new >= 0.0 else np.inf, width >> SHIFT)
 
 
 @njit(cache=True, inline="always")
-def spatial_propagation(Q, promotable, cell, u, b, n_theta, rho, threshold,
-                        counters, rose, n_rose):
+def largest_factor(rho, R, dy, dx):
+    """An upper bound of the reducing factors at offsets of at least (dy, dx)
+    bins: the factor at (dy, dx) itself, 1 at the centre (whose own is 0)."""
+    if dy == 0 and dx == 0:
+        return 1.0
+    return rho[R + dy, R + dx]
+
+
+@njit(cache=True, inline="always")
+def gap(lo, hi, x):
+    """Distance in bins from x to the range [lo, hi]."""
+    return max(0, lo - x, x - hi)
+
+
+@njit(cache=True, inline="always")
+def spatial_propagation(Q, promotable, cell, width, u, b, n_theta, rho, threshold, counters,
+                        rose, n_rose, open_segments):
     """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
     neighbours taken row by row.  States whose V rose by more than threshold
     are appended to `rose`."""
-    q = Q[u, b]
-    if q <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
+    if Q[u, b] <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
         return n_rose
-    width = rho.shape[0]
-    R = width // 2
-    row_width = n_theta + 2 * R
+    if promotable[2].shape[1] == 0:
+        return scan_every_row(Q, promotable[0], cell, width, u, b, n_theta, rho, threshold,
+                              counters, rose, n_rose)
+    return scan_by_tiles(Q, promotable, cell, width, u, b, n_theta, rho, threshold, counters,
+                         rose, n_rose, open_segments)
+
+
+@njit(cache=True, inline="always")
+def scan_every_row(Q, table, cell, width, u, b, n_theta, rho, threshold, counters, rose, n_rose):
+    """Every cell of the neighbourhood, a row at a time (small neighbourhoods)."""
+    q = Q[u, b]
+    w = rho.shape[0]
+    R = w // 2
     n_promoted = 0
-    for di in range(width):
+    for di in range(w):
         # the row's (di, -R) neighbour; unsigned indices, free of numba's
         # negative-index wraparound, let the scan below run in vector registers
-        first = np.uint64(cell[u] + (di - R) * row_width - R)
+        first = np.uint64(cell[u] + (di - R) * width - R)
         # most rows promote nothing: count first
         n_higher = 0
-        for k in range(width):
-            n_higher += rho[di, k] * q > promotable[b, first + np.uint64(k)]
+        for k in range(w):
+            n_higher += rho[di, k] * q > table[b, first + np.uint64(k)]
         if n_higher == 0:
             continue
-        for k in range(width):
+        for k in range(w):
             fq = rho[di, k] * q
-            if fq > promotable[b, first + np.uint64(k)]:
+            if fq > table[b, first + np.uint64(k)]:
                 n = u + (di - R) * n_theta + k - R
                 v_before = value(Q, n)
                 # a promotion raises Q(n, b): never a decrease, and V(n) rose
                 # by fq - v_before when that is positive
                 Q[n, b] = fq
-                promotable[b, first + np.uint64(k)] = fq
+                table[b, first + np.uint64(k)] = fq
                 n_promoted += 1
                 if fq - v_before > threshold:
                     rose[n_rose] = n
@@ -146,10 +239,72 @@ def spatial_propagation(Q, promotable, cell, u, b, n_theta, rho, threshold,
     return n_rose
 
 
+@njit(cache=True, inline="always")
+def scan_by_tiles(Q, promotable, cell, width, u, b, n_theta, rho, threshold, counters,
+                  rose, n_rose, open_segments):
+    """The neighbourhood's rows in the same order, but only the segments of
+    the tiles whose minima some factor times Q(u, b) beats (large neighbourhoods)."""
+    table, seg_min, tiles = promotable
+    q = Q[u, b]
+    R = rho.shape[0] // 2
+    n_segments = width >> SHIFT
+    ur, uc = cell[u] // width, cell[u] % width
+    g_lo, g_hi = (uc - R) >> SHIFT, (uc + R) >> SHIFT
+    n_promoted = 0
+    for band in range((ur - R) >> SHIFT, ((ur + R) >> SHIFT) + 1):
+        r_lo, r_hi = max(band << SHIFT, ur - R), min((band << SHIFT) + SEGMENT - 1, ur + R)
+        dy = gap(r_lo, r_hi, ur)
+        n_open = 0
+        for g in range(g_lo, g_hi + 1):
+            dx = gap(g << SHIFT, (g << SHIFT) + SEGMENT - 1, uc)
+            if largest_factor(rho, R, dy, min(dx, R)) * q > tiles[b, band * n_segments + g]:
+                open_segments[n_open] = g
+                n_open += 1
+        if n_open == 0:
+            continue
+        promoted_before = n_promoted
+        for r in range(r_lo, r_hi + 1):
+            di = r - ur + R
+            for o in range(n_open):
+                g = open_segments[o]
+                c_lo, c_hi = max(g << SHIFT, uc - R), min((g << SHIFT) + SEGMENT - 1, uc + R)
+                segment = r * n_segments + g
+                if not largest_factor(rho, R, abs(r - ur), gap(c_lo, c_hi, uc)) * q > seg_min[b, segment]:
+                    continue
+                promoted = False
+                base = r * width
+                k0 = R - uc
+                n_higher = 0
+                for c in range(c_lo, c_hi + 1):
+                    n_higher += rho[di, np.uint64(k0 + c)] * q > table[b, np.uint64(base + c)]
+                if n_higher == 0:
+                    continue
+                for c in range(c_lo, c_hi + 1):
+                    fq = rho[di, c - uc + R] * q
+                    if fq > table[b, r * width + c]:
+                        n = u + (r - ur) * n_theta + c - uc
+                        v_before = value(Q, n)
+                        Q[n, b] = fq  # as in scan_every_row
+                        table[b, r * width + c] = fq
+                        promoted = True
+                        n_promoted += 1
+                        if fq - v_before > threshold:
+                            rose[n_rose] = n
+                            n_rose += 1
+                if promoted:  # minima only rise here: exact again below
+                    seg_min[b, segment] = segment_min(table, b, segment << SHIFT)
+        for o in range(n_open if n_promoted > promoted_before else 0):
+            g = open_segments[o]
+            tiles[b, band * n_segments + g] = tile_min(seg_min, b, (band << SHIFT) * n_segments + g,
+                                                       n_segments)
+    counters[BACKUPS] += n_promoted
+    return n_rose
+
+
 # --- figure 2: temporal propagation -----------------------------------------
 
 @njit(cache=True, inline="always")
-def temporal_propagation(Q, promotable, cell, m, alpha, gamma, threshold, head, link,
+def temporal_propagation(Q, promotable, cell, width, m, alpha, gamma, threshold, head, link,
                          ps, pa, pr, positive, counters, queue, q_head, q_tail):
     """Replay every remembered predecessor (p, c, r) of m against the new V(m);
     queue (p, c) when its value moved by more than threshold."""
@@ -157,8 +312,8 @@ def temporal_propagation(Q, promotable, cell, m, alpha, gamma, threshold, head, 
     while k >= 0:
         p, c = ps[k], pa[k]
         old, v_before = Q[p, c], value(Q, p)
-        pq_write(Q, promotable, cell, p, c, old + alpha * (pr[k] + gamma * value(Q, m) - old),
-                 positive, counters)
+        pq_write(Q, promotable, cell, width, p, c,
+                 old + alpha * (pr[k] + gamma * value(Q, m) - old), positive, counters)
         if abs(Q[p, c] - old) > threshold:
             # V(p) rose by Q(p, c) - v_before when that is positive (a lower
             # Q(p, c) cannot raise it)
@@ -183,12 +338,12 @@ def push(queue, q_head, q_tail, s, a, v_rose):
 
 @njit(cache=True, inline="always")
 def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-              n_theta, promotable, cell, rho, head, tail, link, ps, pa, pr, n_exp,
-              positive, counters, queue, rose, peak_queue):
+              n_theta, promotable, cell, width, rho, head, tail, link, ps, pa, pr, n_exp,
+              positive, counters, queue, rose, open_segments, peak_queue):
     # 1. one-step Q-learning, eq. 1
     v_before = value(Q, s)
-    pq_write(Q, promotable, cell, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]),
-             positive, counters)
+    pq_write(Q, promotable, cell, width, s, a,
+             Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]), positive, counters)
     # 2. remember the experience
     if s2 >= 0:
         remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp)
@@ -203,11 +358,11 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
             rose[0] = u
             n_rose = 1
         if spatial:
-            n_rose = spatial_propagation(Q, promotable, cell, u, b, n_theta, rho,
-                                         threshold, counters, rose, n_rose)
+            n_rose = spatial_propagation(Q, promotable, cell, width, u, b, n_theta, rho,
+                                         threshold, counters, rose, n_rose, open_segments)
         if temporal:
             for k in range(n_rose):
-                q_tail = temporal_propagation(Q, promotable, cell, rose[k], alpha, gamma,
+                q_tail = temporal_propagation(Q, promotable, cell, width, rose[k], alpha, gamma,
                                              threshold, head, link, ps, pa, pr, positive,
                                              counters, queue, q_head, q_tail)
     # the queue's slots ever used: its memory in use (each step starts at slot 0)
@@ -217,8 +372,9 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
 @kernel
 def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world, n_theta,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
-                 rho, promotable, cell, head, tail, link, ps, pa, pr, n_exp, Q, positive,
-                 counters, rng, queue, rose, peak_queue, script_starts, script_actions, script_offsets):
+                 rho, promotable, cell, width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
+                 counters, rng, queue, rose, open_segments, peak_queue, script_starts, script_actions,
+                 script_offsets):
     for ep in range(n_episodes):
         s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
                                             script_offsets, max_steps)
@@ -228,8 +384,8 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
             s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
             counters[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-                      n_theta, promotable, cell, rho, head, tail, link, ps, pa, pr,
-                      n_exp, positive, counters, queue, rose, peak_queue)
+                      n_theta, promotable, cell, width, rho, head, tail, link, ps, pa, pr,
+                      n_exp, positive, counters, queue, rose, open_segments, peak_queue)
             if s2 < 0 or terminal[s2]:
                 break
             s = s2
@@ -243,7 +399,12 @@ class Learner:
         grid = task.grid
         self.task, self.p = task, params
         self.rho = reach(params["beta"], grid.n_d, grid.n_theta)
-        self.cell = promotable_cells(grid.n_d, grid.n_theta, self.rho.shape[0] // 2)
+        R = self.rho.shape[0] // 2
+        self.cell = promotable_cells(grid.n_d, grid.n_theta, R)
+        self.width = promotable_width(grid.n_theta, R)
+        # the open segments of one band of tiles (none kept below TILED_FROM)
+        self.open_segments = np.zeros(self.width // SEGMENT if R >= TILED_FROM else 0,
+                                      dtype=np.int64)
         # every distinct (s, a, r, s'): one per (s, a), or one per performed action with slip
         self.model = new_model(S, S * A * (A if task.slip > 0 else 1))
         # 2**k >= 8 S A slots: far more than a step has ever queued at once;
@@ -263,14 +424,15 @@ class Learner:
         run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
                      t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
                      p["threshold"], p["spatial"], p["temporal"], self.rho,
-                     self.promotable, self.cell,
+                     self.promotable, self.cell, self.width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],
                      m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
-                     self.queue, self.rose, self.peak_queue, *script)
+                     self.queue, self.rose, self.open_segments, self.peak_queue, *script)
 
     def memory_bytes(self):
         """Bytes in use besides Q: the model's per-state heads and the
         experiences stored, the queue's slots ever used, the neighbourhood and
-        the promotable table beside Q."""
+        the promotable table beside Q with its minima."""
         return (model_bytes(self.model) + self.queue[0].nbytes * int(self.peak_queue[0])
-                + self.rho.nbytes + self.rose.nbytes + self.cell.nbytes + self.promotable.nbytes)
+                + self.rho.nbytes + self.rose.nbytes + self.cell.nbytes
+                + self.open_segments.nbytes + sum(a.nbytes for a in self.promotable))
