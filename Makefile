@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate beyond readings test test-slow setup clean browser
+.PHONY: replicate beyond readings tasks test test-slow setup clean browser
 
 setup: $(STAMP)
 
@@ -33,6 +33,13 @@ READINGS := -s $(CURDIR)/Snakefile --directory readings --configfile $(CURDIR)/c
 readings: $(STAMP)
 	$(VENV)/bin/snakemake $(READINGS) --cores $(CORES)
 	$(VENV)/bin/snakemake $(READINGS) --report results/report.html
+
+# the learners on standard tasks of the field (config/tasks.yaml, issue 17)
+# into tasks/results/
+TASKS := -s $(CURDIR)/Snakefile --directory tasks --configfile $(CURDIR)/config/tasks.yaml
+tasks: $(STAMP)
+	$(VENV)/bin/snakemake $(TASKS) --cores $(CORES)
+	$(VENV)/bin/snakemake $(TASKS) --report results/report.html
 
 test: $(STAMP) browser
 	$(VENV)/bin/python -m pytest -m "not slow"

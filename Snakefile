@@ -55,6 +55,7 @@ include: "workflow/rules/metrics.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/ablations.smk"
 include: "workflow/rules/readings.smk"
+include: "workflow/rules/tasks.smk"
 
 
 # every artefact with a provenance record (with the ground truths, which carry
@@ -67,6 +68,7 @@ ARTEFACTS = (
     + [f"results/figures/sweep_{fam}.png" for fam in SWEEPS]
     + [f"results/figures/scale_{fam}.png" for fam in SCALES]
     + READINGS_ARTEFACTS
+    + (["results/tables/tasks.csv"] if TASK_VARIANTS else [])
 )
 
 
@@ -88,6 +90,7 @@ rule all:
         FIGURES,
         ABLATION_OUTPUTS,
         READINGS_OUTPUTS,
+        TASKS_OUTPUTS,
         "results/manifest.json",
     default_target: True
     localrule: True

@@ -29,7 +29,7 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
     assert names == ["files vs manifest sha256", "parameters vs config", "metrics.csv vs snapshots",
                      "summary.csv vs metrics.csv", "runs recomputed from scratch"]
     checked = dict((name, n) for name, n, _ in audit.checks)
-    assert checked["metrics.csv vs snapshots"] == 28 * 4 * 8  # runs x checkpoints x metrics (7 and decreases)
+    assert checked["metrics.csv vs snapshots"] == 28 * 4 * 9  # runs x checkpoints x metrics (8 and decreases)
     assert checked["runs recomputed from scratch"] == 2
     assert main(["audit", str(done / "results")]) == 0
     assert "audit: all checks hold" in capsys.readouterr().out

@@ -29,7 +29,7 @@ STATES = {"paper": 10_000, "scale_x1": 10_000, "scale_x2": 40_000, "scale_x4": 1
 
 def verdict(cid, values):
     t = K.table(summary(values), STATES)
-    assert t.id.tolist() == list(range(1, 12))
+    assert t.id.tolist() == list(range(1, 14))
     return t.set_index("id").loc[cid, "verdict"]
 
 
@@ -92,12 +92,12 @@ def test_measured_text_and_markdown():
     row = t.set_index("id").loc[1]
     assert row.episode == 160 and row.measured == "PQ 90.0% [89.0, 91.0] (n=5)"
     md = K.markdown(t)
-    assert md.count("\n") == 13 and "**holds**" in md
+    assert md.count("\n") == 15 and "**holds**" in md
 
 
 def test_claims_of_the_test_run(done):
     t = pd.read_csv(done / "results/tables/claims.csv")
-    assert t.id.tolist() == list(range(1, 12))
+    assert t.id.tolist() == list(range(1, 14))
     assert set(t.verdict) <= {K.HOLDS, K.PARTLY, K.FAILS, K.UNMEASURED}
     assert (done / "results/tables/claims.md").read_text().startswith("| # |")
 

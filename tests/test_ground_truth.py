@@ -72,10 +72,10 @@ def test_slip_ground_truth_is_the_expectation(small_task):
 def test_slip_draws_other_actions():
     from pqrep.learners.common import performed_action
     rng = np.zeros(1, dtype=np.uint64)
-    done = [performed_action(1, 0.3, rng) for _ in range(30_000)]
+    done = [performed_action(1, 0.3, rng, 4) for _ in range(30_000)]
     counts = np.bincount(done, minlength=4) / len(done)
     assert abs(counts[1] - 0.7) < 0.01 and all(abs(counts[b] - 0.1) < 0.01 for b in (0, 2, 3))
-    assert performed_action(2, 0.0, rng) == 2
+    assert performed_action(2, 0.0, rng, 4) == 2
 
 
 def test_doomed_states_are_refused_unless_allowed():

@@ -68,9 +68,17 @@ def test_nothing_learned_gives_nan_not_zero():
 
 
 def test_ground_truth_scores_perfectly(paper_task, paper_truth):
-    m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal)
+    from pqrep.metrics import return_table
+    from pqrep.stages import task_arrays
+    table = return_table({**task_arrays(paper_task), **paper_truth}, 0.0, 0.9, paper_task.max_steps)
+    m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal, table)
     assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
-                 "acc_optimal": 1.0, "acc_semi": 1.0, "value_error_v": 0.0, "value_error_greedy": 0.0}
+                 "acc_optimal": 1.0, "acc_semi": 1.0, "value_error_v": 0.0, "value_error_greedy": 0.0,
+                 "return_gap": pytest.approx(0.0, abs=1e-12)}
+    # an unlearned table's greedy policy (always fwd30) is far from the optimum
+    unlearned = metrics(np.zeros_like(paper_truth["Q"]), paper_truth["Q"], paper_truth["V"],
+                        paper_task.terminal, table)
+    assert unlearned["return_gap"] > 0.5
 
 
 def test_snapshots_measured_at_once_as_one_by_one():

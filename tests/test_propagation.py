@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, no_script
-from pqrep.learners.pq import (TILED_FROM, promotable_cells, promotable_table, promotable_width,
-                               reach, spatial_propagation)
+from pqrep.learners.pq import TILED_FROM, reach, spatial_propagation
 from pqrep.params import learner_params
 from pqrep.run import make_learner, run, run_script
 from pqrep.task import make_task
@@ -22,18 +21,14 @@ def neighbour_offsets(beta, n_d, n_theta):
 
 
 def sp_once(Q, u, b, beta, task, threshold=1e-3):
-    n_d, n_theta = task.grid.n_d, task.grid.n_theta
-    rho = reach(beta, n_d, n_theta)
-    R = rho.shape[0] // 2
-    promotable = promotable_table(Q, task.terminal, n_d, n_theta, R)
+    learner = make_learner("pq", task, learner_params("pq", {"beta": beta}))
+    promotable = learner.promotable_table(Q)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    rose = np.zeros(rho.size + 1, dtype=np.int64)
-    width = promotable_width(n_theta, R)
-    n = spatial_propagation(Q, promotable, promotable_cells(n_d, n_theta, R), width, u, b,
-                            n_theta, rho, threshold, counters, rose, 0,
-                            np.zeros(width, dtype=np.int64))
+    rose = np.zeros(learner.rho.size + 1, dtype=np.int64)
+    n = spatial_propagation(Q, promotable, learner.cell, learner.state, learner.width, u, b,
+                            learner.rho, threshold, counters, rose, 0, learner.open_segments)
     # the table beside Q, and its minima, follow every write
-    assert_same_tables(promotable, promotable_table(Q, task.terminal, n_d, n_theta, R))
+    assert_same_tables(promotable, learner.promotable_table(Q))
     return rose[:n], counters
 
 

@@ -16,7 +16,7 @@ from pqrep import io
 from pqrep.cli import main
 from pqrep.provenance import TIMING_FIGURES
 from pqrep.run import run
-from pqrep.stages import run_metrics
+from pqrep.stages import run_metrics, task_arrays
 
 from workflow_helpers import ROOT, SNAKEMAKE, TEST_CONFIG, forked_snakemake, snakemake
 
@@ -240,8 +240,7 @@ def test_truncated_csv_fails_aggregation_and_names_the_file(workdir_copy):
 
 def test_nan_in_a_snapshot_fails_loudly(small_task, small_truth, tmp_path):
     truth = tmp_path / "truth.npz"
-    io.save_npz(truth, {"next": small_task.next, "reward": small_task.reward,
-                        "terminal": small_task.terminal, **small_truth})
+    io.save_npz(truth, {**task_arrays(small_task), **small_truth})
     Q = np.zeros((1, 400, 4))
     Q[0, 7, 2] = np.nan
     bad = tmp_path / "run.npz"

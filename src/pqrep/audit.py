@@ -121,7 +121,7 @@ def _close(a, b):
 def check_metrics(root, audit):
     from pqrep.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
     from pqrep.metrics import metrics
-    from pqrep.stages import RUN_KEYS, TRUTH_KEYS
+    from pqrep.stages import RUN_KEYS, TRUTH_KEYS, read_params, return_table
     long = io.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
     failures, n = [], 0
     truths = {}
@@ -131,12 +131,14 @@ def check_metrics(root, audit):
             if variant not in truths:
                 truths[variant] = io.load_npz(root / f"results/ground_truth/{variant}.npz", TRUTH_KEYS)
             run = io.load_npz(root / rel, RUN_KEYS)
+            spec = read_params(root / rel)
         except io.ArtefactError as e:
             failures.append(str(e).replace(str(root) + "/", ""))
             continue
         t = truths[variant]
+        table = return_table(t, spec["task"], spec["gamma"])
         for k, episode in enumerate(run["episodes"]):
-            m = metrics(run["Q"][k], t["Q"], t["V"], t["terminal"])
+            m = metrics(run["Q"][k], t["Q"], t["V"], t["terminal"], table)
             m["decreases"] = run["decreases"][k]
             at = rows[rows.episode == episode]
             for column in COUNTER_COLUMNS:

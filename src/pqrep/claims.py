@@ -227,6 +227,36 @@ def claim_11(summary, states):
     return _last(summary, next(iter(got))), measured, _count(ok), rule
 
 
+def _task_claim(tasks, column, what):
+    """Claims 12, 13 from tasks_claims.csv (pqrep.tasks_table.claims)."""
+    rule = (f"config/tasks.yaml, every task and regime: PQ wins if its greedy return comes within 5% "
+            f"of the optimum in fewer {what} than the best of the other learners (mean over seeds, "
+            f"first checkpoint); holds if it wins everywhere, partly somewhere, else does not hold")
+    if tasks is None or tasks.empty:
+        return None, "", UNMEASURED, rule
+    wins = tasks[column].astype(bool)
+    column_of = {"per_episode": ("pq_episode", "best_by_episode", "best_episode"),
+                 "per_backup": ("pq_backups", "best_by_backups", "best_backups")}[column]
+
+    def when(x):
+        return "never" if math.isnan(x) else f"{x:,.0f}"
+
+    parts = [f"{r.task} {r.regime}: PQ {when(getattr(r, column_of[0]))} vs "
+             f"{getattr(r, column_of[1])} {when(getattr(r, column_of[2]))}"
+             + ("" if w or not isinstance(r.why, str) or not r.why else f" ({r.why})")
+             for r, w in zip(tasks.itertuples(), wins)]
+    verdict = HOLDS if wins.all() else PARTLY if wins.any() else FAILS
+    return None, f"PQ wins {int(wins.sum())} of {len(wins)}: " + "; ".join(parts), verdict, rule
+
+
+def claim_12(tasks):
+    return _task_claim(tasks, "per_episode", "episodes")
+
+
+def claim_13(tasks):
+    return _task_claim(tasks, "per_backup", "backups")
+
+
 def _last(summary, variant):
     e = summary[summary.variant == variant].episode
     return int(e.max()) if len(e) else None
@@ -245,15 +275,22 @@ CLAIMS = [
     (9, "sweep_noise", "Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's named limit", claim_9),
     (10, "ablation_continuous", "Beyond the paper: PQ's advantage survives continuous dynamics seen through the grid", claim_10),
     (11, "scale_scale", "Beyond the paper: PQ's cost grows no faster than the state space, and it still learns", claim_11),
+    # issue 17 (config/tasks.yaml): the abstract's "applicable to most reinforcement learning tasks"
+    (12, "tasks", "Beyond the paper: on standard tasks PQ beats the best baseline per episode", claim_12),
+    (13, "tasks_why", "Beyond the paper: on standard tasks PQ beats the best baseline per backup", claim_13),
 ]
+TASK_CLAIMS = (12, 13)  # judged from tasks_claims.csv, not summary.csv
 
 
-def table(summary, states):
-    """`states`: variant -> its number of states (the scale claim needs them)."""
+def table(summary, states, tasks=None):
+    """`states`: variant -> its number of states (the scale claim needs them);
+    `tasks`: tasks_claims.csv when the config runs standard tasks."""
     rows = []
     for cid, figure, words, judge in CLAIMS:
-        episode, measured, verdict, rule = judge(summary, states)
-        if verdict == UNMEASURED and cid >= BEYOND_FIRST:
+        episode, measured, verdict, rule = judge(tasks) if cid in TASK_CLAIMS else judge(summary, states)
+        if verdict == UNMEASURED and cid in TASK_CLAIMS:
+            measured = "not run by this config: the tasks are in config/tasks.yaml (make tasks)"
+        elif verdict == UNMEASURED and cid >= BEYOND_FIRST:
             measured = "not run by this config: its family is in config/beyond.yaml (make beyond)"
         rows.append({"id": cid, "figure": figure, "claim": words,
                      "episode": "" if episode is None else int(episode),

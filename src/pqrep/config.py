@@ -13,6 +13,7 @@ from pathlib import Path
 import yaml
 from jsonschema import Draft202012Validator, validators
 
+from pqrep import gym_tasks
 from pqrep import params as P
 from pqrep.learners import family
 from pqrep.task import make_grid
@@ -245,8 +246,11 @@ def _add_reading_families(cfg):
 
 
 def _check_variant(v, prefix=""):
+    task = v["task"]
     try:
-        make_grid(v["task"]["d_bin"], v["task"]["theta_bin"])
+        make_grid(task["d_bin"], task["theta_bin"])
+        if task.get("name", "robot") != "robot":
+            gym_tasks.check(task["name"], {k: x for k, x in task.items() if k != "name"})
     except ValueError as e:
         raise ConfigError(f"{prefix}task.{e}") from None
     run = v["run"]
@@ -281,7 +285,7 @@ def _override(base, dotted, value, where):
         if not isinstance(node.get(k), dict):
             raise ConfigError(f"{where}: unknown parameter {dotted!r}")
         node = node[k]
-    if keys[-1] not in node:
+    if keys[-1] not in node and keys[:-1] != ["task"]:  # a task's own: the schema checks them
         raise ConfigError(f"{where}: unknown parameter {dotted!r}")
     node[keys[-1]] = value
 

@@ -2,7 +2,7 @@
 import numpy as np
 
 METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
-           "value_error_v", "value_error_greedy")
+           "value_error_v", "value_error_greedy", "return_gap")
 OPTIMAL_TOL = 1e-9
 SEMI_OPTIMAL = 0.9  # semi-optimal: Q* of the chosen action >= 90% of V*
 
@@ -16,10 +16,11 @@ def _shares(masks, counts):
     return [float(m.sum() / n) if n else float("nan") for m, n in zip(masks, counts)]
 
 
-def snapshot_metrics(Q, Q_true, V_true, terminal):
+def snapshot_metrics(Q, Q_true, V_true, terminal, table=None):
     """The measures of each snapshot Q[k] (Q: [K, S, A]), as lists over k.
     Relative errors are taken over the pairs with Q* > 0 of non-terminal
-    states, in state-then-action order."""
+    states, in state-then-action order.  `table` (see return_table) gives
+    return_gap; without it, it is NaN."""
     K, S, A = Q.shape
     N = ~terminal
     V_hat = Q.max(axis=2)
@@ -43,21 +44,97 @@ def snapshot_metrics(Q, Q_true, V_true, terminal):
         "acc_semi": _shares(learned & (q_chosen >= SEMI_OPTIMAL * V_true), n_learned),
         "value_error_v": _means(v[m] for v, m in zip(v_rel, learned & (V_true > 0))),
         "value_error_greedy": _means(g[m] for g, m in zip(greedy_rel, learned & (q_chosen > 0))),
+        "return_gap": [return_gap(a, table) if table else float("nan") for a in a_hat],
     }
 
 
-def metrics(Qh, Q_true, V_true, terminal):
-    """pct_learned, value errors (figs. 5, 9) and decision accuracies (figs. 7, 10)
-    of one Q table."""
-    return {name: values[0] for name, values in snapshot_metrics(Qh[None], Q_true, V_true, terminal).items()}
+# --- the greedy policy's return (issue 17) ------------------------------------
+
+def return_table(truth, slip, gamma, horizon):
+    """What return_gap needs, from a ground truth's arrays (stages.TRUTH_KEYS)."""
+    outcomes = None
+    if truth["outcome_prob"].size:
+        outcomes = (truth["outcome_next"], truth["outcome_reward"], truth["outcome_prob"])
+    starts = truth["starts"]
+    return {"next": truth["next"], "reward": truth["reward"], "outcomes": outcomes, "slip": slip,
+            "starts": starts, "gamma": gamma, "horizon": int(horizon),
+            "optimum": float(np.mean(truth["V"][starts]))}
+
+
+def return_gap(policy, table):
+    """(J* - J(policy)) / |J*|: J is the expected discounted return of an
+    episode from a start drawn uniformly from the task's starts, cut after
+    `horizon` steps as the learners' episodes are, and J* the mean V* of the
+    starts.  0 is optimal; NaN when J* is 0."""
+    J = greedy_return(policy, table)
+    optimum = table["optimum"]
+    return (optimum - J) / abs(optimum) if optimum != 0 else float("nan")
+
+
+def greedy_return(policy, table):
+    """J(policy), computed on the task's table: exactly for a deterministic
+    table (returns over 2^k steps doubled, k = 0, 1, ...), by carrying the
+    distribution over states step by step for a stochastic one."""
+    if table["outcomes"] is None and table["slip"] == 0:
+        return _deterministic_return(policy, table)
+    return _stochastic_return(policy, table)
+
+
+def _deterministic_return(policy, table):
+    rows = np.arange(len(policy))
+    nxt = table["next"][rows, policy]  # < 0: the episode has ended
+    gain = table["reward"][rows, policy].astype(float)  # the return over 2^k steps from s
+    at, ret = table["starts"].copy(), np.zeros(len(table["starts"]))
+    scale, step, H = 1.0, table["gamma"], table["horizon"]  # step: gamma^(2^k)
+    while H:
+        if H & 1:
+            alive = at >= 0
+            ret[alive] += scale * gain[at[alive]]
+            at[alive] = nxt[at[alive]]
+            scale *= step
+        H >>= 1
+        if H:
+            ahead = nxt >= 0
+            gain = gain + np.where(ahead, step * gain[np.maximum(nxt, 0)], 0.0)
+            nxt = np.where(ahead, nxt[np.maximum(nxt, 0)], nxt)
+            step *= step
+    return float(ret.mean())
+
+
+def _stochastic_return(policy, table):
+    S, A = table["next"].shape
+    rows = np.arange(S)
+    if table["outcomes"] is not None:
+        onext, oreward, oprob = (x[rows, policy] for x in table["outcomes"])  # [S, K]
+    else:  # slip p: the chosen action with 1 - p, each other with p / (A - 1)
+        p = table["slip"]
+        oprob = np.where(np.arange(A)[None, :] == policy[:, None], 1 - p, p / (A - 1))
+        onext, oreward = table["next"], table["reward"]
+    expected = (oprob * oreward).sum(axis=1)
+    d = np.bincount(table["starts"], minlength=S) / len(table["starts"])
+    J, scale = 0.0, 1.0
+    for _ in range(table["horizon"]):
+        J += scale * float(d @ expected)
+        flow = d[:, None] * oprob
+        going = onext >= 0
+        d = np.bincount(onext[going], weights=flow[going], minlength=S)
+        scale *= table["gamma"]
+    return J
+
+
+def metrics(Qh, Q_true, V_true, terminal, table=None):
+    """pct_learned, value errors (figs. 5, 9), decision accuracies (figs. 7,
+    10) and the greedy policy's return gap of one Q table."""
+    return {name: values[0]
+            for name, values in snapshot_metrics(Qh[None], Q_true, V_true, terminal, table).items()}
 
 
 COUNTERS = ("steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
 
 
-def run_rows(run, Q_true, V_true, terminal):
+def run_rows(run, Q_true, V_true, terminal, table=None):
     """One row per checkpoint of a run's snapshots: its counters and metrics."""
-    m = snapshot_metrics(run["Q"], Q_true, V_true, terminal)
+    m = snapshot_metrics(run["Q"], Q_true, V_true, terminal, table)
     return [[int(episode), *(run[c][k].item() for c in COUNTERS), *(m[c][k] for c in METRICS)]
             for k, episode in enumerate(run["episodes"])]

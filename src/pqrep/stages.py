@@ -17,7 +17,8 @@ from pqrep.task import make_task
 # Each stage imports what it alone needs (numba, pandas, scipy, matplotlib):
 # a workflow job pays for its own imports only.
 
-TRUTH_KEYS = ("next", "reward", "terminal", "V", "Q", "policy")
+TRUTH_KEYS = ("next", "reward", "terminal", "starts", "coords", "outcome_next", "outcome_reward",
+              "outcome_prob", "V", "Q", "policy")
 RUN_KEYS = ("episodes", "Q", "steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 
 
@@ -39,11 +40,27 @@ def ground_truth(out, task_params, gamma, require_positive, code):
     is kept with the task, gamma and the V* > 0 check in the .npz's params."""
     params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
     task = make_task(**task_params)
-    # the start distribution changes no value: one solve for both
+    # the robot's start distribution changes no value: one solve for both
     same = {k: v for k, v in task_params.items() if k != "start"}
     truth = _solved(json.dumps([same, gamma, require_positive], sort_keys=True))
-    provenance.save_npz(out, {"next": task.next, "reward": task.reward, "terminal": task.terminal,
-                              **truth, "params": params_array(params)})
+    provenance.save_npz(out, {**task_arrays(task), **truth, "params": params_array(params)})
+
+
+def task_arrays(task):
+    """The task's table as a ground truth file keeps it (a deterministic
+    table's outcome arrays are empty)."""
+    onext, oreward, oprob = task.outcomes or (np.zeros((0, 0, 0), dtype=np.int64),
+                                              np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+    return {"next": task.next, "reward": task.reward, "terminal": task.terminal,
+            "starts": task.starts, "coords": task.coords, "outcome_next": onext,
+            "outcome_reward": oreward, "outcome_prob": oprob}
+
+
+def return_table(truth, task_params, gamma):
+    """What the return_gap metric needs: the truth's arrays, the task's slip
+    and episode cap, gamma."""
+    from pqrep.metrics import return_table as table
+    return table(truth, task_params.get("slip", 0.0), gamma, task_params.get("max_steps", 1000))
 
 
 @functools.lru_cache(maxsize=16)
@@ -99,7 +116,8 @@ def learn(truth_path, out, spec, log=None, threads=1, table=None):
     provenance.save_npz(out, {**result, "params": params_array(spec)})
     if table is not None:
         from pqrep.metrics import RUN_COLUMNS, run_rows
-        io.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"]))
+        io.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
+                                                  return_table(truth, spec["task"], spec["gamma"])))
 
 
 def run_metrics(run_path, truth_path, out):
@@ -113,14 +131,17 @@ def run_metrics(run_path, truth_path, out):
                                f"the ground truth {truth['Q'].shape}")
     if not np.isfinite(result["Q"]).all():
         raise io.ArtefactError(f"{run_path}: Q holds NaN or infinity")
-    io.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"]))
+    spec = read_params(run_path)
+    io.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
+                                            return_table(truth, spec["task"], spec["gamma"])))
 
 
 def load_run_table(path, episodes):
     """A run's metrics table; refuses one that is truncated or not of this config."""
     from pqrep.metrics import COUNTERS, RUN_COLUMNS
     table = io.load_csv(path, RUN_COLUMNS)
-    complete = table[["episode", *COUNTERS, "pct_learned", "value_error_all"]].notna().all(axis=None)
+    # value errors are NaN on a task with no Q* > 0 (CliffWalking): not a sign of truncation
+    complete = table[["episode", *COUNTERS, "pct_learned"]].notna().all(axis=None)
     if not complete or table.episode.tolist() != list(episodes):
         raise io.ArtefactError(f"{path}: truncated or corrupt (expected one complete row for each "
                                f"of the episodes {list(episodes)})")
@@ -183,8 +204,9 @@ def ablation(summary_path, metrics_path, spec, out):
     with figures.DRAWING:
         fig = figures.ablation_figure(summary, long, curves, spec["regimes"], spec["metrics"], spec["title"])
         figures.save(fig, out.png, out.pdf)
-        fig = figures.compute_figure(summary, curves, spec["regimes"], "value_error",
-                                     f"{spec['family']}: value error per unit of compute")
+        metric = spec.get("compute_metric", "value_error")
+        fig = figures.compute_figure(summary, curves, spec["regimes"], metric,
+                                     f"{spec['family']}: {metric.replace('_', ' ')} per unit of compute")
         figures.save(fig, out.compute_png, out.compute_pdf)
     pairs = summary[["variant", "algo"]].apply(tuple, axis=1)
     last = summary[pairs.isin(curves)]
@@ -217,17 +239,44 @@ def scale(summary_path, spec, out):
         figures.save(fig, out.png, out.pdf)
 
 
-def claims(summary_path, states, out):
+def claims(summary_path, states, out, tasks_paths=()):
     """The claims table as `out.csv`, `out.md`, `out.html` (a page of its own)
     and `out.landing` (the short table the report opens on).  `states`:
-    variant -> its number of states."""
+    variant -> its number of states; `tasks_paths`: [tasks_claims.csv] when
+    the config runs standard tasks."""
     from pqrep import aggregate
     from pqrep import claims as K
-    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), states)
+    from pqrep import tasks_table as T
+    tasks = io.load_csv(tasks_paths[0], T.CLAIM_COLUMNS) if tasks_paths else None
+    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), states, tasks)
     io.save_csv(out.csv, table)
     io.save_text(out.md, K.markdown(table))
     io.save_text(out.html, K.html_page(table, "The paper's claims beside what this replication measured"))
     io.save_text(out.landing, K.html(table, ("id", "claim", "verdict", "measured")))
+
+
+def tasks(summary_path, truth_paths, spec, out):
+    """Issue 17: every task of the config beside the robot's: `out.table`
+    (tasks.csv), `out.claims`, `out.md` and the figures `out.png`/`out.pdf`
+    (return gap against episodes) and `out.why_png`/`out.why_pdf` (PQ
+    against the best baseline, and what stands against it).  `spec`: one
+    (variant, label, beta) per ground truth of `truth_paths`."""
+    from pqrep import aggregate, figures
+    from pqrep import tasks_table as T
+    summary = io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    info = {}
+    for s, path in zip(spec, truth_paths, strict=True):
+        truth = io.load_npz(path, TRUTH_KEYS)
+        diag = T.diagnostics(truth, truth["coords"], s["beta"])
+        info[s["variant"]] = (s["label"], *truth["Q"].shape, diag)
+    frame = T.table(summary, info)
+    verdicts = T.claims(frame)
+    io.save_csv(out.table, frame)
+    io.save_csv(out.claims, verdicts)
+    io.save_text(out.md, T.markdown(frame, verdicts))
+    with figures.DRAWING:
+        figures.save(figures.tasks_figure(summary, frame), out.png, out.pdf)
+        figures.save(figures.tasks_why_figure(frame, verdicts), out.why_png, out.why_pdf)
 
 
 def reading_variants(plan):

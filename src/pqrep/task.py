@@ -6,6 +6,7 @@ The feature space [0, 500) x (-50, 50) is cut into bins of `d_bin` cm and
 `theta_bin` degrees; the paper uses 5 cm and 1 degree, i.e. 100 x 100 states.
 """
 import functools
+import json
 import math
 from dataclasses import dataclass
 
@@ -127,14 +128,43 @@ def transition_table(grid):
 
 @dataclass(frozen=True)
 class Task:
+    """The task interface every learner, the ground truth, the regimes and the
+    metrics take (issue 17).  The robot is one instance (`make_task`); the
+    standard tasks of pqrep.gym_tasks are others.
+
+    A state s is a row of the transition table; `coords[s]` = (layer, i, j)
+    places it on a grid of `layers` layers of grid.n_d x grid.n_theta cells,
+    the distance spatial propagation measures (in cells, inside one layer
+    only).  Outcome codes (< 0) in `next` end an episode with value 0.  With
+    `outcomes` = (next, reward, prob), each [S, A, K], the table is
+    stochastic: the performed action leads to next[s, a, k] with reward[s, a,
+    k] with probability prob[s, a, k] (and `next`, `reward` hold the first
+    outcome).  An episode starts at a state drawn uniformly from `starts`."""
     grid: Grid
     next: np.ndarray  # int64 [S, A]
     reward: np.ndarray  # float64 [S, A]
     terminal: np.ndarray  # bool [S]
     max_steps: int
-    slip: float = 0.0  # probability of performing one of the other three actions
+    slip: float = 0.0  # probability of performing one of the other actions
     continuous: bool = False  # the robot's true (d, theta) evolves; the learner sees its bin
     ground_start: bool = False  # start: robot and goal uniform on the ground (SPEC 8), not uniform states
+    name: str = "robot"
+    layers: int = 1
+    coords: np.ndarray = None  # int64 [S, 3]; the robot's: one layer, row-major
+    starts: np.ndarray = None  # int64; the robot's: its non-terminal states
+    outcomes: tuple = None  # None: deterministic
+
+    def __post_init__(self):
+        S = self.next.shape[0]
+        if self.coords is None:
+            if self.name != "robot":
+                raise ValueError(f"task {self.name}: it has no grid coordinates (coords: layer, i, j "
+                                 "of every state) for spatial propagation")
+            object.__setattr__(self, "coords", np.stack(
+                [np.zeros(S, dtype=np.int64), *np.divmod(np.arange(S), self.grid.n_theta)], axis=1))
+        if self.starts is None:
+            object.__setattr__(self, "starts", self.nonterminal)
+        check_coords(self)
 
     def world(self):
         """What the kernels need to step the robot (slots: learners.common.SLIP ...)."""
@@ -143,17 +173,87 @@ class Task:
                          float(self.ground_start)])
 
     @property
+    def n_states(self):
+        return self.next.shape[0]
+
+    @property
+    def outcomes_per_pair(self):
+        """The most distinct (r, s') one (s, a) can lead to."""
+        if self.outcomes is not None:
+            return self.outcomes[0].shape[2]
+        return self.next.shape[1] if self.slip > 0 else 1
+
+    @property
     def nonterminal(self):
-        """Ids of the non-terminal states, the start states of episodes."""
+        """Ids of the non-terminal states."""
         return np.flatnonzero(~self.terminal).astype(np.int64)
+
+    def kernel_outcomes(self):
+        """(next, reward, cumulative probability) of a stochastic table, the
+        cumulative probability 1 from its last possible outcome on (so a draw
+        u < 1 always finds one); empty [0, 0, 0] arrays when it is
+        deterministic (the kernels then read `next`)."""
+        if self.outcomes is None:
+            return (np.zeros((0, 0, 0), dtype=np.int64), np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+        onext, oreward, oprob = self.outcomes
+        cum = np.cumsum(oprob, axis=2)
+        last = oprob.shape[2] - 1 - np.argmax(oprob[:, :, ::-1] > 0, axis=2)
+        cum[np.arange(cum.shape[2]) >= last[:, :, None]] = 1.0
+        return onext, oreward, cum
+
+
+def check_coords(task):
+    """Every state on a cell of its layer's grid, no two on one cell."""
+    S, c, g = task.n_states, task.coords, task.grid
+    name = f"task {task.name}"
+    if not isinstance(c, np.ndarray) or c.shape != (S, 3):
+        raise ValueError(f"{name}: coords must give (layer, i, j) for each of its {S} states")
+    inside = ((0 <= c[:, 0]) & (c[:, 0] < task.layers) & (0 <= c[:, 1]) & (c[:, 1] < g.n_d)
+              & (0 <= c[:, 2]) & (c[:, 2] < g.n_theta))
+    if not inside.all():
+        raise ValueError(f"{name}: state {int(np.flatnonzero(~inside)[0])} lies outside its "
+                         f"{task.layers} layer(s) of {g.n_d} x {g.n_theta} cells")
+    cells = (c[:, 0] * g.n_d + c[:, 1]) * g.n_theta + c[:, 2]
+    if np.unique(cells).size != S:
+        raise ValueError(f"{name}: two states share a grid cell")
+    if task.starts.size == 0 or task.terminal[task.starts].any():
+        raise ValueError(f"{name}: its start states must be non-terminal, and there must be one")
 
 
 STARTS = ("states", "ground")
 GROUND = 500.0  # cm: the side of the square playing ground (paper, section 3.1)
 
 
-def make_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="discrete", start="states"):
-    """The task; with `slip` > 0 the robot performs, with that probability, one
+def make_task(*robot_args, name="robot", **params):
+    """The task a config's `task` block names: the robot's (the default;
+    positional arguments are robot_task's) or one of the standard tasks of
+    pqrep.gym_tasks."""
+    if name == "robot":
+        return robot_task(*robot_args, **params)
+    return _standard_task(name, json.dumps(params, sort_keys=True))
+
+
+@functools.lru_cache(maxsize=16)
+def _standard_task(name, params):
+    """Built once per process (MountainCar steps its env from every bin) and
+    read-only, since it is shared."""
+    from pqrep import gym_tasks
+    task = gym_tasks.make(name, **json.loads(params))
+    for a in (task.next, task.reward, task.terminal, task.coords, task.starts, *(task.outcomes or ())):
+        a.flags.writeable = False
+    return task
+
+
+def n_states(params):
+    """The number of states of the task `params` names, without building it."""
+    if params.get("name", "robot") == "robot":
+        return make_grid(params.get("d_bin", 5.0), params.get("theta_bin", 1.0)).n_states
+    from pqrep import gym_tasks
+    return gym_tasks.n_states(params)
+
+
+def robot_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="discrete", start="states"):
+    """The robot's task; with `slip` > 0 the robot performs, with that probability, one
     of the other three actions instead of the chosen one (the paper's named
     limit, section 4: noise in the state transitions).  With dynamics
     "continuous" the robot's true situation evolves by SPEC section 1 from a

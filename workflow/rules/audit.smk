@@ -7,6 +7,7 @@ rule claims:
     localrule: True
     input:
         summary="results/tables/summary.csv",
+        tasks=TASK_TABLES,
     output:
         csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Claims",
                    labels={"table": "the same, as CSV"}),
@@ -17,12 +18,12 @@ rule claims:
         prov=prov("results/tables/claims.csv"),
     params:
         states=STATES,
-        code=code("claims.py", "scale.py", "config.py", "stages.py"),
+        code=code("claims.py", "scale.py", "config.py", "stages.py", "tasks_table.py"),
     log:
         "logs/claims.log",
     run:
         with job(rule, input, output, params, wildcards, log):
-            stages.claims(input.summary, params.states, output)
+            stages.claims(input.summary, params.states, output, input.tasks)
 
 
 rule manifest:

@@ -6,7 +6,7 @@ from types import SimpleNamespace
 from pqrep import stages
 from pqrep.learners import ALGOS, family
 from pqrep.provenance import provenance_path as prov
-from pqrep.task import make_grid
+from pqrep.task import make_grid, n_states
 
 ENV = "../envs/pqrep.yaml"  # the audit script's: `snakemake --sdm conda audit`
 SRC = BASE / "src" / "pqrep"
@@ -40,7 +40,7 @@ def learner_files(fam):
     return sorted(files)
 
 
-CODE_TASK = ("task.py", "ground_truth.py", "io.py", "stages.py")
+CODE_TASK = ("task.py", "gym_tasks.py", "ground_truth.py", "io.py", "stages.py")
 CODE = {
     "ground_truth": code(*CODE_TASK),
     "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py", "metrics.py",
@@ -80,8 +80,12 @@ def ablation_spec(w):
     reference = [a for a in reference if a in paper_algos]
     curves = [(C.PAPER, a) for a in reference] + [(n, a) for n in names for a in run["algos"]]
     regimes = [r for r in run["regimes"] if r in VARIANTS[C.PAPER]["run"]["regimes"]]
-    return {"family": w.family, "curves": curves, "regimes": regimes, "metrics": ABLATION_METRICS,
-            "title": f"Ablation {w.family}: {', '.join(names)} beside the paper's settings"}
+    fam = CFG["ablations"][w.family]
+    return {"family": w.family, "curves": curves, "regimes": regimes,
+            "metrics": fam.get("metrics", ABLATION_METRICS),
+            "compute_metric": fam.get("compute_metric", "value_error"),
+            "title": f"Ablation {w.family}: {', '.join(names)}"
+                     + (" beside the paper's settings" if reference else "")}
 
 
 def swept_parameter(fam):
@@ -103,7 +107,7 @@ SCALES = [fam for fam in FAMILIES if changes_resolution(fam)]
 
 
 # variant -> its number of states (the scale figures and claim 11)
-STATES = {n: make_grid(v["task"]["d_bin"], v["task"]["theta_bin"]).n_states for n, v in VARIANTS.items()}
+STATES = {n: n_states(v["task"]) for n, v in VARIANTS.items()}
 
 
 def scale_spec(w):
@@ -124,3 +128,11 @@ def sweep_spec(w):
             node = node[k]
         points.append((node, name, algo))
     return {"family": w.family, "parameter": key, "points": points, "regimes": spec["regimes"]}
+
+
+def tasks_spec(w):
+    """The tasks rule's variants, in the order of its truths: the paper's robot
+    and every variant of another task (tasks.smk), each with its label, task
+    and PQ's beta (for the smoothness diagnostic)."""
+    return [{"variant": n, "label": n if n != C.PAPER else "robot (paper)", "task": VARIANTS[n]["task"],
+             "beta": VARIANTS[n]["learners"]["pq"]["beta"]} for n in [C.PAPER, *TASK_VARIANTS]]

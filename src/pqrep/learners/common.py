@@ -12,12 +12,11 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from pqrep import numba_cache, task
-from pqrep.task import ACTIONS, FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
+from pqrep.task import FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
 N_COUNTERS = 3
-N_ACTIONS = len(ACTIONS)  # a compile-time constant: numba unrolls the action loops
 SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA, GROUND_START = range(7)  # slots of Task.world()
 # a flag of the regime code: explore among all four actions (SPEC 8, explore
 # "any"), not only the three other than the greedy or the teacher's
@@ -119,7 +118,7 @@ def value(Q, s):
     if s < 0:
         return 0.0
     v = Q[s, 0]
-    for a in range(1, N_ACTIONS):
+    for a in range(1, Q.shape[1]):
         if Q[s, a] > v:
             v = Q[s, a]
     return v
@@ -130,7 +129,7 @@ def greedy_lowest(Q, s):
     """The greedy action, ties to the lowest index.  Selects, not branches:
     on values that look random a branch per action costs more than the rest."""
     best, v = 0, Q[s, 0]
-    for a in range(1, N_ACTIONS):
+    for a in range(1, Q.shape[1]):
         q = Q[s, a]
         best = a if q > v else best
         v = q if q > v else v
@@ -145,12 +144,12 @@ def greedy_random(Q, s, rng):
     best = greedy_lowest(Q, s)
     v = Q[s, best]
     n_ties = 0
-    for a in range(N_ACTIONS):
+    for a in range(Q.shape[1]):
         n_ties += Q[s, a] == v
     k = scaled(peek(rng, 1), n_ties)
     take(rng, n_ties > 1)
     pick, seen = best, 0
-    for a in range(N_ACTIONS):
+    for a in range(Q.shape[1]):
         tie = Q[s, a] == v
         pick = a if tie and seen == k else pick
         seen += tie
@@ -161,8 +160,8 @@ def greedy_random(Q, s, rng):
 def behaviour_action(Q, s, regime, epsilon, teacher, rng):
     """SPEC 3.4: with probability 1 - epsilon the greedy action (the learner's
     own in `self`, the teacher's pi*(s) in `directed`), otherwise one of the
-    other three actions uniformly: draw u; if u >= 1 - epsilon, draw k among
-    the three (among all four with the EXPLORE_ANY flag, SPEC 8).  Selects,
+    other actions uniformly: draw u; if u >= 1 - epsilon, draw k among
+    the others (among all actions with the EXPLORE_ANY flag, SPEC 8).  Selects,
     not branches (see peek)."""
     if regime & DIRECTED:
         g = teacher[s]
@@ -170,15 +169,15 @@ def behaviour_action(Q, s, regime, epsilon, teacher, rng):
         g = greedy_random(Q, s, rng)
     explore = not (peek(rng, 1) < 1.0 - epsilon)
     any_action = (regime & EXPLORE_ANY) != 0
-    k = scaled(peek(rng, 2), N_ACTIONS - 1 + any_action)
+    k = scaled(peek(rng, 2), Q.shape[1] - 1 + any_action)
     take(rng, 1 + explore)
     pick = k if any_action else k + (k >= g)
     return g + explore * (pick - g)
 
 
 @njit(cache=True, inline="always")
-def start_state(nonterminal, rng):
-    return nonterminal[randint(rng, nonterminal.shape[0])]
+def start_state(starts, rng):
+    return starts[randint(rng, starts.shape[0])]
 
 
 @njit(cache=True, inline="always")
@@ -192,10 +191,11 @@ def write(Q, s, a, new, positive, counters):
 
 
 @njit(cache=True, inline="always")
-def episode_start(ep, nonterminal, terminal, world, rng, script_starts, script_offsets, max_steps):
+def episode_start(ep, starts, terminal, world, rng, script_starts, script_offsets, max_steps):
     """(start state, length cap, true d, true theta) of episode ep: scripted
-    when a script is given; else uniform over the non-terminal states (SPEC 1,
-    the true situation uniform in its bin) or drawn on the ground (SPEC 8)."""
+    when a script is given; else uniform over the task's start states (the
+    robot's: the non-terminal states, SPEC 1, the true situation uniform in
+    its bin) or drawn on the ground (SPEC 8)."""
     if script_starts.shape[0] > 0:
         s = script_starts[ep]
         d, theta = start_situation(s, world, rng)
@@ -203,7 +203,7 @@ def episode_start(ep, nonterminal, terminal, world, rng, script_starts, script_o
     if world[GROUND_START] != 0.0:
         s, d, theta = ground_start(terminal, world, rng)
         return s, max_steps, d, theta
-    s = start_state(nonterminal, rng)
+    s = start_state(starts, rng)
     d, theta = start_situation(s, world, rng)
     return s, max_steps, d, theta
 
@@ -246,11 +246,11 @@ def next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, scri
 
 
 @njit(cache=True, inline="always")
-def performed_action(a, slip, rng):
+def performed_action(a, slip, rng, n_actions):
     """The action the robot performs: the chosen one, or with probability
     `slip` one of the other three (no draw when slip is 0)."""
     if slip > 0.0 and uniform(rng) < slip:
-        k = randint(rng, N_ACTIONS - 1)
+        k = randint(rng, n_actions - 1)
         return k + (k >= a)
     return a
 
@@ -267,13 +267,21 @@ def start_situation(s, world, rng):
 
 
 @njit(cache=True, inline="always")
-def env_step(s, a, d, theta, nxt, reward, world, rng):
-    """One real step: (next state or outcome code, reward, true d, true theta)."""
-    c = performed_action(a, world[SLIP], rng)
+def env_step(s, a, d, theta, nxt, reward, outcomes, world, rng):
+    """One real step: (next state or outcome code, reward, true d, true theta).
+    `outcomes`: (next, reward, cumulative probability) of a stochastic table,
+    one draw a step; empty for a deterministic one (Task.kernel_outcomes)."""
+    c = performed_action(a, world[SLIP], rng, nxt.shape[1])
+    onext, oreward, ocum = outcomes
+    if onext.shape[0] > 0:
+        u, k = uniform(rng), 0
+        while not u < ocum[s, c, k]:  # the last outcome's is 1
+            k += 1
+        return onext[s, c, k], oreward[s, c, k], d, theta
     if world[CONTINUOUS] == 0.0:
         s2 = nxt[at(s), at(c)]
         # the next step reads the rows of s2: fetch them while this one goes on
-        row = max(s2, 0) * N_ACTIONS
+        row = max(s2, 0) * nxt.shape[1]
         prefetch(nxt, row)
         prefetch(reward, row)
         return s2, reward[at(s), at(c)], d, theta

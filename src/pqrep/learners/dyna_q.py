@@ -7,7 +7,7 @@ uniformly and an action previously taken in it chosen uniformly.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
+from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
                                    kernel, next_action, randint, value)
 
 
@@ -31,12 +31,12 @@ def remember(s, a, r, s2, model_r, model_next, taken, observed, n_observed):
 
 
 @njit(cache=True, inline="always")
-def random_taken_action(taken_bits, rng):
+def random_taken_action(taken_bits, rng, n_actions):
     count = 0
-    for b in range(N_ACTIONS):
+    for b in range(n_actions):
         count += (taken_bits >> b) & 1
     k = randint(rng, count)
-    for b in range(N_ACTIONS):
+    for b in range(n_actions):
         if (taken_bits >> b) & 1:
             if k == 0:
                 return b
@@ -45,23 +45,23 @@ def random_taken_action(taken_bits, rng):
 
 
 @kernel
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
+def run_episodes(n_episodes, nxt, reward, outcomes, terminal, starts, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_planning,
                  model_r, model_next, taken, observed, n_observed_arr,
                  Q, positive, counters, rng, script_starts, script_actions, script_offsets):
     n_observed = n_observed_arr[0]
     for ep in range(n_episodes):
-        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+        s, length, d, theta = episode_start(ep, starts, terminal, world, rng, script_starts,
                                             script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
-            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, outcomes, world, rng)
             counters[STEPS] += 1
             q_update(Q, s, a, r, s2, alpha, gamma, positive, counters)  # (d) direct RL
             n_observed = remember(s, a, r, s2, model_r, model_next, taken, observed, n_observed)  # (e)
             for _ in range(n_planning):  # (f) planning
                 ps = observed[randint(rng, n_observed)]
-                pa = random_taken_action(taken[ps], rng)
+                pa = random_taken_action(taken[ps], rng, Q.shape[1])
                 q_update(Q, ps, pa, model_r[ps, pa], model_next[ps, pa], alpha, gamma, positive, counters)
             if s2 < 0 or terminal[s2]:
                 break
@@ -83,8 +83,8 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(), regime,
-                     epsilon, teacher, p["alpha"], p["gamma"], p["n"], self.model_r,
+        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
+                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"], p["n"], self.model_r,
                      self.model_next, self.taken, self.observed, self.n_observed, Q, positive,
                      counters, rng, *script)
 

@@ -78,8 +78,9 @@ def reducing_factor(beta, dist):
 
 
 # The values spatial propagation may raise, kept beside Q for its scan: an
-# action-major copy of Q(n, b) where Q(n, b) >= 0 and n is a non-terminal grid
-# state, +inf elsewhere and on a border at least R bins wide.  "rho * Q(u, b) >
+# action-major copy of Q(n, b) where Q(n, b) >= 0 and n is a non-terminal
+# state, +inf elsewhere and on a border at least R bins wide around each layer
+# of the task's grid (so a neighbourhood never reaches into another layer).  "rho * Q(u, b) >
 # it" is then the whole test of fig. 1.  Its rows are cut into segments of
 # SEGMENT cells and its segment columns into tiles of SEGMENT rows, and the
 # minimum of each segment and each tile is kept current on every write: a
@@ -102,23 +103,31 @@ def promotable_width(n_theta, R):
     return padded(n_theta + 2 * R) if R >= TILED_FROM else n_theta + 2 * R
 
 
-def promotable_cells(n_d, n_theta, R):
-    """cell[s]: where grid state s sits in one action's (flattened) table."""
-    i, j = np.divmod(np.arange(n_d * n_theta), n_theta)
-    return ((i + R) * promotable_width(n_theta, R) + j + R).astype(np.int64)
+def promotable_layout(task, R):
+    """(cell, state, height, width): cell[s], where state s sits in one
+    action's flattened table; state[c], the state at cell c (-1 on borders);
+    the table's rows and columns.  Layer L of the task's grid takes rows
+    R + L (n_d + R) on, columns R on."""
+    g = task.grid
+    W = promotable_width(g.n_theta, R)
+    H = task.layers * (g.n_d + R) + R
+    if R >= TILED_FROM:
+        H = padded(H)
+    layer, i, j = task.coords.T
+    cell = ((R + layer * (g.n_d + R) + i) * W + j + R).astype(np.int64)
+    state = np.full(H * W, -1, dtype=np.int64)
+    state[cell] = np.arange(task.n_states)
+    return cell, state, H, W
 
 
-def promotable_table(Q, terminal, n_d, n_theta, R):
+def promotable_table(Q, terminal, cell, height, width, R):
     """(table, segment minima, tile minima) of Q, each flattened per action;
     the minima are empty below a radius of TILED_FROM bins."""
     A = Q.shape[1]
-    H, W = n_d + 2 * R, promotable_width(n_theta, R)
-    if R >= TILED_FROM:
-        H = padded(H)
-    table = np.full((A, H, W), np.inf)
-    grid_values = Q.T.reshape(A, n_d, n_theta)
-    raisable = (grid_values >= 0) & ~terminal.reshape(1, n_d, n_theta)
-    table[:, R:R + n_d, R:R + n_theta] = np.where(raisable, grid_values, np.inf)
+    H, W = height, width
+    table = np.full((A, H * W), np.inf)
+    table[:, cell] = np.where((Q.T >= 0) & ~terminal, Q.T, np.inf)
+    table = table.reshape(A, H, W)
     if R < TILED_FROM:
         return table.reshape(A, -1), np.zeros((A, 0)), np.zeros((A, 0))
     segments = table.reshape(A, H, W // SEGMENT, SEGMENT).min(axis=3)
@@ -191,7 +200,7 @@ def gap(lo, hi, x):
 
 
 @njit(cache=True, inline="always")
-def spatial_propagation(Q, promotable, cell, width, u, b, n_theta, rho, threshold, counters,
+def spatial_propagation(Q, promotable, cell, state, width, u, b, rho, threshold, counters,
                         rose, n_rose, open_segments):
     """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
     neighbours taken row by row.  States whose V rose by more than threshold
@@ -199,14 +208,14 @@ def spatial_propagation(Q, promotable, cell, width, u, b, n_theta, rho, threshol
     if Q[u, b] <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
         return n_rose
     if promotable[2].shape[1] == 0:
-        return scan_every_row(Q, promotable[0], cell, width, u, b, n_theta, rho, threshold,
+        return scan_every_row(Q, promotable[0], cell, state, width, u, b, rho, threshold,
                               counters, rose, n_rose)
-    return scan_by_tiles(Q, promotable, cell, width, u, b, n_theta, rho, threshold, counters,
+    return scan_by_tiles(Q, promotable, cell, state, width, u, b, rho, threshold, counters,
                          rose, n_rose, open_segments)
 
 
 @njit(cache=True, inline="always")
-def scan_every_row(Q, table, cell, width, u, b, n_theta, rho, threshold, counters, rose, n_rose):
+def scan_every_row(Q, table, cell, state, width, u, b, rho, threshold, counters, rose, n_rose):
     """Every cell of the neighbourhood, a row at a time (small neighbourhoods)."""
     q = Q[u, b]
     w = rho.shape[0]
@@ -225,7 +234,7 @@ def scan_every_row(Q, table, cell, width, u, b, n_theta, rho, threshold, counter
         for k in range(w):
             fq = rho[di, k] * q
             if fq > table[b, first + np.uint64(k)]:
-                n = u + (di - R) * n_theta + k - R
+                n = state[first + np.uint64(k)]
                 v_before = value(Q, n)
                 # a promotion raises Q(n, b): never a decrease, and V(n) rose
                 # by fq - v_before when that is positive
@@ -240,7 +249,7 @@ def scan_every_row(Q, table, cell, width, u, b, n_theta, rho, threshold, counter
 
 
 @njit(cache=True, inline="always")
-def scan_by_tiles(Q, promotable, cell, width, u, b, n_theta, rho, threshold, counters,
+def scan_by_tiles(Q, promotable, cell, state, width, u, b, rho, threshold, counters,
                   rose, n_rose, open_segments):
     """The neighbourhood's rows in the same order, but only the segments of
     the tiles whose minima some factor times Q(u, b) beats (large neighbourhoods)."""
@@ -282,7 +291,7 @@ def scan_by_tiles(Q, promotable, cell, width, u, b, n_theta, rho, threshold, cou
                 for c in range(c_lo, c_hi + 1):
                     fq = rho[di, c - uc + R] * q
                     if fq > table[b, r * width + c]:
-                        n = u + (r - ur) * n_theta + c - uc
+                        n = state[r * width + c]
                         v_before = value(Q, n)
                         Q[n, b] = fq  # as in scan_every_row
                         table[b, r * width + c] = fq
@@ -338,7 +347,7 @@ def push(queue, q_head, q_tail, s, a, v_rose):
 
 @njit(cache=True, inline="always")
 def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-              n_theta, promotable, cell, width, rho, head, tail, link, ps, pa, pr, n_exp,
+              promotable, cell, state, width, rho, head, tail, link, ps, pa, pr, n_exp,
               positive, counters, queue, rose, open_segments, peak_queue):
     # 1. one-step Q-learning, eq. 1
     v_before = value(Q, s)
@@ -358,7 +367,7 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
             rose[0] = u
             n_rose = 1
         if spatial:
-            n_rose = spatial_propagation(Q, promotable, cell, width, u, b, n_theta, rho,
+            n_rose = spatial_propagation(Q, promotable, cell, state, width, u, b, rho,
                                          threshold, counters, rose, n_rose, open_segments)
         if temporal:
             for k in range(n_rose):
@@ -370,21 +379,21 @@ def pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
 
 
 @kernel
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world, n_theta,
+def run_episodes(n_episodes, nxt, reward, outcomes, terminal, starts, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, threshold, spatial, temporal,
-                 rho, promotable, cell, width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
+                 rho, promotable, cell, state, width, head, tail, link, ps, pa, pr, n_exp, Q, positive,
                  counters, rng, queue, rose, open_segments, peak_queue, script_starts, script_actions,
                  script_offsets):
     for ep in range(n_episodes):
-        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+        s, length, d, theta = episode_start(ep, starts, terminal, world, rng, script_starts,
                                             script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng,
                             script_actions, script_offsets)
-            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, outcomes, world, rng)
             counters[STEPS] += 1
             pq_update(Q, s, a, r, s2, alpha, gamma, threshold, spatial, temporal,
-                      n_theta, promotable, cell, width, rho, head, tail, link, ps, pa, pr,
+                      promotable, cell, state, width, rho, head, tail, link, ps, pa, pr,
                       n_exp, positive, counters, queue, rose, open_segments, peak_queue)
             if s2 < 0 or terminal[s2]:
                 break
@@ -400,31 +409,31 @@ class Learner:
         self.task, self.p = task, params
         self.rho = reach(params["beta"], grid.n_d, grid.n_theta)
         R = self.rho.shape[0] // 2
-        self.cell = promotable_cells(grid.n_d, grid.n_theta, R)
-        self.width = promotable_width(grid.n_theta, R)
+        self.cell, self.state, self.height, self.width = promotable_layout(task, R)
         # the open segments of one band of tiles (none kept below TILED_FROM)
         self.open_segments = np.zeros(self.width // SEGMENT if R >= TILED_FROM else 0,
                                       dtype=np.int64)
         # every distinct (s, a, r, s'): one per (s, a), or one per performed action with slip
-        self.model = new_model(S, S * A * (A if task.slip > 0 else 1))
-        # 2**k >= 8 S A slots: far more than a step has ever queued at once;
-        # an overflow raises rather than loses work
-        self.queue = np.zeros((1 << int(8 * S * A + 1024).bit_length(), 3), dtype=np.int64)
+        self.model = new_model(S, S * A * task.outcomes_per_pair)
+        # 2**k >= 8 S A slots, and at least 2**18: far more than a step has ever
+        # queued at once (a small stochastic task's cycles queue 20,000 pairs
+        # of its 256: FrozenLake slippery); an overflow raises rather than loses work
+        self.queue = np.zeros((1 << max(int(8 * S * A + 1024).bit_length(), 18), 3), dtype=np.int64)
         self.rose = np.zeros(self.rho.size + 1, dtype=np.int64)
         self.peak_queue = np.zeros(1, dtype=np.int64)
         self.promotable = self.promotable_table(np.zeros((S, A)))
 
     def promotable_table(self, Q):
-        g = self.task.grid
-        return promotable_table(Q, self.task.terminal, g.n_d, g.n_theta, self.rho.shape[0] // 2)
+        return promotable_table(Q, self.task.terminal, self.cell, self.height, self.width,
+                                self.rho.shape[0] // 2)
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
         self.promotable = self.promotable_table(Q)  # Q is the caller's: it may have been set
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
-                     t.grid.n_theta, regime, epsilon, teacher, p["alpha"], p["gamma"],
+        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
+                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"],
                      p["threshold"], p["spatial"], p["temporal"], self.rho,
-                     self.promotable, self.cell, self.width,
+                     self.promotable, self.cell, self.state, self.width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],
                      m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
                      self.queue, self.rose, self.open_segments, self.peak_queue, *script)
@@ -434,5 +443,5 @@ class Learner:
         experiences stored, the queue's slots ever used, the neighbourhood and
         the promotable table beside Q with its minima."""
         return (model_bytes(self.model) + self.queue[0].nbytes * int(self.peak_queue[0])
-                + self.rho.nbytes + self.rose.nbytes + self.cell.nbytes
+                + self.rho.nbytes + self.rose.nbytes + self.cell.nbytes + self.state.nbytes
                 + self.open_segments.nbytes + sum(a.nbytes for a in self.promotable))

@@ -12,7 +12,7 @@ pop in the order of the pair's id s * 4 + a.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, env_step, episode_start,
+from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
                                    kernel, next_action, value)
 from pqrep.learners.pq import model_bytes, new_model, remember
 
@@ -78,29 +78,30 @@ def pop(size, keys, pri, pos):
 
 
 @kernel
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
+def run_episodes(n_episodes, nxt, reward, outcomes, terminal, starts, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, n_backups, threshold,
                  model_r, model_next, head, tail, link, ps, pa, pr, n_exp,
                  keys, pri, pos, size_arr, Q, positive, counters, rng,
                  script_starts, script_actions, script_offsets):
     size = size_arr[0]
+    A = Q.shape[1]
     for ep in range(n_episodes):
-        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+        s, length, d, theta = episode_start(ep, starts, terminal, world, rng, script_starts,
                                             script_offsets, max_steps)
         for t in range(length):
             a = next_action(Q, s, ep, t, regime, epsilon, teacher, rng, script_actions, script_offsets)
-            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, outcomes, world, rng)
             counters[STEPS] += 1
             model_r[s, a], model_next[s, a] = r, s2  # (d) Model(S, A) <- R, S'
             if s2 >= 0:
                 remember(s2, s, a, r, head, tail, link, ps, pa, pr, n_exp)
             p = abs(r + gamma * value(Q, s2) - Q[s, a])  # (e)
             if p > threshold:  # (f)
-                size = insert(s * N_ACTIONS + a, p, size, keys, pri, pos)
+                size = insert(s * A + a, p, size, keys, pri, pos)
             done = 0
             while size > 0 and (n_backups < 0 or done < n_backups):  # (g)
                 k, size = pop(size, keys, pri, pos)
-                u, b = k // N_ACTIONS, k % N_ACTIONS
+                u, b = k // A, k % A
                 new = Q[u, b] + alpha * (model_r[u, b] + gamma * value(Q, model_next[u, b]) - Q[u, b])
                 counters[DECREASES] += new < Q[u, b] and positive[u, b]
                 Q[u, b] = new
@@ -110,7 +111,7 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                 while j >= 0:
                     p = abs(pr[j] + gamma * value(Q, u) - Q[ps[j], pa[j]])
                     if p > threshold:
-                        size = insert(ps[j] * N_ACTIONS + pa[j], p, size, keys, pri, pos)
+                        size = insert(ps[j] * A + pa[j], p, size, keys, pri, pos)
                     j = link[j]
             if s2 < 0 or terminal[s2]:
                 break
@@ -127,7 +128,7 @@ class Learner:
         self.n = -1 if params["n"] == float("inf") else int(params["n"])
         self.model_r = np.zeros((S, A))
         self.model_next = np.zeros((S, A), dtype=np.int64)
-        self.model = new_model(S, S * A * (A if task.slip > 0 else 1))
+        self.model = new_model(S, S * A * task.outcomes_per_pair)
         self.keys = np.zeros(S * A, dtype=np.int64)
         self.pri = np.zeros(S * A)
         self.pos = np.full(S * A, -1, dtype=np.int64)
@@ -135,8 +136,8 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(), regime,
-                     epsilon, teacher, p["alpha"], p["gamma"], self.n, p["threshold"],
+        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
+                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"], self.n, p["threshold"],
                      self.model_r, self.model_next, m["pred_head"], m["pred_tail"],
                      m["pred_link"], m["pred_s"], m["pred_a"], m["pred_r"], m["n_experiences"],
                      self.keys, self.pri, self.pos, self.size, Q, positive, counters, rng, *script)

@@ -8,7 +8,7 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, N_ACTIONS, STEPS, at, env_step,
+from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, at, env_step,
                                    episode_start, flat, kernel, next_action, value)
 
 REPLACING, ACCUMULATING = 0, 1
@@ -27,24 +27,25 @@ def update(Q_pairs, e, positive, p, step, backups, decreases):
 
 
 @kernel
-def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, world,
+def run_episodes(n_episodes, nxt, reward, outcomes, terminal, starts, max_steps, world,
                  regime, epsilon, teacher, alpha, gamma, lam, trace, naive,
                  Q, positive, counters, rng, e, traced, in_trace,
                  script_starts, script_actions, script_offsets, Q_pairs):
     """Figure 7.14 of Sutton & Barto.  The traces and the Q values they update
-    are read pair by pair, flat: pair (s, a) is p = s * N_ACTIONS + a in e,
+    are read pair by pair, flat: pair (s, a) is p = s * A + a in e,
     in_trace, positive and Q_pairs (a 1-D view of Q).  The pairs with a trace
     are listed in traced[:n_traced], so an update visits only them."""
     steps, backups, decreases = 0, 0, 0  # kept local: array counters cost 30 ns a write
     decay = gamma * lam
+    A = Q.shape[1]
     for ep in range(n_episodes):
         n_traced = 0
-        s, length, d, theta = episode_start(ep, nonterminal, terminal, world, rng, script_starts,
+        s, length, d, theta = episode_start(ep, starts, terminal, world, rng, script_starts,
                                             script_offsets, max_steps)
         a = next_action(Q, s, ep, 0, regime, epsilon, teacher, rng, script_actions, script_offsets)
         for t in range(length):
             # take action a, observe r, s'
-            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, world, rng)
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, outcomes, world, rng)
             steps += 1
             done = s2 < 0 or terminal[s2] or t + 1 == length
             v2 = value(Q, s2)  # = Q(s', a*), a* <- argmax_b Q(s', b)
@@ -54,12 +55,12 @@ def run_episodes(n_episodes, nxt, reward, terminal, nonterminal, max_steps, worl
                 a2 = next_action(Q, s2, ep, t + 1, regime, epsilon, teacher, rng,
                                  script_actions, script_offsets)
                 greedy = Q[at(s2), at(a2)] == v2
-            row = at(s * N_ACTIONS)
+            row = at(s * A)
             pair = row + at(a)
             # delta <- r + gamma Q(s', a*) - Q(s, a)
             delta = r + gamma * v2 - Q_pairs[pair]
             if trace == REPLACING:
-                for b in range(N_ACTIONS):
+                for b in range(A):
                     e[row + at(b)] = 0.0  # a pair zeroed here stays listed
                 e[pair] = 1.0
             else:
@@ -103,7 +104,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.terminal, t.nonterminal, t.max_steps, t.world(),
+        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps, t.world(),
                      regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
                      self.trace, p["naive"], Q, flat(positive), counters, rng,
                      self.e, self.traced, self.in_trace, *script, flat(Q))

@@ -6,11 +6,15 @@ type: object
 additionalProperties: false
 properties:
   task:
-    description: the robot task of SPEC section 1
+    description: the task; the robot of SPEC section 1 unless `name` says another (issue 17)
     type: object
     additionalProperties: false
     default: {}
     properties:
+      name: {type: string, description: "robot (the default), frozenlake, cliffwalking, taxi or mountaincar (pqrep.gym_tasks)"}
+      slippery: {type: boolean, description: "frozenlake: its is_slippery"}
+      position_bin: {type: number, exclusiveMinimum: 0, description: "mountaincar: position bin; must divide 1.8"}
+      velocity_bin: {type: number, exclusiveMinimum: 0, description: "mountaincar: velocity bin; must divide 0.14"}
       d_bin: {type: number, exclusiveMinimum: 0, default: 5, description: "distance bin in cm; must divide 500"}
       theta_bin: {type: number, exclusiveMinimum: 0, default: 1, description: "angle bin in degrees; must divide 100"}
       max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
@@ -182,6 +186,15 @@ properties:
           type: array
           uniqueItems: true
           items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+        metrics:
+          description: "the metrics of the family's figure against episodes (default: pct_learned, value_error, acc_semi)"
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [pct_learned, value_error, value_error_all, acc_optimal, acc_semi, value_error_v, value_error_greedy, return_gap]}
+        compute_metric:
+          description: "the metric of the family's figure against compute (default: value_error)"
+          enum: [pct_learned, value_error, value_error_all, acc_optimal, acc_semi, value_error_v, value_error_greedy, return_gap]
         variants:
           type: object
           minProperties: 1

@@ -1,5 +1,5 @@
 """Dyna-Q, Sutton & Barto (2018) section 8.2 (tabular, deterministic model), in plain Python."""
-from pqrep.twins.rng import SplitMix64
+from pqrep.twins.rng import SplitMix64, step
 
 
 def dyna_q_twin(task, p, starts, actions, positive, seed=0):
@@ -21,7 +21,7 @@ def dyna_q_twin(task, p, starts, actions, positive, seed=0):
 
     for s, acts in zip(starts, actions):
         for a in acts:
-            s2, r = int(task.next[s, a]), float(task.reward[s, a])
+            s2, r = step(task, s, a, rng)
             count["steps"] += 1
             update(s, a, r, s2)  # (d)
             if s not in taken:

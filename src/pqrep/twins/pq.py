@@ -1,10 +1,15 @@
 """PQ-learning, figures 1-3 of the paper, in plain Python."""
 import math
 
+from pqrep.twins.rng import SplitMix64, step
+
 
 def pq_twin(task, p, starts, actions, positive):
     S, A = task.next.shape
-    n_theta = task.grid.n_theta
+    layer, row, col = (task.coords[:, k].tolist() for k in range(3))
+    # fig. 1 goes row by row: the states of a layer in grid order
+    in_grid_order = sorted(range(S), key=lambda n: (layer[n], row[n], col[n]))
+    stream = SplitMix64(0)  # the kernels' stream in run_script: a stochastic table's draws
     Q = [[0.0] * A for _ in range(S)]
     predecessors = [[] for _ in range(S)]  # distinct (s, a, r) seen before s'
     count = {"steps": 0, "backups": 0, "decreases": 0}
@@ -20,10 +25,12 @@ def pq_twin(task, p, starts, actions, positive):
 
     def spatial_propagation(u, b):  # figure 1
         rose = []
-        for n in range(S):
-            if n == u or task.terminal[n]:
+        if Q[u][b] <= 0:  # rho Q(u, b) <= 0 <= any Q(n, b) it may raise
+            return rose
+        for n in in_grid_order:
+            if n == u or task.terminal[n] or layer[n] != layer[u]:
                 continue
-            dist = math.sqrt((n // n_theta - u // n_theta) ** 2 + (n % n_theta - u % n_theta) ** 2)
+            dist = math.sqrt((row[n] - row[u]) ** 2 + (col[n] - col[u]) ** 2)
             reducing_factor = 1.0 - min(1.0, p["beta"] * dist)
             if reducing_factor <= 0 or Q[n][b] < 0:
                 continue
@@ -43,7 +50,7 @@ def pq_twin(task, p, starts, actions, positive):
 
     for s, acts in zip(starts, actions):  # figure 3
         for a in acts:
-            s2, r = int(task.next[s, a]), float(task.reward[s, a])
+            s2, r = step(task, s, a, stream)
             count["steps"] += 1
             before = V(s)
             write(s, a, Q[s][a] + p["alpha"] * (r + p["gamma"] * V(s2) - Q[s][a]))

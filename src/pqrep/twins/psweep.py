@@ -1,6 +1,7 @@
 """Prioritized sweeping, Sutton & Barto (2018) section 8.4 (deterministic
 model), in plain Python: the queue is a dict, its first element found by a
-scan (highest priority, then lowest pair id s * 4 + a)."""
+scan (highest priority, then lowest pair id s * A + a)."""
+from pqrep.twins.rng import SplitMix64, step
 
 
 def psweep_twin(task, p, starts, actions, positive):
@@ -11,6 +12,7 @@ def psweep_twin(task, p, starts, actions, positive):
     queue = {}  # (s, a) -> priority
     n = p["n"]
     count = {"steps": 0, "backups": 0, "decreases": 0}
+    stream = SplitMix64(0)  # the kernels' stream in run_script: a stochastic table's draws
 
     def V(s):
         return 0.0 if s < 0 else max(Q[s])
@@ -21,7 +23,7 @@ def psweep_twin(task, p, starts, actions, positive):
 
     for s, acts in zip(starts, actions):
         for a in acts:
-            s2, r = int(task.next[s, a]), float(task.reward[s, a])  # (c)
+            s2, r = step(task, s, a, stream)  # (c)
             count["steps"] += 1
             model[(s, a)] = (r, s2)  # (d)
             if s2 >= 0 and (s, a, r) not in leads_to[s2]:

@@ -1,16 +1,18 @@
 """Watkins's Q(lambda), Sutton & Barto (1998) figure 7.14, in plain Python."""
+from pqrep.twins.rng import SplitMix64, step
 
 
 def qlambda_twin(task, p, starts, actions, positive):
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
     count = {"steps": 0, "backups": 0, "decreases": 0}
+    stream = SplitMix64(0)  # the kernels' stream in run_script: a stochastic table's draws
 
     for s, acts in zip(starts, actions):
         e = {}  # (s, a) -> trace; absent means 0
         a = acts[0]
         for t in range(len(acts)):
-            s2, r = int(task.next[s, a]), float(task.reward[s, a])  # take a, observe r, s'
+            s2, r = step(task, s, a, stream)  # take a, observe r, s'
             count["steps"] += 1
             done = s2 < 0 or task.terminal[s2] or t + 1 == len(acts)
             v2 = 0.0 if s2 < 0 else max(Q[s2])

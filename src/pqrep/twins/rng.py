@@ -18,3 +18,19 @@ class SplitMix64:
 
     def randint(self, n):
         return min(int(self.uniform() * n), n - 1)
+
+
+def step(task, s, a, stream):
+    """(s', r) of one real step on the task's table: the one outcome of a
+    deterministic table, or, for a stochastic one, the first outcome whose
+    running sum of probabilities exceeds a draw u from `stream` (the last
+    possible outcome when rounding leaves the sum below u)."""
+    if task.outcomes is None:
+        return int(task.next[s, a]), float(task.reward[s, a])
+    onext, oreward, oprob = task.outcomes
+    possible = [k for k in range(oprob.shape[2]) if oprob[s, a, k] > 0]
+    u, total = stream.uniform(), 0.0
+    for k in possible:
+        total += oprob[s, a, k]
+        if u < total or k == possible[-1]:
+            return int(onext[s, a, k]), float(oreward[s, a, k])

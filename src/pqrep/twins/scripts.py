@@ -15,7 +15,8 @@ def scripted_experience(task, truth, n_episodes, length, seed, teacher_share=0.6
         starts.append(s)
         acts = []
         for _ in range(length):
-            a = int(truth["policy"][s]) if rng.random() < teacher_share else int(rng.integers(4))
+            a = (int(truth["policy"][s]) if rng.random() < teacher_share
+                 else int(rng.integers(task.next.shape[1])))
             acts.append(a)
             s2 = task.next[s, a]
             if s2 < 0 or task.terminal[s2]:
