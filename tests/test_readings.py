@@ -101,6 +101,20 @@ def test_tiny_search_end_to_end(searched, done):
     assert name.startswith(f"reading {best}: ") and f"holds {held.max()} of 6" in name
     for fig in ("fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"):
         assert (searched / f"results/figures/best/{fig}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the search's claims table says, per claim, how many readings it holds under
+    # and which reading comes closest to the paper's figure
+    claims = pd.read_csv(searched / "results/tables/claims.csv", keep_default_na=False)
+    for row, s in zip(claims[claims.id <= 6].to_dict("records"), summary.itertuples()):
+        assert row["readings"] == f"holds under {s.holds} of 12 ({s.partly} partly)"
+        stats = t[(t.claim == row["id"]) & t.statistic.notna()]
+        if stats.empty:
+            assert row["closest reading"] == ""
+            continue
+        middle = {1: 0.5, 2: 0.5, 3: 0.08, 4: 0.0, 5: 0.2, 6: 0.01}[row["id"]]
+        closest = stats.loc[(stats.statistic - middle).abs().idxmin()]
+        assert row["closest reading"].startswith(
+            f"gamma={closest.gamma}, beta={closest.beta}, trace={closest.trace}")
+    assert (claims[claims.id > 6].readings == "").all()
 
 
 def test_the_spec_reading_is_the_claims_table(searched, done):

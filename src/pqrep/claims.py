@@ -7,6 +7,8 @@ rule written in its row: "holds", "partly" or "does not hold" ("not measured"
 when the config did not run what the claim needs).
 """
 import math
+import threading
+import weakref
 from html import escape
 
 import pandas as pd
@@ -20,12 +22,27 @@ COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule")
 
 def stat(summary, regime, algo, metric, episode, variant=PAPER):
     """(mean, ci_low, ci_high, n) of one summary row, or None."""
-    r = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)
-                & (summary.metric == metric) & (summary.episode == episode)]
-    if r.empty or r.iloc[0].n == 0:
+    r = _rows(summary).get((variant, regime, algo, metric, episode))
+    if r is None or r.n == 0:
         return None
-    r = r.iloc[0]
-    return float(r["mean"]), float(r.ci_low), float(r.ci_high), int(r.n)
+    return float(r.mean), float(r.ci_low), float(r.ci_high), int(r.n)
+
+
+_LAST = threading.local()  # per thread: the workflow's jobs share a process
+
+
+def _rows(summary):
+    """The first row of `summary` for each (variant, regime, algo, metric,
+    episode), found once per table (per thread): a reading search asks
+    thousands of times, and a filter of the whole table costs milliseconds."""
+    ref, rows = getattr(_LAST, "table", (None, None))
+    if ref is None or ref() is not summary:
+        rows = {}
+        keys = ["variant", "regime", "algo", "metric", "episode", "mean", "ci_low", "ci_high", "n"]
+        for r in summary[keys].itertuples(index=False):
+            rows.setdefault(tuple(r[:5]), r)
+        _LAST.table = (weakref.ref(summary), rows)
+    return rows
 
 
 def checkpoints(summary):
@@ -282,9 +299,12 @@ CLAIMS = [
 TASK_CLAIMS = (12, 13)  # judged from tasks_claims.csv, not summary.csv
 
 
-def table(summary, states, tasks=None):
+def table(summary, states, tasks=None, readings=None):
     """`states`: variant -> its number of states (the scale claim needs them);
-    `tasks`: tasks_claims.csv when the config runs standard tasks."""
+    `tasks`: tasks_claims.csv when the config runs standard tasks;
+    `readings`: readings_summary.csv when it runs a reading search (SPEC 8),
+    which adds, for claims 1 to 6, how many readings each holds under and the
+    reading closest to the paper's figure."""
     rows = []
     for cid, figure, words, judge in CLAIMS:
         episode, measured, verdict, rule = judge(tasks) if cid in TASK_CLAIMS else judge(summary, states)
@@ -295,15 +315,29 @@ def table(summary, states, tasks=None):
         rows.append({"id": cid, "figure": figure, "claim": words,
                      "episode": "" if episode is None else int(episode),
                      "measured": measured, "verdict": verdict, "rule": rule})
-    return pd.DataFrame(rows, columns=list(COLUMNS))
+    frame = pd.DataFrame(rows, columns=list(COLUMNS))
+    if readings is not None:
+        by_claim = readings.set_index("claim")
+        frame["readings"] = [
+            f"holds under {r['holds']} of {r['readings']} ({r['partly']} partly)" if cid in by_claim.index else ""
+            for cid in frame.id for r in [by_claim.loc[cid] if cid in by_claim.index else None]]
+        frame["closest reading"] = [by_claim.loc[cid, READING_CLOSEST] if cid in by_claim.index else ""
+                                    for cid in frame.id]
+    return frame
+
+
+READING_CLOSEST = "the reading closest to the paper's figure"
 
 
 def markdown(claims):
-    lines = ["| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
-    for r in claims.itertuples():
-        lines.append(f"| {r.id} | {r.figure} | {r.claim} | {r.episode} | {r.measured} | "
-                     f"**{r.verdict}** | {r.rule} |")
+    extra = "readings" in claims.columns  # a reading search's counts (SPEC 8)
+    lines = ["| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |"
+             + (" readings | closest reading |" if extra else ""),
+             "| --- | --- | --- | --- | --- | --- | --- |" + (" --- | --- |" if extra else "")]
+    for r in claims.to_dict("records"):
+        lines.append(f"| {r['id']} | {r['figure']} | {r['claim']} | {r['episode']} | {r['measured']} | "
+                     f"**{r['verdict']}** | {r['rule']} |"
+                     + (f" {r['readings']} | {r['closest reading']} |" if extra else ""))
     return "\n".join(lines) + "\n"
 
 
@@ -318,7 +352,8 @@ def _badge(verdict):
 def html(claims, columns=COLUMNS):
     """The claims as an HTML table (a fragment), each verdict a coloured badge."""
     names = {"id": "#", "figure": "figure", "claim": "the paper claims", "episode": "episode",
-             "measured": "we measured (mean [95% CI])", "verdict": "verdict", "rule": "rule"}
+             "measured": "we measured (mean [95% CI])", "verdict": "verdict", "rule": "rule",
+             "readings": "readings (SPEC 8)", "closest reading": "the reading closest to the paper"}
     cell = 'style="border-bottom:1px solid #d0d7de;padding:4px 6px;vertical-align:top;text-align:left"'
     head = "".join(f"<th {cell}>{names[c]}</th>" for c in columns)
     rows = []
@@ -334,4 +369,5 @@ def html_page(claims, title):
     """A standalone page of the whole table, for the report's Claims category."""
     return (f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{escape(title)}</title></head>'
             f'<body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'
-            f"<h1 style='font-size:18px'>{escape(title)}</h1>{html(claims)}</body></html>\n")
+            f"<h1 style='font-size:18px'>{escape(title)}</h1>{html(claims, tuple(claims.columns))}"
+            "</body></html>\n")

@@ -116,8 +116,9 @@ def shares(table, decisions):
 
 def summary_table(table, decisions, paper_words):
     """Per claim: readings that hold / partly / do not, the decision that
-    matters most (its share of the statistic's variance), and the first
-    reading under which the claim holds; and the shares (see shares)."""
+    matters most (its share of the statistic's variance), the first reading
+    under which the claim holds and the reading whose statistic is closest to
+    the paper's figure (the middle of THRESHOLDS); and the shares (see shares)."""
     sh = shares(table, decisions)
     rows = []
     for cid, t in table.groupby("claim"):
@@ -125,6 +126,8 @@ def summary_table(table, decisions, paper_words):
         top = s.groupby("decision").variance_share.first().sort_values(ascending=False)
         held = t[t.verdict == K.HOLDS]
         best = held.iloc[0] if len(held) else None
+        distance = (t.statistic - np.mean(THRESHOLDS[cid])).abs()
+        closest = t.loc[distance.idxmin()] if distance.notna().any() else None
         rows.append({"claim": cid, "the paper claims": paper_words[cid], "readings": len(t),
                      "holds": int((t.verdict == K.HOLDS).sum()),
                      "partly": int((t.verdict == K.PARTLY).sum()),
@@ -133,7 +136,10 @@ def summary_table(table, decisions, paper_words):
                      "decision that matters most": f"{top.index[0]} ({100 * top.iloc[0]:.0f}% of the variance)"
                      if len(top) else "",
                      "a reading under which it holds":
-                     ", ".join(f"{d}={best[d]}" for d in decisions) if len(held) else ""})
+                     ", ".join(f"{d}={best[d]}" for d in decisions) if len(held) else "",
+                     "the reading closest to the paper's figure":
+                     ", ".join(f"{d}={closest[d]}" for d in decisions)
+                     + f" (statistic {closest.statistic:.3g}, {closest.verdict})" if closest is not None else ""})
     return pd.DataFrame(rows), sh
 
 

@@ -239,16 +239,18 @@ def scale(summary_path, spec, out):
         figures.save(fig, out.png, out.pdf)
 
 
-def claims(summary_path, states, out, tasks_paths=()):
+def claims(summary_path, states, out, tasks_paths=(), readings_paths=()):
     """The claims table as `out.csv`, `out.md`, `out.html` (a page of its own)
     and `out.landing` (the short table the report opens on).  `states`:
     variant -> its number of states; `tasks_paths`: [tasks_claims.csv] when
-    the config runs standard tasks."""
+    the config runs standard tasks; `readings_paths`: [readings_summary.csv]
+    when it runs a reading search."""
     from pqrep import aggregate
     from pqrep import claims as K
     from pqrep import tasks_table as T
     tasks = io.load_csv(tasks_paths[0], T.CLAIM_COLUMNS) if tasks_paths else None
-    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), states, tasks)
+    readings = io.load_csv(readings_paths[0]) if readings_paths else None
+    table = K.table(io.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), states, tasks, readings)
     io.save_csv(out.csv, table)
     io.save_text(out.md, K.markdown(table))
     io.save_text(out.html, K.html_page(table, "The paper's claims beside what this replication measured"))

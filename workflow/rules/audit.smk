@@ -8,6 +8,7 @@ rule claims:
     input:
         summary="results/tables/summary.csv",
         tasks=TASK_TABLES,
+        readings=READINGS_SUMMARY,
     output:
         csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Claims",
                    labels={"table": "the same, as CSV"}),
@@ -18,12 +19,12 @@ rule claims:
         prov=prov("results/tables/claims.csv"),
     params:
         states=STATES,
-        code=code("claims.py", "scale.py", "config.py", "stages.py", "tasks_table.py"),
+        code=code("claims.py", "scale.py", "config.py", "stages.py", "tasks_table.py", "readings_judge.py"),
     log:
         "logs/claims.log",
     run:
         with job(rule, input, output, params, wildcards, log):
-            stages.claims(input.summary, params.states, output, input.tasks)
+            stages.claims(input.summary, params.states, output, input.tasks, input.readings)
 
 
 rule manifest:

@@ -5,6 +5,7 @@
 
 READINGS_OUTPUTS = []
 READINGS_ARTEFACTS = []  # the outputs whose provenance records the manifest reads
+READINGS_SUMMARY = ["results/tables/readings_summary.csv"] if "readings" in CFG else []  # for the claims
 if "readings" in CFG:
     READINGS, ASSIGNMENT, _ = C.reading_plan(CFG)
     READING_PLAN = {"readings": READINGS, "assignment": ASSIGNMENT,
