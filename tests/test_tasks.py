@@ -10,7 +10,7 @@ from pqrep import config as C
 from pqrep import gym_tasks
 from pqrep.ground_truth import solve
 from pqrep.learners.common import BACKUPS
-from pqrep.metrics import _deterministic_return, _stochastic_return, return_gap
+from pqrep.metrics import _stochastic_return, greedy_return, return_gap
 from pqrep.run import run, run_script
 from pqrep.task import Grid, Task, make_task
 from pqrep.twins.dyna_q import dyna_q_twin
@@ -21,6 +21,23 @@ from pqrep.twins.rng import SplitMix64, step
 from pqrep.twins.scripts import scripted_experience
 
 gymnasium = pytest.importorskip("gymnasium")
+
+
+def rolled_out(policy, table):
+    """The deterministic return by the plain method: each start's episode
+    stepped to its end or the horizon."""
+    total = 0.0
+    for s in table["starts"]:
+        s, scale = int(s), 1.0
+        for _ in range(table["horizon"]):
+            a = policy[s]
+            total += scale * table["reward"][s, a]
+            s = int(table["next"][s, a])
+            if s < 0:
+                break
+            scale *= table["gamma"]
+    return total / len(table["starts"])
+
 
 TASKS = {"frozenlake": {}, "frozenlake_slippery": {"slippery": True}, "cliffwalking": {},
          "taxi": {}, "mountaincar": {"position_bin": 0.1, "velocity_bin": 0.01}}  # coarse: 252 states
@@ -161,10 +178,12 @@ def test_return_gap_of_the_optimal_policy_is_zero(tasks, truths):
         table = {"next": t.next, "reward": t.reward, "outcomes": None, "slip": 0.0, "starts": t.starts,
                  "gamma": 0.9, "horizon": 1000, "optimum": float(np.mean(truth["V"][t.starts]))}
         assert return_gap(truth["policy"], table) == pytest.approx(0.0, abs=1e-9)
-        # the step-by-step distribution gives the same return (a second method)
-        zeros = np.zeros_like(truth["policy"])
-        assert _stochastic_return(zeros, table) == pytest.approx(_deterministic_return(zeros, table),
-                                                                 abs=1e-9)
+        # three methods, one return: doubling, the plain rollout, the distribution step by step
+        for policy in (np.zeros_like(truth["policy"]), truth["policy"],
+                       np.random.default_rng(1).integers(0, t.next.shape[1], t.n_states)):
+            J = greedy_return(policy, table)
+            assert rolled_out(policy, table) == pytest.approx(J, rel=1e-12, abs=1e-12)
+            assert _stochastic_return(policy, table) == pytest.approx(J, rel=1e-12, abs=1e-12)
 
 
 def test_return_by_hand():
@@ -174,9 +193,10 @@ def test_return_by_hand():
     reward = np.array([[0.0, -1.0], [0.0, -1.0], [10.0, -1.0]])
     table = {"next": nxt, "reward": reward, "outcomes": None, "slip": 0.0, "starts": np.array([0]),
              "gamma": 0.5, "horizon": 3, "optimum": 2.5}
-    assert _deterministic_return(np.array([0, 0, 0]), table) == 2.5
-    assert _deterministic_return(np.array([1, 0, 0]), table) == -(1 + 0.5 + 0.25)
-    assert _deterministic_return(np.array([0, 0, 0]), {**table, "horizon": 2}) == 0.0
+    for method in (greedy_return, rolled_out):
+        assert method(np.array([0, 0, 0]), table) == 2.5
+        assert method(np.array([1, 0, 0]), table) == -(1 + 0.5 + 0.25)
+        assert method(np.array([0, 0, 0]), {**table, "horizon": 2}) == 0.0
     assert return_gap(np.array([1, 0, 0]), table) == pytest.approx((2.5 + 1.75) / 2.5)
 
 

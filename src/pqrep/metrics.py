@@ -73,32 +73,13 @@ def return_gap(policy, table):
 
 def greedy_return(policy, table):
     """J(policy), computed on the task's table: exactly for a deterministic
-    table (returns over 2^k steps doubled, k = 0, 1, ...), by carrying the
+    table (pqrep.rollout: returns over 2^k steps, doubled), by carrying the
     distribution over states step by step for a stochastic one."""
     if table["outcomes"] is None and table["slip"] == 0:
-        return _deterministic_return(policy, table)
+        from pqrep.rollout import deterministic_return
+        return deterministic_return(policy, table["next"], table["reward"], table["starts"],
+                                    table["gamma"], table["horizon"])
     return _stochastic_return(policy, table)
-
-
-def _deterministic_return(policy, table):
-    rows = np.arange(len(policy))
-    nxt = table["next"][rows, policy]  # < 0: the episode has ended
-    gain = table["reward"][rows, policy].astype(float)  # the return over 2^k steps from s
-    at, ret = table["starts"].copy(), np.zeros(len(table["starts"]))
-    scale, step, H = 1.0, table["gamma"], table["horizon"]  # step: gamma^(2^k)
-    while H:
-        if H & 1:
-            alive = at >= 0
-            ret[alive] += scale * gain[at[alive]]
-            at[alive] = nxt[at[alive]]
-            scale *= step
-        H >>= 1
-        if H:
-            ahead = nxt >= 0
-            gain = gain + np.where(ahead, step * gain[np.maximum(nxt, 0)], 0.0)
-            nxt = np.where(ahead, nxt[np.maximum(nxt, 0)], nxt)
-            step *= step
-    return float(ret.mean())
 
 
 def _stochastic_return(policy, table):

@@ -15,7 +15,7 @@ DEFAULT_BASE = Path.home() / ".cache" / "pqrep-numba"
 
 
 def compiled_sources():
-    return sorted((PACKAGE / "learners").glob("*.py")) + [PACKAGE / "task.py"]
+    return sorted((PACKAGE / "learners").glob("*.py")) + [PACKAGE / "task.py", PACKAGE / "rollout.py"]
 
 
 def key(paths=None):

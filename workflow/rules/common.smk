@@ -43,7 +43,7 @@ def learner_files(fam):
 CODE_TASK = ("task.py", "gym_tasks.py", "ground_truth.py", "io.py", "stages.py")
 CODE = {
     "ground_truth": code(*CODE_TASK),
-    "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py", "metrics.py",
+    "learn": {algo: code(*CODE_TASK, "params.py", "run.py", "learners/__init__.py", "metrics.py", "rollout.py",
                          *learner_files(family(algo)))
               for algo in ALGOS},
     "aggregate": code("aggregate.py", "metrics.py", "io.py", "stages.py"),
