@@ -141,16 +141,21 @@ def _when(x):
     return "never" if math.isnan(x) else f"{x:,.0f}"
 
 
+def _pct(x):
+    """x as a percentage to one decimal; a gap of -1e-16 (rounding) reads 0.0, not -0.0."""
+    return f"{round(100 * x, 1) + 0.0:.1f}"
+
+
 def markdown(frame, verdicts):
     lines = ["| task | regime | learner | episodes to 5% | return gap there [95% CI] | backups there "
              "[95% CI] | final return gap [95% CI] |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in frame.itertuples():
         there = ("" if math.isnan(r.return_gap) else
-                 f"{100 * r.return_gap:.1f}% [{100 * r.return_gap_ci_low:.1f}, {100 * r.return_gap_ci_high:.1f}]")
+                 f"{_pct(r.return_gap)}% [{_pct(r.return_gap_ci_low)}, {_pct(r.return_gap_ci_high)}]")
         backups = ("" if math.isnan(r.backups_within) else
                    f"{r.backups_within:,.0f} [{r.backups_ci_low:,.0f}, {r.backups_ci_high:,.0f}]")
         lines.append(f"| {r.task} | {r.regime} | {r.algo} | {_when(r.episode_within)} | {there} | {backups} "
-                     f"| {100 * r.final_return_gap:.1f}% [{100 * r.final_ci_low:.1f}, {100 * r.final_ci_high:.1f}] |")
+                     f"| {_pct(r.final_return_gap)}% [{_pct(r.final_ci_low)}, {_pct(r.final_ci_high)}] |")
     lines += ["", "| task | regime | PQ, episodes | best baseline | its episodes | PQ wins per episode "
               "| PQ, backups | best baseline | its backups | PQ wins per backup | what stands against PQ |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
