@@ -266,3 +266,17 @@ def test_tasks_table_and_claims_by_hand():
     c12 = table[table.id == 12].iloc[0]
     assert c12.verdict == K.PARTLY and c12.measured.startswith("PQ wins 1 of 2: a self: PQ 20 vs q 40")
     assert K.table(summary, {}).set_index("id").loc[13, "verdict"] == K.UNMEASURED
+
+
+def test_smoothness_diagnostics_by_hand():
+    """Three states in a row, beta 0.5 (only neighbours at distance 1 are in
+    reach, rho 0.5), two actions; counted by hand: 4 (u, n) pairs, 6 (u, n, b)
+    with Q*(u, b) > 0, of which 4 overshoot, and 1 pair, (1, 2), where action 1
+    promoted to 1.5 would beat V*(2) = 1."""
+    from pqrep import tasks_table as T
+    Q = np.array([[10.0, 0.0], [4.0, 3.0], [1.0, 0.0]])
+    truth = {"terminal": np.zeros(3, dtype=bool), "Q": Q, "V": Q.max(axis=1),
+             "policy": Q.argmax(axis=1), "outcome_prob": np.zeros((0, 0, 0))}
+    d = T.diagnostics(truth, np.array([[0, 0, 0], [0, 0, 1], [0, 0, 2]]), 0.5)
+    assert d == {"positive_share": 1.0, "stochastic": False, "overshoot_share": 4 / 6,
+                 "misleading_share": 1 / 4}

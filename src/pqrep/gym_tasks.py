@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from pqrep.task import Grid, Task, _bins
+from pqrep.task import Grid, Task, whole_bins
 
 END = -1  # the outcome code of a transition that ends the episode
 TASKS = ("frozenlake", "cliffwalking", "taxi", "mountaincar")
@@ -49,17 +49,22 @@ def check(name, params):
             raise ValueError(f"{key}: not a parameter of task {name} "
                              f"(its own: {', '.join(OWN[name]) or 'none'}, and max_steps)")
     if name == "mountaincar":
-        _bins(POSITION[1] - POSITION[0], out["position_bin"], "position_bin")
-        _bins(2 * SPEED, out["velocity_bin"], "velocity_bin")
+        mountaincar_shape(out["position_bin"], out["velocity_bin"])
     return out
+
+
+def mountaincar_shape(position_bin, velocity_bin):
+    """(position bins, velocity bins); each width must divide its range."""
+    return (whole_bins(POSITION[1] - POSITION[0], position_bin, "position_bin"),
+            whole_bins(2 * SPEED, velocity_bin, "velocity_bin"))
 
 
 def n_states(params):
     p = check(params["name"], {k: v for k, v in params.items() if k != "name"})
     name = params["name"]
     if name == "mountaincar":
-        return (_bins(POSITION[1] - POSITION[0], p["position_bin"], "position_bin")
-                * _bins(2 * SPEED, p["velocity_bin"], "velocity_bin"))
+        n_p, n_v = mountaincar_shape(p["position_bin"], p["velocity_bin"])
+        return n_p * n_v
     return {"frozenlake": 64, "cliffwalking": 48, "taxi": 500}[name]
 
 
@@ -101,8 +106,7 @@ def mountaincar(max_steps, position_bin, velocity_bin):
     """Bin (i, j) acts from its centre (position, velocity) by the env's own
     step; the next state is the bin the env's next (position, velocity) falls in."""
     env = _env("MountainCar-v0")
-    n_p = _bins(POSITION[1] - POSITION[0], position_bin, "position_bin")
-    n_v = _bins(2 * SPEED, velocity_bin, "velocity_bin")
+    n_p, n_v = mountaincar_shape(position_bin, velocity_bin)
 
     def bin_of(position, velocity):
         i = min(int(math.floor((position - POSITION[0]) / position_bin)), n_p - 1)

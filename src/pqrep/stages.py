@@ -49,8 +49,7 @@ def ground_truth(out, task_params, gamma, require_positive, code):
 def task_arrays(task):
     """The task's table as a ground truth file keeps it (a deterministic
     table's outcome arrays are empty)."""
-    onext, oreward, oprob = task.outcomes or (np.zeros((0, 0, 0), dtype=np.int64),
-                                              np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+    onext, oreward, oprob = task.outcome_arrays()
     return {"next": task.next, "reward": task.reward, "terminal": task.terminal,
             "starts": task.starts, "coords": task.coords, "outcome_next": onext,
             "outcome_reward": oreward, "outcome_prob": oprob}

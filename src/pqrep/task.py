@@ -40,7 +40,7 @@ class Grid:
         return self.n_d * self.n_theta
 
 
-def _bins(extent, width, name):
+def whole_bins(extent, width, name):
     if not isinstance(width, (int, float)) or isinstance(width, bool) or not width > 0:
         raise ValueError(f"{name} must be a positive number, got {width!r}")
     n = extent / width
@@ -51,8 +51,8 @@ def _bins(extent, width, name):
 
 def make_grid(d_bin=5.0, theta_bin=1.0):
     """The state grid; `d_bin` must divide 500 cm and `theta_bin` 100 degrees."""
-    n_d = _bins(D_MAX, d_bin, "d_bin")
-    n_theta = _bins(2 * THETA_MAX, theta_bin, "theta_bin")
+    n_d = whole_bins(D_MAX, d_bin, "d_bin")
+    n_theta = whole_bins(2 * THETA_MAX, theta_bin, "theta_bin")
     return Grid(float(d_bin), float(theta_bin), n_d, n_theta)
 
 
@@ -188,13 +188,20 @@ class Task:
         """Ids of the non-terminal states."""
         return np.flatnonzero(~self.terminal).astype(np.int64)
 
+    def outcome_arrays(self):
+        """`outcomes` (next, reward, prob), or empty [0, 0, 0] arrays when the
+        table is deterministic."""
+        if self.outcomes is None:
+            return (np.zeros((0, 0, 0), dtype=np.int64), np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+        return self.outcomes
+
     def kernel_outcomes(self):
         """(next, reward, cumulative probability) of a stochastic table, the
         cumulative probability 1 from its last possible outcome on (so a draw
-        u < 1 always finds one); empty [0, 0, 0] arrays when it is
-        deterministic (the kernels then read `next`)."""
+        u < 1 always finds one); empty arrays when it is deterministic (the
+        kernels then read `next`)."""
         if self.outcomes is None:
-            return (np.zeros((0, 0, 0), dtype=np.int64), np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+            return self.outcome_arrays()
         onext, oreward, oprob = self.outcomes
         cum = np.cumsum(oprob, axis=2)
         last = oprob.shape[2] - 1 - np.argmax(oprob[:, :, ::-1] > 0, axis=2)

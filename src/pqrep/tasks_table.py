@@ -32,24 +32,29 @@ def diagnostics(truth, coords, beta):
     the greedy policy astray).  0: never; 1: always."""
     terminal, Q, V, policy = truth["terminal"], truth["Q"], truth["V"], truth["policy"]
     live = ~terminal
-    cells = {tuple(c): s for s, c in enumerate(coords.tolist())}
     R = int(math.ceil(1 / beta))
+    # at[layer, R + i, R + j]: the state on that cell (-1: none), R cells of border
+    layer, i, j = coords.T
+    at = np.full((layer.max() + 1, i.max() + 1 + 2 * R, j.max() + 1 + 2 * R), -1, dtype=np.int64)
+    at[layer, i + R, j + R] = np.arange(len(coords))
+    u = np.flatnonzero(live & (V > 0))
+    up = Q[u] > 0  # [u, b]
     over = total = misled = pairs = 0
-    for u in np.flatnonzero(live & (V > 0)):
-        layer, i, j = coords[u]
-        for di in range(-R, R + 1):
-            for dj in range(-R, R + 1):
-                n = cells.get((layer, i + di, j + dj))
-                rho = 1 - min(1.0, beta * math.hypot(di, dj))
-                if n is None or n == u or terminal[n] or rho <= 0:
-                    continue
-                promoted = rho * Q[u]
-                up = Q[u] > 0
-                total += int(up.sum())
-                over += int((up & (promoted > Q[n] + 1e-12)).sum())
-                others = np.arange(Q.shape[1]) != policy[n]
-                pairs += 1
-                misled += bool((up & others & (promoted > V[n] + 1e-12)).any())
+    for di in range(-R, R + 1):
+        for dj in range(-R, R + 1):
+            rho = 1 - min(1.0, beta * math.hypot(di, dj))
+            if (di, dj) == (0, 0) or rho <= 0:
+                continue
+            n = at[layer[u], i[u] + R + di, j[u] + R + dj]
+            ok = n >= 0
+            ok[ok] = live[n[ok]]
+            uu, nn, uup = u[ok], n[ok], up[ok]
+            promoted = rho * Q[uu]  # [pairs, b]
+            total += int(uup.sum())
+            over += int((uup & (promoted > Q[nn] + 1e-12)).sum())
+            others = np.arange(Q.shape[1])[None, :] != policy[nn][:, None]
+            pairs += len(nn)
+            misled += int((uup & others & (promoted > V[nn][:, None] + 1e-12)).any(axis=1).sum())
     nan = float("nan")
     return {"positive_share": float((V[live] > 0).mean()), "stochastic": bool(truth["outcome_prob"].size),
             "overshoot_share": over / total if total else nan,

@@ -80,8 +80,8 @@ def reducing_factor(beta, dist):
 # The values spatial propagation may raise, kept beside Q for its scan: an
 # action-major copy of Q(n, b) where Q(n, b) >= 0 and n is a non-terminal
 # state, +inf elsewhere and on a border at least R bins wide around each layer
-# of the task's grid (so a neighbourhood never reaches into another layer).  "rho * Q(u, b) >
-# it" is then the whole test of fig. 1.  Its rows are cut into segments of
+# of the task's grid (so a neighbourhood never reaches into another layer).
+# "rho * Q(u, b) > it" is then the whole test of fig. 1.  Its rows are cut into segments of
 # SEGMENT cells and its segment columns into tiles of SEGMENT rows, and the
 # minimum of each segment and each tile is kept current on every write: a
 # segment (a tile) where even its largest reducing factor times Q(u, b) cannot
@@ -146,7 +146,8 @@ def segment_min(table, a, first):
 @njit(cache=True, inline="always")
 def tile_min(seg_min, a, segment, n_segments):
     """The minimum over the SEGMENT segments of the tile that holds `segment`."""
-    first = ((segment // n_segments) >> SHIFT << SHIFT) * n_segments + segment % n_segments
+    top = (segment // n_segments) >> SHIFT << SHIFT  # the tile's first row
+    first = top * n_segments + segment % n_segments
     m = seg_min[a, first]
     for r in range(1, SEGMENT):
         m = min(m, seg_min[a, first + r * n_segments])
@@ -278,7 +279,8 @@ def scan_by_tiles(Q, promotable, cell, state, width, u, b, rho, threshold, count
                 g = open_segments[o]
                 c_lo, c_hi = max(g << SHIFT, uc - R), min((g << SHIFT) + SEGMENT - 1, uc + R)
                 segment = r * n_segments + g
-                if not largest_factor(rho, R, abs(r - ur), gap(c_lo, c_hi, uc)) * q > seg_min[b, segment]:
+                bound = largest_factor(rho, R, abs(r - ur), gap(c_lo, c_hi, uc))
+                if not bound * q > seg_min[b, segment]:
                     continue
                 promoted = False
                 base = r * width
