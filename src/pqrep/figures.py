@@ -66,10 +66,19 @@ def _scale(metric):
 CURVE_KEYS = ["variant", "regime", "algo", "metric"]
 
 
-def by_curve(frame, keys=CURVE_KEYS):
-    """The rows of each curve, found once: a figure of a sweep draws hundreds,
-    and filtering the whole table for each costs milliseconds."""
-    return {key: rows for key, rows in frame.groupby(keys, sort=False)}
+def by_curve(frame, variants, regimes):
+    """The rows of each curve of these variants and regimes, found once: a
+    figure of a sweep draws hundreds, and filtering the whole table for each
+    costs milliseconds (and grouping all of a sweep's curves for a figure of
+    one variant, a second)."""
+    rows = frame[frame.variant.isin(list(variants)) & frame.regime.isin(list(regimes))]
+    return {key: r for key, r in rows.groupby(CURVE_KEYS, sort=False)}
+
+
+def in_episode_order(rows):
+    """A curve's columns as arrays, in the order of its (distinct) episodes."""
+    order = np.argsort(rows["episode"].to_numpy())
+    return {c: rows[c].to_numpy()[order] for c in ("episode", "mean", "ci_low", "ci_high")}
 
 
 def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-", detail=True):
@@ -79,19 +88,19 @@ def curve(ax, summary, long, variant, regime, algo, metric, label, color, linest
     key = (variant, regime, algo, metric)
     if key not in summary:
         raise ValueError(f"summary has no rows for {variant}/{regime}/{algo}/{metric}")
-    s = summary[key].sort_values("episode")
+    s = in_episode_order(summary[key])
     k = _scale(metric)
     runs = long.get(key) if detail else None
     for _, r in runs.groupby("seed") if runs is not None else ():
         r = r.sort_values("episode")
         ax.plot(r.episode, k * r.value, color=color, linestyle=linestyle, alpha=0.2, lw=0.7)
     if detail:
-        ax.fill_between(s.episode, k * s.ci_low, k * s.ci_high, color=color, alpha=0.2, lw=0)
-    ax.plot(s.episode, k * s["mean"], color=color, linestyle=linestyle, marker="o" if detail else None,
+        ax.fill_between(s["episode"], k * s["ci_low"], k * s["ci_high"], color=color, alpha=0.2, lw=0)
+    ax.plot(s["episode"], k * s["mean"], color=color, linestyle=linestyle, marker="o" if detail else None,
             ms=3, lw=1.5 if detail else 1.0, label=label)
     # the episodes span the x axis even where nothing was measured (all NaN):
     # a log axis without data cannot place its ticks
-    ax.update_datalim(np.column_stack([s.episode, np.zeros(len(s))]), updatey=False)
+    ax.update_datalim(np.column_stack([s["episode"], np.zeros(len(s["episode"]))]), updatey=False)
 
 
 def log_x(ax, base):
@@ -111,7 +120,7 @@ def log2_episodes(ax, xlabel="learning episodes"):
 def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
     """One axes: a curve per (algo, metric); several metrics get line styles."""
     fig, ax = subplots(figsize=(7.2, 3.8))
-    summary, long = by_curve(summary), by_curve(long)
+    summary, long = by_curve(summary, [variant], [regime]), by_curve(long, [variant], [regime])
     styles = ["-", "--", ":", "-."]
     for m, metric in enumerate(metrics):
         for algo in algos:
@@ -169,7 +178,9 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
                          squeeze=False)
     variants = list(dict.fromkeys(v for v, _ in curves))
     algos = list(dict.fromkeys(a for _, a in curves))
-    summary, long = by_curve(summary), by_curve(long)
+    detail = len(curves) <= MANY  # each seed drawn, or the means alone
+    summary = by_curve(summary, variants, regimes)
+    long = by_curve(long, variants, regimes) if detail else {}
     cmap = matplotlib.colormaps["viridis"]
     styles = ["-", "--", ":", "-."]
     for c, regime in enumerate(regimes):
@@ -183,7 +194,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
                     color = cmap(0.9 * v / max(1, len(variants) - 1))
                     style = styles[algos.index(algo) % len(styles)]
                 curve(ax, summary, long, variant, regime, algo, metric,
-                      f"{variant} {LABELS.get(algo, algo)}", color, style, detail=len(curves) <= MANY)
+                      f"{variant} {LABELS.get(algo, algo)}", color, style, detail=detail)
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)
@@ -230,18 +241,18 @@ def compute_figure(summary, curves, regimes, metric, title):
     fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
                          squeeze=False)
     k = _scale(metric)
-    summary = by_curve(summary)
+    summary = by_curve(summary, [v for v, _ in curves], regimes)
     for c, regime in enumerate(regimes):
         for r, (x, xlabel) in enumerate(COMPUTE.items()):
             ax = axes[r, c]
             for i, (variant, algo) in enumerate(curves):
-                y = summary[(variant, regime, algo, metric)].set_index("episode").sort_index()
-                xs = y.index.to_numpy() if x == "episode" else \
-                    summary[(variant, regime, algo, x)].set_index("episode").sort_index()["mean"].to_numpy()
+                y = in_episode_order(summary[(variant, regime, algo, metric)])
+                xs = y["episode"] if x == "episode" else \
+                    in_episode_order(summary[(variant, regime, algo, x)])["mean"]
                 color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
                 detail = len(curves) <= MANY
                 if detail:
-                    ax.fill_between(xs, k * y.ci_low, k * y.ci_high, color=color, alpha=0.15, lw=0)
+                    ax.fill_between(xs, k * y["ci_low"], k * y["ci_high"], color=color, alpha=0.15, lw=0)
                 ax.plot(xs, k * y["mean"], color=color, marker="o" if detail else None, ms=3,
                         lw=1.3 if detail else 0.8, label=f"{LABELS.get(algo, algo)} ({variant})")
             log_x(ax, 2 if x == "episode" else 10)
@@ -369,7 +380,7 @@ def tasks_figure(summary, frame):
     regimes = list(dict.fromkeys(frame.regime))
     fig, axes = subplots(len(regimes), len(tasks), figsize=(2.6 * len(tasks), 2.4 * len(regimes) + 1),
                          squeeze=False)
-    rows = by_curve(summary)
+    rows = by_curve(summary, [v for _, v in tasks], regimes)
     algos = list(dict.fromkeys(frame.algo))
     for c, (label, variant) in enumerate(tasks):
         for r, regime in enumerate(regimes):
