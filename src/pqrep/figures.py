@@ -207,7 +207,11 @@ def sweep_figure(summary, points, regimes, metrics, parameter, title):
     learner, one column per regime.  `points`: (value, variant, algo)."""
     fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
                          squeeze=False)
-    last = summary[summary.episode == summary.episode.max()]
+    episode = summary.episode.max()
+    last = summary[summary.episode == episode]
+    # (variant, regime, algo, metric) -> (mean, ci_low, ci_high) at the last checkpoint
+    final = dict(zip(zip(last.variant, last.regime, last.algo, last.metric),
+                     zip(last["mean"], last.ci_low, last.ci_high)))
     algos = list(dict.fromkeys(a for _, _, a in points))
     for c, regime in enumerate(regimes):
         for r, metric in enumerate(metrics):
@@ -216,16 +220,14 @@ def sweep_figure(summary, points, regimes, metrics, parameter, title):
             for algo in algos:
                 xs, ys, lo, hi = [], [], [], []
                 for x, variant, _ in sorted(p for p in points if p[2] == algo):
-                    row = last[(last.variant == variant) & (last.regime == regime) & (last.algo == algo)
-                               & (last.metric == metric)]
-                    if not row.empty:
-                        xs.append(x), ys.append(k * row["mean"].iloc[0])
-                        lo.append(k * row.ci_low.iloc[0]), hi.append(k * row.ci_high.iloc[0])
+                    if (variant, regime, algo, metric) in final:
+                        mean, ci_low, ci_high = final[(variant, regime, algo, metric)]
+                        xs.append(x), ys.append(k * mean), lo.append(k * ci_low), hi.append(k * ci_high)
                 ax.fill_between(xs, lo, hi, color=COLORS.get(algo), alpha=0.15, lw=0)
                 ax.plot(xs, ys, marker="o", ms=4, color=COLORS.get(algo), label=LABELS.get(algo, algo))
             ax.set_xlabel(parameter)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
-            ax.set_title(f"{regime}, episode {int(last.episode.max())}", fontsize=9)
+            ax.set_title(f"{regime}, episode {int(episode)}", fontsize=9)
             ax.grid(True, alpha=0.3)
     legend_below(fig, axes, title)
     return fig
