@@ -6,6 +6,7 @@ import functools
 import json
 import sys
 import textwrap
+import threading
 import time
 from pathlib import Path
 
@@ -80,13 +81,34 @@ def snapshot_episodes(run):
     return sorted(set(run["checkpoints"]) | {run["episodes"]})
 
 
+_TRUTHS = {}  # (fingerprint, task) -> (task, truth): the last few read in this process
+_TRUTHS_LOCK = threading.Lock()  # the learn jobs are threads
+KEEP_TRUTHS = 8
+
+
 def load_truth(path, task_params):
-    """The ground truth and the task it belongs to; refuses a stale or foreign file."""
-    truth = io.load_npz(path, TRUTH_KEYS)
-    task = make_task(**task_params)
-    if truth["next"].shape != task.next.shape or not np.array_equal(truth["next"], task.next):
-        raise io.ArtefactError(f"{path}: its transition table is not that of task {task_params}")
-    return task, truth
+    """The ground truth and the task it belongs to; refuses a stale or foreign file.
+    The learn jobs of a workflow share one process and a sweep's runs mostly
+    one ground truth (its variants change the learners): a truth is read once
+    per content, known by the fingerprint its writer left (issue 15: reading
+    it was half of a test-grid run's time).  Read-only, since it is shared."""
+    try:
+        key = (provenance.fingerprint(path), json.dumps(task_params, sort_keys=True))
+    except FileNotFoundError:
+        raise io.ArtefactError(f"{path}: missing") from None
+    hit = _TRUTHS.get(key)
+    if hit is None:
+        truth = io.load_npz(path, TRUTH_KEYS)
+        task = make_task(**task_params)
+        if truth["next"].shape != task.next.shape or not np.array_equal(truth["next"], task.next):
+            raise io.ArtefactError(f"{path}: its transition table is not that of task {task_params}")
+        for a in truth.values():
+            a.flags.writeable = False
+        with _TRUTHS_LOCK:
+            while len(_TRUTHS) >= KEEP_TRUTHS:
+                _TRUTHS.pop(next(iter(_TRUTHS)))
+            _TRUTHS[key] = hit = (task, truth)
+    return hit
 
 
 def learn(truth_path, out, spec, log=None, threads=1, table=None):
@@ -207,8 +229,8 @@ def ablation(summary_path, metrics_path, spec, out):
         fig = figures.compute_figure(summary, curves, spec["regimes"], metric,
                                      f"{spec['family']}: {metric.replace('_', ' ')} per unit of compute")
         figures.save(fig, out.compute_png, out.compute_pdf)
-    pairs = summary[["variant", "algo"]].apply(tuple, axis=1)
-    last = summary[pairs.isin(curves)]
+    wanted = set(curves)
+    last = summary[[pair in wanted for pair in zip(summary.variant, summary.algo)]]
     last = last[last.episode == last.episode.max()]
     io.save_csv(out.table, last.reset_index(drop=True))
 
