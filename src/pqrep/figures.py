@@ -7,7 +7,9 @@ import threading
 import matplotlib
 import numpy as np
 from matplotlib import ticker
+from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from pqrep.io import save_bytes
 from pqrep.task import ACTIONS
@@ -42,11 +44,15 @@ def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
 MANY = 12  # curves in a panel beyond which seeds are not drawn and the legend is thinned
 
 
-def legend_below(fig, axes, title):
+def legend_below(fig, axes, title, handles=None):
     """One legend for all panels, below them, out of the data (every panel of
-    these figures draws the same curves), then the layout around it.  Of many
-    curves (a sweep's family), every k-th is named, MANY at most."""
-    handles, labels = axes.flat[0].get_legend_handles_labels()
+    these figures draws the same curves: the first panel's, or `handles`),
+    then the layout around it.  Of many curves (a sweep's family), every k-th
+    is named, MANY at most."""
+    if handles is None:
+        handles, labels = axes.flat[0].get_legend_handles_labels()
+    else:
+        labels = [h.get_label() for h in handles]
     if len(labels) > MANY:
         k = -(-len(labels) // MANY)
         title = f"{title} ({len(labels)} curves, every {k}th named)"
@@ -66,41 +72,81 @@ def _scale(metric):
 CURVE_KEYS = ["variant", "regime", "algo", "metric"]
 
 
+def _rows_of(frame, variants, regimes):
+    return frame[frame.variant.isin(list(variants)) & frame.regime.isin(list(regimes))]
+
+
 def by_curve(frame, variants, regimes):
-    """The rows of each curve of these variants and regimes, found once: a
-    figure of a sweep draws hundreds, and filtering the whole table for each
-    costs milliseconds (and grouping all of a sweep's curves for a figure of
-    one variant, a second)."""
-    rows = frame[frame.variant.isin(list(variants)) & frame.regime.isin(list(regimes))]
-    return {key: r for key, r in rows.groupby(CURVE_KEYS, sort=False)}
+    """The rows of each curve of these variants and regimes (a table of
+    seeds' values: the faint per-seed lines), found once."""
+    return {key: r for key, r in _rows_of(frame, variants, regimes).groupby(CURVE_KEYS, sort=False)}
 
 
-def in_episode_order(rows):
-    """A curve's columns as arrays, in the order of its (distinct) episodes."""
-    order = np.argsort(rows["episode"].to_numpy())
-    return {c: rows[c].to_numpy()[order] for c in ("episode", "mean", "ci_low", "ci_high")}
+SUMMARY_ARRAYS = ("episode", "mean", "ci_low", "ci_high")
 
 
-def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-", detail=True):
-    """Mean over seeds, its confidence band, and each seed faintly (the mean
-    alone without `detail`: one curve of many); `summary` and `long` as
-    by_curve gives them."""
+def summary_curves(frame, variants, regimes):
+    """Each curve of these variants and regimes in the summary table, as arrays
+    in the order of its (distinct) episodes: one sort of the rows a figure
+    draws, then slices.  A figure of a sweep draws hundreds of curves;
+    filtering the table for each, or grouping it into frames, cost seconds."""
+    rows = _rows_of(frame, variants, regimes).sort_values(CURVE_KEYS + ["episode"], kind="mergesort")
+    keys = list(zip(*(rows[c].tolist() for c in CURVE_KEYS)))
+    columns = {c: rows[c].to_numpy() for c in SUMMARY_ARRAYS}
+    starts = [i for i in range(len(keys)) if i == 0 or keys[i] != keys[i - 1]]
+    return {keys[a]: {c: v[a:b] for c, v in columns.items()} for a, b in zip(starts, starts[1:] + [len(keys)])}
+
+
+def summary_of(summary, variant, regime, algo, metric):
+    """One curve of summary_curves, or a one-line error naming it."""
     key = (variant, regime, algo, metric)
     if key not in summary:
         raise ValueError(f"summary has no rows for {variant}/{regime}/{algo}/{metric}")
-    s = in_episode_order(summary[key])
+    return summary[key]
+
+
+def span_episodes(ax, episodes):
+    """The episodes span the x axis even where nothing was measured (all NaN):
+    a log axis without data cannot place its ticks."""
+    ax.update_datalim(np.column_stack([episodes, np.zeros(len(episodes))]), updatey=False)
+
+
+def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-"):
+    """Mean over seeds, its confidence band, and each seed faintly; `summary`
+    as summary_curves gives it, `long` as by_curve."""
+    s = summary_of(summary, variant, regime, algo, metric)
     k = _scale(metric)
-    runs = long.get(key) if detail else None
+    runs = long.get((variant, regime, algo, metric))
     for _, r in runs.groupby("seed") if runs is not None else ():
         r = r.sort_values("episode")
         ax.plot(r.episode, k * r.value, color=color, linestyle=linestyle, alpha=0.2, lw=0.7)
-    if detail:
-        ax.fill_between(s["episode"], k * s["ci_low"], k * s["ci_high"], color=color, alpha=0.2, lw=0)
-    ax.plot(s["episode"], k * s["mean"], color=color, linestyle=linestyle, marker="o" if detail else None,
-            ms=3, lw=1.5 if detail else 1.0, label=label)
-    # the episodes span the x axis even where nothing was measured (all NaN):
-    # a log axis without data cannot place its ticks
-    ax.update_datalim(np.column_stack([s["episode"], np.zeros(len(s["episode"]))]), updatey=False)
+    ax.fill_between(s["episode"], k * s["ci_low"], k * s["ci_high"], color=color, alpha=0.2, lw=0)
+    ax.plot(s["episode"], k * s["mean"], color=color, linestyle=linestyle, marker="o", ms=3, lw=1.5,
+            label=label)
+    span_episodes(ax, s["episode"])
+
+
+def many_curves(ax, lines, lw=1.0):
+    """More than MANY curves in a panel: the lines alone (no markers, bands or
+    seeds), as one LineCollection rather than a Line2D each: a sweep's family
+    figure drew 6,322 lines, most of its time.  `lines`: (x, y, color,
+    linestyle, label) each; like a Line2D, a curve breaks where x or y is NaN."""
+    segments, colors, styles = [], [], []
+    for x, y, color, style, _ in lines:
+        finite = np.isfinite(x) & np.isfinite(y)
+        breaks = np.flatnonzero(finite[1:] != finite[:-1]) + 1
+        for run in np.split(np.arange(len(x)), breaks):
+            if len(run) > 1 and finite[run[0]]:
+                segments.append(np.column_stack([x[run], y[run]]))
+                colors.append(color)
+                styles.append(style)
+    ax.add_collection(LineCollection(segments, colors=colors, linestyles=styles, linewidths=lw))
+
+
+def line_handles(lines, lw=1.0):
+    """The legend's handle of each of many_curves' `lines` (one panel's: every
+    panel draws the same curves)."""
+    return [Line2D([], [], color=color, linestyle=style, lw=lw, label=label) for _, _, color, style, label in lines]
 
 
 def log_x(ax, base):
@@ -120,7 +166,7 @@ def log2_episodes(ax, xlabel="learning episodes"):
 def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
     """One axes: a curve per (algo, metric); several metrics get line styles."""
     fig, ax = subplots(figsize=(7.2, 3.8))
-    summary, long = by_curve(summary, [variant], [regime]), by_curve(long, [variant], [regime])
+    summary, long = summary_curves(summary, [variant], [regime]), by_curve(long, [variant], [regime])
     styles = ["-", "--", ":", "-."]
     for m, metric in enumerate(metrics):
         for algo in algos:
@@ -179,13 +225,15 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
     variants = list(dict.fromkeys(v for v, _ in curves))
     algos = list(dict.fromkeys(a for _, a in curves))
     detail = len(curves) <= MANY  # each seed drawn, or the means alone
-    summary = by_curve(summary, variants, regimes)
+    summary = summary_curves(summary, variants, regimes)
     long = by_curve(long, variants, regimes) if detail else {}
     cmap = matplotlib.colormaps["viridis"]
     styles = ["-", "--", ":", "-."]
+    handles = None
     for c, regime in enumerate(regimes):
         for r, metric in enumerate(metrics):
             ax = axes[r, c]
+            lines = []
             for variant, algo in curves:
                 v = variants.index(variant)
                 if len(variants) <= 2:
@@ -193,12 +241,20 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
                 else:
                     color = cmap(0.9 * v / max(1, len(variants) - 1))
                     style = styles[algos.index(algo) % len(styles)]
-                curve(ax, summary, long, variant, regime, algo, metric,
-                      f"{variant} {LABELS.get(algo, algo)}", color, style, detail=detail)
+                label = f"{variant} {LABELS.get(algo, algo)}"
+                if detail:
+                    curve(ax, summary, long, variant, regime, algo, metric, label, color, style)
+                else:
+                    s = summary_of(summary, variant, regime, algo, metric)
+                    lines.append((s["episode"], _scale(metric) * s["mean"], color, style, label))
+                    span_episodes(ax, s["episode"])
+            if lines:
+                many_curves(ax, lines)
+                handles = handles or line_handles(lines)
             log2_episodes(ax)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{regime}: {metric}", fontsize=9)
-    legend_below(fig, axes, title)
+    legend_below(fig, axes, title, handles)
     return fig
 
 
@@ -243,26 +299,32 @@ def compute_figure(summary, curves, regimes, metric, title):
     fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
                          squeeze=False)
     k = _scale(metric)
-    summary = by_curve(summary, [v for v, _ in curves], regimes)
+    summary = summary_curves(summary, [v for v, _ in curves], regimes)
+    detail = len(curves) <= MANY
+    handles = None
     for c, regime in enumerate(regimes):
         for r, (x, xlabel) in enumerate(COMPUTE.items()):
             ax = axes[r, c]
+            lines = []
             for i, (variant, algo) in enumerate(curves):
-                y = in_episode_order(summary[(variant, regime, algo, metric)])
-                xs = y["episode"] if x == "episode" else \
-                    in_episode_order(summary[(variant, regime, algo, x)])["mean"]
+                y = summary_of(summary, variant, regime, algo, metric)
+                xs = y["episode"] if x == "episode" else summary_of(summary, variant, regime, algo, x)["mean"]
                 color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
-                detail = len(curves) <= MANY
+                label = f"{LABELS.get(algo, algo)} ({variant})"
                 if detail:
                     ax.fill_between(xs, k * y["ci_low"], k * y["ci_high"], color=color, alpha=0.15, lw=0)
-                ax.plot(xs, k * y["mean"], color=color, marker="o" if detail else None, ms=3,
-                        lw=1.3 if detail else 0.8, label=f"{LABELS.get(algo, algo)} ({variant})")
+                    ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3, label=label)
+                else:
+                    lines.append((xs, k * y["mean"], color, "-", label))
+            if lines:
+                many_curves(ax, lines, lw=0.8)
+                handles = handles or line_handles(lines, lw=0.8)
             log_x(ax, 2 if x == "episode" else 10)
             ax.set_xlabel(xlabel)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.grid(True, alpha=0.3)
             ax.set_title(regime, fontsize=9)
-    legend_below(fig, axes, title)
+    legend_below(fig, axes, title, handles)
     return fig
 
 
@@ -382,15 +444,17 @@ def tasks_figure(summary, frame):
     regimes = list(dict.fromkeys(frame.regime))
     fig, axes = subplots(len(regimes), len(tasks), figsize=(2.6 * len(tasks), 2.4 * len(regimes) + 1),
                          squeeze=False)
-    rows = by_curve(summary, [v for _, v in tasks], regimes)
+    rows = summary_curves(summary, [v for _, v in tasks], regimes)
     algos = list(dict.fromkeys(frame.algo))
     for c, (label, variant) in enumerate(tasks):
         for r, regime in enumerate(regimes):
             ax = axes[r, c]
             for algo in algos:
                 if (variant, regime, algo, "return_gap") in rows:
-                    curve(ax, rows, {}, variant, regime, algo, "return_gap", LABELS.get(algo, algo),
-                          COLORS.get(algo), detail=False)
+                    s = rows[(variant, regime, algo, "return_gap")]
+                    ax.plot(s["episode"], _scale("return_gap") * s["mean"], color=COLORS.get(algo), lw=1.0,
+                            label=LABELS.get(algo, algo))
+                    span_episodes(ax, s["episode"])
             ax.axhline(100 * WITHIN, color="k", ls="--", lw=0.8)
             ax.set_yscale("symlog", linthresh=1)
             log2_episodes(ax, "episodes" if r == len(regimes) - 1 else "")

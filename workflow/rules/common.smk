@@ -84,8 +84,15 @@ def ablation_spec(w):
     return {"family": w.family, "curves": curves, "regimes": regimes,
             "metrics": fam.get("metrics", ABLATION_METRICS),
             "compute_metric": fam.get("compute_metric", "value_error"),
-            "title": f"Ablation {w.family}: {', '.join(names)}"
+            "title": f"Ablation {w.family}: {variant_list(names)}"
                      + (" beside the paper's settings" if reference else "")}
+
+
+def variant_list(names, most=6):
+    """A title's list of variants; a sweep's hundred would run off the figure."""
+    if len(names) <= most:
+        return ", ".join(names)
+    return f"{len(names)} variants, {', '.join(names[:2])} ... {names[-1]}"
 
 
 def swept_parameter(fam):
