@@ -5,6 +5,8 @@ import json
 import os
 import re
 
+import yaml
+
 from workflow_helpers import ROOT, snakemake
 
 CLUSTER = ROOT / "tests" / "cluster"
@@ -15,21 +17,40 @@ def fingerprints(work):
     return {path: e["fingerprint"] for path, e in m["artefacts"].items()}
 
 
+def slurm_grouping():
+    """The SLURM profile's grouping of learn jobs, as command-line flags (its
+    executor cannot run here) and its numbers."""
+    profile = yaml.safe_load((ROOT / "profiles/slurm/profile.yaml").read_text())
+    (rule, group), = profile["groups"].items()
+    size, memory = profile["group-components"][group], profile["resources"]["mem_mb"]
+    learn_mb = profile["set-resources"]["learn"]["mem_mb"]
+    flags = ["--groups", f"{rule}={group}", "--group-components", f"{group}={size}",
+             "--resources", f"mem_mb={memory}", "--set-resources", f"learn:mem_mb={learn_mb}",
+             "--default-resources", "mem_mb=1000"]
+    return flags, rule, size, memory
+
+
 def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatch):
     fake = tmp_path / "cluster"
     monkeypatch.setenv("FAKE_CLUSTER_DIR", str(fake))
     work = tmp_path / "work"
-    # the paper variant of the test config, one seed: each job is a process of its own
+    grouping, rule, size, memory = slurm_grouping()
+    assert rule == "learn" and size >= 4
+    # the paper variant of the test config, one seed: each submission is a
+    # process of its own; the learn jobs are grouped as the SLURM profile groups them
     snakemake(work, "--executor", "cluster-generic",
-              "--cluster-generic-submit-cmd", str(CLUSTER / "fake_submit.sh"),
+              "--cluster-generic-submit-cmd", f"{CLUSTER / 'fake_submit.sh'} mem={{resources.mem_mb}}",
               "--cluster-generic-status-cmd", str(CLUSTER / "fake_status.sh"),
-              "--jobs", "4", "--seconds-between-status-checks", "1",
+              "--jobs", "4", "--seconds-between-status-checks", "1", *grouping,
               "--config", "run={seeds: [0]}", "ablations={}")
     submitted = (fake / "submitted.log").read_text().splitlines()
     rules = [re.search(r"--target-jobs '(\w+):", line).group(1) for line in submitted]
     # every computing job went through the submit command; the light rules stayed local
-    assert sorted(set(rules)) == ["ground_truth", "learn"]
-    assert rules.count("ground_truth") == 1 and rules.count("learn") == 4
+    assert sorted(rules) == ["ground_truth", "learn"]
+    # the four learn jobs in one submission, within the group's memory
+    (group,) = [line for line in submitted if "'learn:" in line]
+    assert "jobs=4" in group
+    assert 4000 <= int(re.search(r"mem=(\d+)", group).group(1)) <= memory
     assert all((fake / f"{line.split()[0]}.rc").read_text().strip() == "0" for line in submitted)
     # the runs, their metrics and the ground truth are the local run's (with two seeds)
     ours, local = fingerprints(work), fingerprints(done)

@@ -21,6 +21,22 @@ default-resources:
   mem_mb: 1000
   cpus_per_task: 1
 
+# A sweep's learn jobs are many and short: each would wait in the queue on its
+# own.  Snakemake submits them in group jobs of 20 instead (Snakemake's own
+# grouping: independent jobs of one group are batched by group-components),
+# so a 10,000-run sweep queues 500 jobs.  Within a group job the runs go in
+# layers that fit `resources` (mem_mb is counted per group job, Snakemake's
+# default scope): at most 4 learn jobs at once in 16 GB, and as many as the
+# submitting machine has cores; the group asks for the widest layer's memory
+# and cores and the sum of its layers' runtimes.  Each run is still a process
+# of its own inside the group.  Tune the three numbers to your queue.
+groups:
+  learn: runs
+group-components:
+  runs: 20
+resources:
+  mem_mb: 16000
+
 set-resources:
   learn:
     runtime: 30
