@@ -56,3 +56,42 @@ def test_intervals_do_not_depend_on_batching(monkeypatch):
     whole = aggregate.intervals(samples, 0.95, 500, "percentile", 0)
     monkeypatch.setattr(aggregate, "BATCH", 1)
     assert aggregate.intervals(samples, 0.95, 500, "percentile", 0) == whole
+
+
+def run_csv(path, episodes, nan_value_error=False, seed=0):
+    """A run's metrics table as a learn job writes it (io.save_rows)."""
+    from pqrep.io import save_rows
+    from pqrep.metrics import COUNTERS, METRICS, RUN_COLUMNS
+    rows = [[e, *(10 * e + seed for _ in COUNTERS),
+             *((float("nan") if nan_value_error and m == "value_error" else 0.125 * k + 1e-3 * e + seed)
+               for k, m in enumerate(METRICS))] for e in episodes]
+    save_rows(path, RUN_COLUMNS, rows)
+    return path
+
+
+def test_joined_run_tables_read_what_each_file_read_alone_reads(tmp_path):
+    from pqrep import stages
+    paths = [run_csv(tmp_path / "a.csv", [10, 20], seed=1), run_csv(tmp_path / "b.csv", [10, 20, 40]),
+             run_csv(tmp_path / "c.csv", [10, 20], nan_value_error=True, seed=2)]
+    episodes = [[10, 20], [10, 20, 40], [10, 20]]
+    frame, sizes = stages.joined_run_tables(paths, episodes)
+    assert sizes == [2, 3, 2]
+    alone = [stages.load_run_table(p, e) for p, e in zip(paths, episodes)]
+    runs = [("v", "self", "pq", 0), ("v", "self", "pq", 1), ("w", "directed", "q", 0)]
+    joined_long = aggregate.wide_to_long(frame, runs, sizes)
+    pd.testing.assert_frame_equal(joined_long, aggregate.long_table([(*r, t) for r, t in zip(runs, alone)]))
+    assert joined_long[(joined_long.variant == "w") & (joined_long.metric == "value_error")].value.isna().all()
+
+
+def test_joined_run_tables_step_aside_for_a_bad_file(tmp_path):
+    from pqrep import stages
+    good = run_csv(tmp_path / "a.csv", [10, 20])
+    cut = run_csv(tmp_path / "b.csv", [10, 20])
+    text = cut.read_text()
+    cut.write_text(text[:text.rindex("\n", 0, -1) + 5])  # the last row cut after its episode
+    other = tmp_path / "c.csv"
+    other.write_text("episode,steps\n10,1\n")
+    for bad, episodes in ((cut, [10, 20]), (other, [10]), (tmp_path / "missing.csv", [10]), (good, [10, 40])):
+        assert stages.joined_run_tables([good, bad], [[10, 20], episodes]) is None
+    with pytest.raises(stages.io.ArtefactError, match="b.csv: truncated or corrupt"):
+        stages.load_run_table(cut, [10, 20])

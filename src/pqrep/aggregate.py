@@ -15,14 +15,22 @@ LONG_METRICS = (*METRICS, "decreases")  # the rows of metrics.csv
 SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 
+WIDE_COLUMNS = ["episode", *COUNTER_COLUMNS, *LONG_METRICS]  # of a run's table, in metrics.csv
+
+
 def long_table(tables):
     """`tables`: (variant, regime, algo, seed, run_table) -> metrics.csv."""
+    wide = pd.concat([t[WIDE_COLUMNS] for *_, t in tables], ignore_index=True)
+    return wide_to_long(wide, [run[:4] for run in tables], [len(t) for *_, t in tables])
+
+
+def wide_to_long(wide, runs, sizes):
+    """Every run's table one after another (`wide`, WIDE_COLUMNS), `runs` its
+    (variant, regime, algo, seed) and `sizes` its rows -> metrics.csv."""
     # one melt of all runs (one per run costs milliseconds each in a sweep)
-    wide = pd.concat([t[["episode", *COUNTER_COLUMNS, *LONG_METRICS]] for *_, t in tables],
-                     ignore_index=True)
-    sizes = [len(t) for *_, t in tables]
+    wide = wide[WIDE_COLUMNS].reset_index(drop=True)
     for k, name in enumerate(("variant", "regime", "algo", "seed")):
-        wide.insert(k, name, np.repeat([run[k] for run in tables], sizes))
+        wide.insert(k, name, np.repeat([run[k] for run in runs], sizes))
     out = wide.melt(id_vars=list(LONG_COLUMNS[:-2]), value_vars=list(LONG_METRICS),
                     var_name="metric", value_name="value")[list(LONG_COLUMNS)]
     return out.sort_values(["variant", "regime", "algo", "seed", "metric", "episode"],

@@ -159,14 +159,53 @@ def run_metrics(run_path, truth_path, out):
 
 def load_run_table(path, episodes):
     """A run's metrics table; refuses one that is truncated or not of this config."""
-    from pqrep.metrics import COUNTERS, RUN_COLUMNS
+    from pqrep.metrics import RUN_COLUMNS
     table = io.load_csv(path, RUN_COLUMNS)
-    # value errors are NaN on a task with no Q* > 0 (CliffWalking): not a sign of truncation
-    complete = table[["episode", *COUNTERS, "pct_learned"]].notna().all(axis=None)
-    if not complete or table.episode.tolist() != list(episodes):
+    if not (_complete_rows(table).all() and table.episode.tolist() == list(episodes)):
         raise io.ArtefactError(f"{path}: truncated or corrupt (expected one complete row for each "
                                f"of the episodes {list(episodes)})")
     return table
+
+
+def _complete_rows(table):
+    # value errors are NaN on a task with no Q* > 0 (CliffWalking): not a sign of truncation
+    from pqrep.metrics import COUNTERS
+    return table[["episode", *COUNTERS, "pct_learned"]].notna().to_numpy().all(axis=1)
+
+
+def joined_run_tables(paths, episodes):
+    """Every run's metrics table, one after another, and each one's rows: one
+    read_csv over the files' rows joined, when they share the header (a
+    sweep's 808 small tables took 4 s read one by one; the same parser reads
+    the same cells, so the values are those of load_run_table).  None when a
+    file is missing, has another header, does not parse, or is incomplete:
+    then each is read alone, which names the first bad one."""
+    import io as text_io
+
+    import pandas as pd
+    from pqrep.metrics import RUN_COLUMNS
+    try:
+        texts = [Path(path).read_text() for path in paths]
+    except (OSError, UnicodeDecodeError):
+        return None
+    header = ",".join(RUN_COLUMNS) + "\n"
+    if not texts or not all(t.startswith(header) for t in texts):
+        return None
+    bodies = [t[len(header):] for t in texts]
+    bodies = [b if b.endswith("\n") or not b else b + "\n" for b in bodies]
+    sizes = [b.count("\n") for b in bodies]
+    try:
+        frame = pd.read_csv(text_io.StringIO(header + "".join(bodies)))
+    except Exception:  # noqa: BLE001 (read alone, the bad file is named)
+        return None
+    if len(frame) != sum(sizes):  # blank lines, which read_csv skips
+        return None
+    complete, episode = _complete_rows(frame), frame.episode.to_numpy()
+    bounds = np.cumsum([0, *sizes])
+    for a, b, e in zip(bounds[:-1], bounds[1:], episodes):
+        if not (complete[a:b].all() and episode[a:b].tolist() == list(e)):
+            return None
+    return frame, sizes
 
 
 def aggregate_tables(runs, paths, out_metrics, out_summary, spec):
@@ -175,8 +214,13 @@ def aggregate_tables(runs, paths, out_metrics, out_summary, spec):
     every run of it must have)."""
     from pqrep import aggregate
     episodes, bootstrap = spec["episodes"], spec["bootstrap"]
-    tables = [(v, r, a, s, load_run_table(path, episodes[v])) for (v, r, a, s), path in zip(runs, paths)]
-    long = aggregate.long_table(tables)
+    runs = [tuple(run) for run in runs]
+    joined = joined_run_tables(paths, [episodes[v] for v, *_ in runs])
+    if joined is not None:
+        long = aggregate.wide_to_long(joined[0], runs, joined[1])
+    else:
+        long = aggregate.long_table([(*run, load_run_table(path, episodes[run[0]]))
+                                     for run, path in zip(runs, paths)])
     io.save_csv(out_metrics, long)
     io.save_csv(out_summary, aggregate.summary(long, bootstrap["confidence"], bootstrap["resamples"],
                                                bootstrap["method"], bootstrap["seed"]))
