@@ -1,14 +1,16 @@
 # pqrep: one command replicates every figure of PQ-learning (Zhu & Levinson).
 #
-#   snakemake --cores all                                 # config/config.yaml
-#   snakemake --cores all --configfile config/test.yaml   # another config, merged over it
+#   snakemake --cores all                                 # config/config.yaml: the paper
+#   snakemake --cores all --configfile config/config.yaml config/studies/*.yaml  # every study
 #   snakemake --cores all --config gamma=0.95             # one value changed
 #
-# The config files are read again by pqrep.config (a safe YAML loader that
-# refuses a key given twice), merged in order as Snakemake merges them (but
-# `ablations` is taken whole from the last file that declares it), the
-# --config values put on top, and the result validated against
-# workflow/schemas/config.schema.yaml before any job starts.
+# The config files are read again by pqrep.workflow.config (a safe YAML
+# loader that refuses a key given twice), merged in order as Snakemake merges
+# them (their studies united: a family declared twice stops with one line),
+# the --config values put on top, and validated against
+# workflow/schemas/config.schema.yaml before any job starts.  The plan
+# (pqrep.workflow.plan) is built once from it; the rules take every input,
+# output and parameter from the plan.
 import os
 import sys
 from pathlib import Path
@@ -24,8 +26,8 @@ os.environ.setdefault("SOURCE_DATE_EPOCH", "0")  # byte-stable figures
 # jobs import pqrep from this checkout, whatever else is installed
 os.environ.update(PYTHONPATH=str(BASE / "src"))
 
-from pqrep import config as C  # noqa: E402
-
+from pqrep.workflow import config as configuration  # noqa: E402
+from pqrep.workflow import plan as planning  # noqa: E402
 
 
 configfile: str(BASE / "config" / "config.yaml")  # the default; --configfile FILE ... selects others
@@ -34,44 +36,31 @@ configfile: str(BASE / "config" / "config.yaml")  # the default; --configfile FI
 # Snakemake has merged its own `config` already; it is replaced by the validated one
 CONFIG_FILES = [BASE / "config" / "config.yaml", *workflow.config_settings.configfiles]
 try:
-    CONFIG_OVERRIDES = C.overrides(workflow.config_settings.config)
-    CFG = C.load(CONFIG_FILES, CONFIG_OVERRIDES)
-except C.ConfigError as e:
+    CONFIG_OVERRIDES = configuration.overrides(workflow.config_settings.config)
+    PLAN = planning.build(configuration.load(CONFIG_FILES, CONFIG_OVERRIDES))
+except configuration.ConfigError as e:
     sys.exit(f"pqrep: config error: {e}")
 config.clear()
-config.update(CFG)
-VARIANTS = C.variants(CFG)
-RUNS = [run for name, v in VARIANTS.items() for run in C.runs(name, v)]
-FAMILIES = sorted(CFG["ablations"])
+config.update(PLAN.cfg)
+ABOUT = {"repo": str(BASE), "config_files": [str(Path(f).resolve()) for f in CONFIG_FILES],
+         "config_overrides": CONFIG_OVERRIDES, "config": PLAN.cfg}
 
 
 report: "workflow/report/workflow.rst"  # the report's front page
 
 
-include: "workflow/rules/common.smk"
+wildcard_constraints:
+    **planning.WILDCARDS,
+
+
 include: "workflow/rules/ground_truth.smk"
 include: "workflow/rules/learn.smk"
-include: "workflow/rules/metrics.smk"
+include: "workflow/rules/tables.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/ablations.smk"
-include: "workflow/rules/readings.smk"
 include: "workflow/rules/tasks.smk"
-
-
-# every artefact with a provenance record (with the ground truths, which carry
-# their own parameters, the manifest's contents)
-ARTEFACTS = (
-    [run_path(*run) for run in RUNS]  # a run's record covers its .npz and .csv
-    + ["results/tables/metrics.csv", "results/tables/claims.csv"]
-    + [f for f in FIGURES if f.endswith(".png")]
-    + [f"results/figures/ablation_{fam}.png" for fam in FAMILIES]
-    + [f"results/figures/sweep_{fam}.png" for fam in SWEEPS]
-    + [f"results/figures/scale_{fam}.png" for fam in SCALES]
-    + READINGS_ARTEFACTS
-    + (["results/tables/tasks.csv"] if TASK_VARIANTS else [])
-)
-
-
+include: "workflow/rules/readings.smk"
+include: "workflow/rules/claims.smk"
 include: "workflow/rules/audit.smk"
 
 
@@ -84,13 +73,6 @@ onstart:
 
 rule all:
     input:
-        "results/tables/metrics.csv",
-        "results/tables/summary.csv",
-        "results/tables/claims.csv",
-        FIGURES,
-        ABLATION_OUTPUTS,
-        READINGS_OUTPUTS,
-        TASKS_OUTPUTS,
-        "results/manifest.json",
+        PLAN.targets(),
     default_target: True
     localrule: True

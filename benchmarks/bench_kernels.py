@@ -18,11 +18,11 @@ os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(__file__).resolve().parents[1]
 
 import numpy as np  # noqa: E402
 
-from pqrep import params as P  # noqa: E402
-from pqrep.ground_truth import solve  # noqa: E402
+from pqrep.learners import params  # noqa: E402
+from pqrep.tasks.ground_truth import solve  # noqa: E402
 from pqrep.learners.common import BACKUPS, N_COUNTERS, STEPS, no_script  # noqa: E402
-from pqrep.run import make_learner, script_arrays  # noqa: E402
-from pqrep.task import make_task  # noqa: E402
+from pqrep.learners.run import make_learner, script_arrays  # noqa: E402
+from pqrep.tasks.task import make_task  # noqa: E402
 from pqrep.twins.pq import pq_twin  # noqa: E402
 from pqrep.twins.qlambda import qlambda_twin  # noqa: E402
 from pqrep.twins.scripts import scripted_experience  # noqa: E402
@@ -30,13 +30,13 @@ from pqrep.twins.scripts import scripted_experience  # noqa: E402
 EPISODES = 5120
 
 
-def kernel_run(task, truth, algo, regime, epsilon, params=None):
+def kernel_run(task, truth, algo, regime, epsilon, given=None):
     """One timed run of EPISODES episodes in a single kernel call."""
-    learner = make_learner(algo, task, P.learner_params(algo, params or {}))
+    learner = make_learner(algo, task, params.learner_params(algo, given or {}))
     S, A = task.next.shape
     Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.zeros(1, dtype=np.uint64)
-    regime_code, _ = P.regime_params(regime, epsilon)
+    regime_code, _ = params.regime_params(regime, epsilon)
     args = (Q, truth["Q"] > 0, counters, rng, regime_code, epsilon, truth["policy"], no_script())
     learner.episodes(0, *args)  # compile / load from cache
     t0 = time.perf_counter()
@@ -49,7 +49,7 @@ def twin_ratio(task, truth, algo, twin, n_episodes, teacher_share, repeats):
     timed.  Medians of `repeats` runs of each (the twin once when a run of it
     takes over 5 s)."""
     starts, actions = scripted_experience(task, truth, n_episodes, 200, 0, teacher_share)
-    p = P.learner_params(algo, {})
+    p = params.learner_params(algo, {})
     S, A = task.next.shape
     positive = truth["Q"] > 0
     script = script_arrays(starts, actions)

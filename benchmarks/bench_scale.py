@@ -27,10 +27,10 @@ CHECKPOINTS = [10 * 2 ** k for k in range(10)]
 
 def one(algo, m, regime):
     os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))
-    from pqrep.ground_truth import solve
-    from pqrep.metrics import metrics
-    from pqrep.run import run
-    from pqrep.task import make_task
+    from pqrep.tasks.ground_truth import solve
+    from pqrep.measure.metrics import metrics
+    from pqrep.learners.run import run
+    from pqrep.tasks.task import make_task
     task = make_task(5 / m, 1 / m)
     truth = solve(task, 0.9, require_positive=False)  # reported below instead
     nonpositive = int(np.sum(truth["V"][~task.terminal] <= 0))

@@ -7,7 +7,7 @@
 The configs: `paper`, config/config.yaml without ablation families (the paper's
 own DAG); `default`, config/config.yaml as it is (the paper and its two
 ablations, beta and switches: what `make replicate` runs); `beyond`,
-config/beyond.yaml (the studies beyond the paper: `make beyond`); `sweep`
+config/studies/beyond.yaml (the studies beyond the paper: `make beyond`); `sweep`
 (issue 15), 100 variants x PQ and Q(lambda) x 2 regimes x 2 seeds on the test
 grid of config/test.yaml, 808 runs whose kernels take milliseconds: what the
 pipeline costs per run (printed as wall time per run).  Each run is

@@ -15,9 +15,9 @@ os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(__file__).resolve().parents[1]
 
 import numpy as np  # noqa: E402
 
-from pqrep.ground_truth import solve  # noqa: E402
-from pqrep.run import run  # noqa: E402
-from pqrep.task import make_task  # noqa: E402
+from pqrep.tasks.ground_truth import solve  # noqa: E402
+from pqrep.learners.run import run  # noqa: E402
+from pqrep.tasks.task import make_task  # noqa: E402
 
 TASKS = [dict(d_bin=5.0, theta_bin=1.0), dict(d_bin=5.0, theta_bin=1.0, slip=0.1),
          dict(d_bin=10.0, theta_bin=2.0, dynamics="continuous")]

@@ -1,6 +1,6 @@
-# The full replication of PQ-learning (Zhu & Levinson).  Every parameter of
-# ../shared/SPEC.md; "(paper)" marks the paper's own values, the others are
-# our choices, each explained in docs/REPLICATION.md.  Validated against
+# The full replication of PQ-learning (Zhu & Levinson): every parameter of
+# docs/method.md.  "(paper)" marks the paper's own values; the others are our
+# choices, each explained in docs/replication.md.  Validated against
 # workflow/schemas/config.schema.yaml at the start of every run.
 
 task:
@@ -8,10 +8,10 @@ task:
   theta_bin: 1      # degrees (paper: 1 degree); must divide 100
   max_steps: 1000   # an episode is cut after this many steps
   slip: 0           # probability of performing one of the other three actions (noise)
-  start: states     # states: uniform over the non-terminal states; ground: robot and goal uniform on the ground (SPEC 8)
+  start: states     # states: uniform over the non-terminal states; ground: robot and goal uniform on the ground (docs/method.md, Readings)
 
 ground_truth:
-  require_positive: true  # refuse a noise-free task with a non-terminal V* <= 0 (SPEC 2)
+  require_positive: true  # refuse a noise-free task with a non-terminal V* <= 0 (docs/method.md, Ground truth)
 
 gamma: 0.9          # discount rate, ground truth and learners
 
@@ -38,7 +38,7 @@ learners:
 regimes:
   self:
     epsilon: 0.8    # (paper)
-    explore: others # with probability epsilon one of the other three actions (SPEC 8: or any of the four)
+    explore: others # with probability epsilon one of the other three actions (or any of the four: docs/method.md, Readings)
   directed:
     epsilon: 0.4    # (paper)
     explore: others
@@ -61,12 +61,14 @@ bootstrap:          # the 95% interval over seeds in summary.csv
   method: percentile
   seed: 0
 
-# Each family becomes one comparison figure and table, drawn beside the paper
-# variant's own runs of the same learners (so beta 0.2, the paper's value, and
-# PQ with both propagations are not run twice).  Each variant overrides
-# parameters by dotted path and gets its own ground truth, runs and rows in the
-# tables.  Add a family here to add an ablation: no code to edit.  The
-# studies beyond the paper are the families of config/beyond.yaml (make beyond).
+# The paper's own ablations.  Each family becomes one comparison figure and
+# table, drawn beside the paper variant's own runs of the same learners (so
+# beta 0.2, the paper's value, and PQ with both propagations are not run
+# twice).  Each variant overrides parameters by dotted path and gets its own
+# runs and rows in the tables; a run whose setting another variant already
+# has is that variant's run, computed once.  Add a family in a file of your
+# own to add an ablation: no code to edit (config/README.md).
+study: paper
 ablations:
   beta:
     algos: [pq]

@@ -14,6 +14,7 @@ maps:
   directed_episode: 20
 bootstrap:
   resamples: 1000
+study: test
 ablations:
   beta:
     algos: [pq]
@@ -44,3 +45,8 @@ ablations:
     variants:
       scale_x1: {}
       scale_x2: {task.d_bin: 12.5, task.theta_bin: 2.5, ground_truth.require_positive: false}
+claims:
+  7: {variant: baselines}
+  8: {variant: baselines}
+  9: {variant: slip_0.1}
+  11: {variants: [scale_x1, scale_x2]}

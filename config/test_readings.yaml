@@ -1,8 +1,9 @@
 # A tiny reading search for the test suite, over config/test.yaml:
 #   snakemake --configfile config/test.yaml config/test_readings.yaml
 # 2 x 2 x 2 x 2 = 16 readings less the 4 the exclusion names: 12, on 3 PQ and
-# 4 Q(lambda) run settings (the paper variant's among them).
-ablations: {}
+# 4 Q(lambda) run settings (the paper variant's among them), beside
+# config/test.yaml's own families (the files' studies are united).
+study: readings
 readings:
   decisions:
     gamma: {"0.9": {gamma: 0.9}, "0.95": {gamma: 0.95}}

@@ -6,8 +6,8 @@ os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))
 
 import pytest  # noqa: E402
 
-from pqrep.ground_truth import solve  # noqa: E402
-from pqrep.task import make_task  # noqa: E402
+from pqrep.tasks.ground_truth import solve  # noqa: E402
+from pqrep.tasks.task import make_task  # noqa: E402
 
 
 def pytest_collection_modifyitems(items):

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from pqrep import aggregate
+from pqrep.measure import aggregate
 
 VALUES = {  # (algo, metric) -> the seeds' values at episode 10
     ("pq", "pct_learned"): [0.2, 0.4, 0.9, 0.5, 0.3],
@@ -60,8 +60,8 @@ def test_intervals_do_not_depend_on_batching(monkeypatch):
 
 def run_csv(path, episodes, nan_value_error=False, seed=0):
     """A run's metrics table as a learn job writes it (io.save_rows)."""
-    from pqrep.io import save_rows
-    from pqrep.metrics import COUNTERS, METRICS, RUN_COLUMNS
+    from pqrep.artefacts import save_rows
+    from pqrep.measure.metrics import COUNTERS, METRICS, RUN_COLUMNS
     rows = [[e, *(10 * e + seed for _ in COUNTERS),
              *((float("nan") if nan_value_error and m == "value_error" else 0.125 * k + 1e-3 * e + seed)
                for k, m in enumerate(METRICS))] for e in episodes]
@@ -70,7 +70,7 @@ def run_csv(path, episodes, nan_value_error=False, seed=0):
 
 
 def test_joined_run_tables_read_what_each_file_read_alone_reads(tmp_path):
-    from pqrep import stages
+    from pqrep.workflow.stages import tables as stages
     paths = [run_csv(tmp_path / "a.csv", [10, 20], seed=1), run_csv(tmp_path / "b.csv", [10, 20, 40]),
              run_csv(tmp_path / "c.csv", [10, 20], nan_value_error=True, seed=2)]
     episodes = [[10, 20], [10, 20, 40], [10, 20]]
@@ -84,7 +84,7 @@ def test_joined_run_tables_read_what_each_file_read_alone_reads(tmp_path):
 
 
 def test_joined_run_tables_step_aside_for_a_bad_file(tmp_path):
-    from pqrep import stages
+    from pqrep.workflow.stages import tables as stages
     good = run_csv(tmp_path / "a.csv", [10, 20])
     cut = run_csv(tmp_path / "b.csv", [10, 20])
     text = cut.read_text()
@@ -93,5 +93,5 @@ def test_joined_run_tables_step_aside_for_a_bad_file(tmp_path):
     other.write_text("episode,steps\n10,1\n")
     for bad, episodes in ((cut, [10, 20]), (other, [10]), (tmp_path / "missing.csv", [10]), (good, [10, 40])):
         assert stages.joined_run_tables([good, bad], [[10, 20], episodes]) is None
-    with pytest.raises(stages.io.ArtefactError, match="b.csv: truncated or corrupt"):
+    with pytest.raises(stages.artefacts.ArtefactError, match="b.csv: truncated or corrupt"):
         stages.load_run_table(cut, [10, 20])

@@ -85,9 +85,9 @@ def test_beta_changed_after_the_run(copy):
     fs = failures(run_audit(copy / "results", config_path=changed))
     stale = [f for f in fs if "stale" in f]
     # every pq run of the paper variant (2 regimes x 2 seeds), of slip_0.1 and of
-    # continuous (2 seeds each), of scale_x1 and scale_x2 (1 seed each); the beta
-    # variants set beta themselves
-    assert len(stale) == 10
+    # continuous (2 seeds each), of scale_x2 (1 seed; scale_x1's is the paper's);
+    # the beta variants set beta themselves
+    assert len(stale) == 9
     assert "results/runs/paper/self/pq/seed0.npz: stale: learners.pq.beta is 0.2 in the run, 0.3 in the config" in stale
 
 

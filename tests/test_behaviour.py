@@ -123,7 +123,7 @@ def ground_starts():
 
 
 def test_ground_start_is_its_twin_draw_for_draw(paper_task, ground_starts):
-    from pqrep.task import make_task
+    from pqrep.tasks.task import make_task
     from pqrep.twins.rng import SplitMix64
     from pqrep.twins.starts import ground_start_twin
     task = make_task(5, 1, start="ground")
@@ -145,7 +145,7 @@ def square_distance_cdf(r, side=500.0):
 def test_ground_starts_are_valid_and_follow_the_two_points_in_a_square_law(ground_starts):
     from scipy import stats
 
-    from pqrep.task import SUCCESS, make_task, outcome
+    from pqrep.tasks.task import SUCCESS, make_task, outcome
     task = make_task(5, 1, start="ground")
     starts = ground_starts(40_000, task.terminal, task.world(), np.array([7], dtype=np.uint64))
     s, d, theta = starts[:, 0].astype(np.int64), starts[:, 1], starts[:, 2]
@@ -171,8 +171,8 @@ def test_ground_starts_are_valid_and_follow_the_two_points_in_a_square_law(groun
 def test_every_learner_runs_from_ground_starts_and_explores_any(small_truth, algo, dynamics):
     """The two options of SPEC 8 reach every kernel: a run from ground starts
     with explore "any" learns, and differs from the default run."""
-    from pqrep.run import run
-    from pqrep.task import make_task
+    from pqrep.learners.run import run
+    from pqrep.tasks.task import make_task
     ground = make_task(25, 5, max_steps=200, start="ground", dynamics=dynamics)
     states = make_task(25, 5, max_steps=200, dynamics=dynamics)
     a = run(ground, small_truth, algo, {}, "directed", 0.4, 0, [20, 40], explore="any")

@@ -42,7 +42,7 @@ def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatc
               "--cluster-generic-submit-cmd", f"{CLUSTER / 'fake_submit.sh'} mem={{resources.mem_mb}}",
               "--cluster-generic-status-cmd", str(CLUSTER / "fake_status.sh"),
               "--jobs", "4", "--seconds-between-status-checks", "1", *grouping,
-              "--config", "run={seeds: [0]}", "ablations={}")
+              "--config", "run={seeds: [0]}", "ablations={}", "claims={}")
     submitted = (fake / "submitted.log").read_text().splitlines()
     rules = [re.search(r"--target-jobs '(\w+):", line).group(1) for line in submitted]
     # every computing job went through the submit command; the light rules stayed local
@@ -62,7 +62,8 @@ def test_slurm_profile_plans_without_a_cluster(tmp_path):
     p = snakemake(tmp_path / "work", "-n", "--profile", str(ROOT / "profiles/slurm"))
     out = p.stdout + p.stderr
     assert "learn" in out and "This was a dry-run" in out
-    assert re.search(r"learn\s+28\n", out) and re.search(r"ground_truth\s+8\n", out)
+    # 28 runs, of which scale_x1's 2 are the paper's; no ground truth for scale_x1 alone
+    assert re.search(r"learn\s+26\n", out) and re.search(r"ground_truth\s+7\n", out)
 
 
 def test_ground_truth_is_computed_once_between_workflows(tmp_path, monkeypatch):

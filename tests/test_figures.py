@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
-from pqrep.figures import by_curve, line_handles, many_curves, summary_curves, summary_of
+from pqrep.plots.curves import by_curve, line_handles, many_curves, summary_curves, summary_of
 
 
 def summary_rows():

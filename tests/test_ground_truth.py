@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from pqrep.ground_truth import policy_iteration, solve, value_iteration
-from pqrep.task import make_task
+from pqrep.tasks.ground_truth import policy_iteration, solve, value_iteration
+from pqrep.tasks.task import make_task
 
 
 def test_pi_equals_vi(paper_task, paper_truth):
@@ -53,7 +53,7 @@ def test_bad_gamma(paper_task):
 
 
 def test_slip_ground_truth_is_the_expectation(small_task):
-    from pqrep.task import make_task
+    from pqrep.tasks.task import make_task
     noisy = make_task(25, 5, slip=0.2)
     truth = solve(noisy, 0.9)
     V, Q = truth["V"], truth["Q"]

@@ -3,7 +3,7 @@ import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
 
-import pqrep.gym  # noqa: E402,F401  registers pqrep/RobotNav-v0
+import pqrep.tasks.gym_env  # noqa: E402,F401  registers pqrep/RobotNav-v0
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 

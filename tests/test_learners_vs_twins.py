@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 
 from pqrep.learners.common import BACKUPS, DECREASES, STEPS
-from pqrep.run import run_script
+from pqrep.learners.run import run_script
 from pqrep.twins.dyna_q import dyna_q_twin
 from pqrep.twins.pq import pq_twin
 from pqrep.twins.psweep import psweep_twin
 from pqrep.twins.qlambda import qlambda_twin
-from pqrep import params as P
+from pqrep.learners import params
 
 from pqrep.twins.scripts import scripted_experience
 
@@ -29,7 +29,7 @@ MODEL_CASES = [
 
 
 def compare(task, truth, algo, given, twin, starts, actions):
-    p = P.learner_params(algo, given)
+    p = params.learner_params(algo, given)
     Q, counters = run_script(task, truth, algo, given, starts, actions)
     Q_twin, count = twin(task, p, starts, actions, (truth["Q"] > 0).tolist())
     assert np.max(np.abs(Q - np.array(Q_twin))) <= 1e-12

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from pqrep.metrics import metrics
+from pqrep.measure.metrics import metrics
 
 
 def hand_case():
@@ -68,8 +68,8 @@ def test_nothing_learned_gives_nan_not_zero():
 
 
 def test_ground_truth_scores_perfectly(paper_task, paper_truth):
-    from pqrep.metrics import return_table
-    from pqrep.stages import task_arrays
+    from pqrep.measure.metrics import return_table
+    from pqrep.workflow.stages.truth import task_arrays
     table = return_table({**task_arrays(paper_task), **paper_truth}, 0.0, 0.9, paper_task.max_steps)
     m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal, table)
     assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
@@ -84,7 +84,7 @@ def test_ground_truth_scores_perfectly(paper_task, paper_truth):
 def test_snapshots_measured_at_once_as_one_by_one():
     """run_rows measures all snapshots of a run in one pass: the same values,
     bit for bit, as metrics() on each table, NaN included (an empty snapshot)."""
-    from pqrep.metrics import METRICS, snapshot_metrics
+    from pqrep.measure.metrics import METRICS, snapshot_metrics
     Qh, Q_true, V_true, terminal = hand_case()
     rng = np.random.default_rng(3)
     Q = np.stack([np.zeros_like(Qh), Qh, Qh + rng.normal(0, 30, Qh.shape), Q_true])

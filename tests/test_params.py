@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from pqrep import params as P
+from pqrep.learners import params
 from pqrep.learners.common import randint, uniform
-from pqrep.run import run
+from pqrep.learners.run import run
 
 
 @pytest.mark.parametrize("algo, given, field", [
@@ -17,7 +17,7 @@ from pqrep.run import run
 ])
 def test_bad_learner_params(algo, given, field):
     with pytest.raises(ValueError, match=field):
-        P.learner_params(algo, given)
+        params.learner_params(algo, given)
 
 
 @pytest.mark.parametrize("regime, eps, field", [
@@ -25,13 +25,13 @@ def test_bad_learner_params(algo, given, field):
 ])
 def test_bad_regime(regime, eps, field):
     with pytest.raises(ValueError, match=field):
-        P.regime_params(regime, eps)
+        params.regime_params(regime, eps)
 
 
 @pytest.mark.parametrize("ck", [[], [0, 10], [20, 10], [10, 10], [1.5]])
 def test_bad_checkpoints(ck):
     with pytest.raises(ValueError, match="checkpoints"):
-        P.checkpoints(ck)
+        params.checkpoints(ck)
 
 
 def test_run_checks_before_numba(small_task, small_truth):
@@ -42,8 +42,8 @@ def test_run_checks_before_numba(small_task, small_truth):
 
 
 def test_pq_sp_and_pq_tp_fix_their_switch():
-    assert P.learner_params("pq_sp", {"temporal": True})["temporal"] is False
-    assert P.learner_params("pq_tp", {})["spatial"] is False
+    assert params.learner_params("pq_sp", {"temporal": True})["temporal"] is False
+    assert params.learner_params("pq_tp", {})["spatial"] is False
 
 
 def splitmix64(state):
@@ -68,13 +68,13 @@ def test_random_stream_is_splitmix64():
 
 
 def test_beyond_config_is_the_default_config_with_other_families():
-    """config/beyond.yaml gives only its families; every other parameter must
+    """config/studies/beyond.yaml gives only its families; every other parameter must
     come out as config/config.yaml's (its values are the schema's defaults)."""
-    from pqrep import config as C
+    from pqrep.workflow import config
     from workflow_helpers import ROOT
-    paper = C.load(ROOT / "config" / "config.yaml")
-    beyond = C.load(ROOT / "config" / "beyond.yaml")
-    assert {k: v for k, v in paper.items() if k != "ablations"} == \
-        {k: v for k, v in beyond.items() if k != "ablations"}
+    paper = config.load(ROOT / "config" / "config.yaml")
+    beyond = config.load(ROOT / "config" / "studies" / "beyond.yaml")
+    assert {k: v for k, v in paper.items() if k not in ("ablations", "claims")} == \
+        {k: v for k, v in beyond.items() if k not in ("ablations", "claims")}
     assert sorted(paper["ablations"]) == ["beta", "switches"]
     assert sorted(beyond["ablations"]) == ["baselines", "continuous", "noise", "psweep_inf", "scale"]

@@ -7,9 +7,9 @@ import pytest
 
 from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, no_script
 from pqrep.learners.pq import TILED_FROM, reach, spatial_propagation
-from pqrep.params import learner_params
-from pqrep.run import make_learner, run, run_script
-from pqrep.task import make_task
+from pqrep.learners.params import learner_params
+from pqrep.learners.run import make_learner, run, run_script
+from pqrep.tasks.task import make_task
 
 
 def neighbour_offsets(beta, n_d, n_theta):
@@ -205,7 +205,7 @@ def test_same_seed_same_bytes(small_task, small_truth):
 
 
 def test_chunking_does_not_change_the_run(small_task, small_truth, monkeypatch):
-    import pqrep.run as R
+    import pqrep.learners.run as R
     a = run(small_task, small_truth, "qlambda", {}, "directed", 0.4, 1, [300])
     monkeypatch.setattr(R, "PROGRESS_CHUNK", 7)
     seen = []

@@ -4,8 +4,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from pqrep import config as C
-from pqrep import readings as R
+from pqrep.workflow import config
+from pqrep.workflow import readings
 from pqrep.audit import run_audit
 from pqrep.cli import main
 
@@ -15,14 +15,14 @@ TINY = ROOT / "config" / "test_readings.yaml"
 
 
 def tiny_cfg(**change):
-    raw = C.merge(C.merge(C.read(C.DEFAULT_FILE), C.read(TEST_CONFIG)), C.read(TINY))
+    raw = config.merge(config.merge(config.read(config.DEFAULT_FILE), config.read(TEST_CONFIG)), config.read(TINY))
     raw["readings"].update(change)
-    return C.validate(raw)
+    return config.validate(raw)
 
 
 def test_the_full_space_of_spec_8():
-    cfg = C.load(C.workflow_files([ROOT / "config" / "readings.yaml"]))
-    readings, assignment, families = C.reading_plan(cfg)
+    cfg = config.load(config.workflow_files([ROOT / "config" / "studies" / "readings.yaml"]))
+    readings, assignment, families = config.reading_plan(cfg)
     # SPEC 8 writes "3 x 2 x 4 x 2 x 2 x 2 x 3 = 1,152": the product is 576
     assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 3 == 576
     # 96 PQ and 48 Q(lambda) run settings, the paper variant's among them
@@ -37,14 +37,14 @@ def test_the_full_space_of_spec_8():
     assert by[spec[:2] + ("0.02",) + spec[3:]]["qlambda"] == "paper"
     assert by[spec[:5] + ("naive", "q")]["pq"] == "paper"
     # 3 ground truths: gamma alone changes the task's values
-    variants = C.variants(cfg)
+    variants = config.variants(cfg)
     assert len({(str(v["task"] | {"start": None}), v["gamma"]) for v in variants.values()}) == 3
 
 
 def test_an_exclusion_removes_exactly_its_readings():
     spec = tiny_cfg()["readings"]
-    everything = R.expand({**spec, "exclude": []})
-    kept = R.expand(spec)
+    everything = readings.expand({**spec, "exclude": []})
+    kept = readings.expand(spec)
     gone = [r for r in everything if r not in kept]
     assert len(everything) == 16 and len(kept) == 12
     assert gone == [r for r in everything if r["gamma"] == "0.95" and r["beta"] == "0.1"]
@@ -148,7 +148,7 @@ def test_the_search_passes_the_audit(searched):
 def test_variance_shares_by_hand():
     """A full 2 x 2 factorial whose statistic is 10 * A + B: A's options move it
     by 10, B's by 1, so A holds 100 / 101 of the variance and B 1 / 101."""
-    from pqrep.readings_judge import shares
+    from pqrep.judge.readings import shares
     rows = [{"A": a, "B": b, "claim": 1, "statistic": 10 * a + b, "verdict": "holds" if a else "partly"}
             for a in (0, 1) for b in (0, 1)]
     sh = shares(pd.DataFrame(rows), ["A", "B"])

@@ -12,11 +12,12 @@ import numpy as np
 import pytest
 import yaml
 
-from pqrep import io
+from pqrep import artefacts
 from pqrep.cli import main
 from pqrep.provenance import TIMING_FIGURES
-from pqrep.run import run
-from pqrep.stages import run_metrics, task_arrays
+from pqrep.learners.run import run
+from pqrep.workflow.stages.learn import run_metrics
+from pqrep.workflow.stages.truth import task_arrays
 
 from workflow_helpers import ROOT, SNAKEMAKE, TEST_CONFIG, forked_snakemake, snakemake
 
@@ -133,11 +134,12 @@ def test_no_config_flag_is_ignored(tmp_path):
     value = planned(forked_snakemake(work, "-n", "--configfile", str(TEST_CONFIG),
                                      "--config", "run={seeds: [0]}"))
     no_ablations = planned(forked_snakemake(work, "-n", "--config", "ablations={}"))
-    # config/config.yaml: paper 20 runs + beta 3 x 10 + switches 2 x 10; test.yaml: 28 runs
-    assert default["learn"] == 70 and test["learn"] == 28
-    # one seed instead of two for every family but scale (which fixes its own): 28 -> 16
-    assert merged["learn"] == value["learn"] == 16
-    assert reversed_["learn"] == 28  # the later file wins
+    # config/config.yaml: paper 20 runs + beta 3 x 10 + switches 2 x 10; test.yaml: 28 runs,
+    # of which scale_x1's 2 are the paper's (the same setting, computed once)
+    assert default["learn"] == 70 and test["learn"] == 26
+    # one seed instead of two for every family but scale (which fixes its own): 26 -> 14
+    assert merged["learn"] == value["learn"] == 14
+    assert reversed_["learn"] == 26  # the later file wins
     assert no_ablations["learn"] == 20 and no_ablations["ground_truth"] == 1
     p = forked_snakemake(work, "-n", "--config", f"file={TEST_CONFIG}")
     assert p.returncode != 0 and workflow_lines(p) == [
@@ -240,14 +242,14 @@ def test_truncated_csv_fails_aggregation_and_names_the_file(workdir_copy):
 
 def test_nan_in_a_snapshot_fails_loudly(small_task, small_truth, tmp_path):
     truth = tmp_path / "truth.npz"
-    io.save_npz(truth, {**task_arrays(small_task), **small_truth})
+    artefacts.save_npz(truth, {**task_arrays(small_task), **small_truth})
     Q = np.zeros((1, 400, 4))
     Q[0, 7, 2] = np.nan
     bad = tmp_path / "run.npz"
-    io.save_npz(bad, {"episodes": np.array([10]), "Q": Q, "steps": np.array([1]),
+    artefacts.save_npz(bad, {"episodes": np.array([10]), "Q": Q, "steps": np.array([1]),
                       "backups": np.array([1]), "decreases": np.array([0]), "cpu_seconds": np.array([0.0]),
                       "memory_bytes": np.array([Q[0].nbytes])})
-    with pytest.raises(io.ArtefactError, match="run.npz: Q holds NaN or infinity"):
+    with pytest.raises(artefacts.ArtefactError, match="run.npz: Q holds NaN or infinity"):
         run_metrics(bad, truth, tmp_path / "out.csv")
     assert not (tmp_path / "out.csv").exists()
 
@@ -267,10 +269,10 @@ def test_a_learner_that_produces_infinity_stops_the_run(small_task, small_truth,
 
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     target = tmp_path / "a.npz"
-    io.save_npz(target, {"x": np.arange(3)})
+    artefacts.save_npz(target, {"x": np.arange(3)})
     before = target.read_bytes()
     with pytest.raises(ValueError):
-        io.save_npz(target, {"x": np.array([object()], dtype=object)})  # refused: no pickles
+        artefacts.save_npz(target, {"x": np.array([object()], dtype=object)})  # refused: no pickles
     assert target.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["a.npz"]
 
@@ -311,10 +313,10 @@ def test_two_fresh_clones_give_the_same_results(tmp_path):
 def test_snapshots_are_stored_compressed_and_lossless(tmp_path, small_task, small_truth):
     out = run(small_task, small_truth, "pq", {}, "directed", 0.4, 0, [10, 20, 40])
     a, b = tmp_path / "a.npz", tmp_path / "b.npz"
-    io.save_npz(a, out)
-    io.save_npz(b, out)
+    artefacts.save_npz(a, out)
+    artefacts.save_npz(b, out)
     assert a.read_bytes() == b.read_bytes()  # byte-stable
-    back = io.load_npz(a)
+    back = artefacts.load_npz(a)
     for k, v in out.items():  # bit for bit, dtype and shape included
         assert back[k].dtype == v.dtype and back[k].shape == v.shape and back[k].tobytes() == v.tobytes()
     assert a.stat().st_size < 0.75 * sum(v.nbytes for v in out.values())  # 0.65 here, 0.03-0.4 on the paper grid

@@ -6,17 +6,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pqrep import params as P
-from pqrep import scale as S
-from pqrep.aggregate import SUMMARY_COLUMNS
-from pqrep.run import make_learner, script_arrays
+from pqrep.learners import params
+from pqrep.measure import scale
+from pqrep.measure.aggregate import SUMMARY_COLUMNS
+from pqrep.learners.run import make_learner, script_arrays
 
 
 def test_exponent_of_a_power_law():
-    assert S.exponent([1e4, 4e4, 1.6e5], [2.0, 4.0, 8.0]) == pytest.approx(0.5)
-    assert S.exponent([1e4, 4e4], [3.0, 48.0]) == pytest.approx(2.0)
-    assert math.isnan(S.exponent([1e4], [1.0]))
-    assert math.isnan(S.exponent([1e4, 4e4], [1.0, math.nan]))
+    assert scale.exponent([1e4, 4e4, 1.6e5], [2.0, 4.0, 8.0]) == pytest.approx(0.5)
+    assert scale.exponent([1e4, 4e4], [3.0, 48.0]) == pytest.approx(2.0)
+    assert math.isnan(scale.exponent([1e4], [1.0]))
+    assert math.isnan(scale.exponent([1e4, 4e4], [1.0, math.nan]))
 
 
 def summary(rows):
@@ -32,7 +32,7 @@ def test_table_from_a_hand_made_summary():
     rows = {("a", "cpu_seconds"): {10: 0.5, 20: 1.0}, ("b", "cpu_seconds"): {10: 1.0, 20: 4.0},
             ("a", "memory_bytes"): {10: 2**20, 20: 2**21}, ("b", "memory_bytes"): {10: 2**21, 20: 2**23},
             ("a", "pct_learned"): {10: 0.5, 20: 0.95}, ("b", "pct_learned"): {10: 0.2, 20: 0.6}}
-    t = S.table(summary(rows), [("a", "pq", 100), ("b", "pq", 400)], ["directed"])
+    t = scale.table(summary(rows), [("a", "pq", 100), ("b", "pq", 400)], ["directed"])
     assert t.variant.tolist() == ["a", "b"] and t.states.tolist() == [100, 400]
     assert t.cpu_seconds.tolist() == [1.0, 4.0] and t.memory_mb.tolist() == [2.0, 8.0]
     assert t.episodes_to_90.iloc[0] == 20 and math.isnan(t.episodes_to_90.iloc[1])
@@ -41,15 +41,15 @@ def test_table_from_a_hand_made_summary():
 
 def test_memory_of_the_table_learners(small_task):
     S_, A = small_task.next.shape  # 400 states
-    ql = make_learner("qlambda", small_task, P.learner_params("qlambda", {}))
+    ql = make_learner("qlambda", small_task, params.learner_params("qlambda", {}))
     assert ql.memory_bytes() == S_ * A * 8 + S_ * A * 8 + S_ * A  # traces, traced pairs, in-trace flags
-    dq = make_learner("dyna_q", small_task, P.learner_params("dyna_q", {}))
+    dq = make_learner("dyna_q", small_task, params.learner_params("dyna_q", {}))
     assert dq.memory_bytes() == 2 * S_ * A * 8 + 2 * S_ * 8  # model (r, s'), taken bits, observed
 
 
 def test_memory_of_pq_counts_what_it_stored(small_task, small_truth):
     # one scripted step that earns nothing: one experience stored, one queue slot used
-    learner = make_learner("pq", small_task, P.learner_params("pq", {}))
+    learner = make_learner("pq", small_task, params.learner_params("pq", {}))
     before = learner.memory_bytes()
     s = int(np.flatnonzero(~small_task.terminal & (small_task.reward.max(axis=1) == 0))[0])
     a = int(np.flatnonzero(small_task.reward[s] == 0)[0])

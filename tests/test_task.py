@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from pqrep.task import (FAILURE, SUCCESS, bin_of, centre, make_grid, make_task,
+from pqrep.tasks.task import (FAILURE, SUCCESS, bin_of, centre, make_grid, make_task,
                         state_id)
 
 
@@ -89,7 +89,7 @@ def test_bad_resolution_names_the_field(kw, field):
 
 def test_continuous_step_follows_the_dynamics():
     from pqrep.learners.common import env_step, start_situation
-    from pqrep.task import move, outcome  # the plain-Python dynamics the kernels compile
+    from pqrep.tasks.task import move, outcome  # the plain-Python dynamics the kernels compile
     task = make_task(5, 1, dynamics="continuous")
     world = task.world()
     rng = np.zeros(1, dtype=np.uint64)

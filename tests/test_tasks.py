@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from pqrep import config as C
-from pqrep import gym_tasks
-from pqrep.ground_truth import solve
+from pqrep.workflow import config
+from pqrep.tasks import standard
+from pqrep.tasks.ground_truth import solve
 from pqrep.learners.common import BACKUPS
-from pqrep.metrics import _stochastic_return, greedy_return, return_gap
-from pqrep.run import run, run_script
-from pqrep.task import Grid, Task, make_task
+from pqrep.measure.metrics import _stochastic_return, greedy_return, return_gap
+from pqrep.learners.run import run, run_script
+from pqrep.tasks.task import Grid, Task, make_task
 from pqrep.twins.dyna_q import dyna_q_twin
 from pqrep.twins.pq import pq_twin
 from pqrep.twins.psweep import psweep_twin
@@ -77,13 +77,13 @@ def test_tables_are_gymnasiums(tasks):
         for a in range(4):
             for k, (p, s2, r, done) in enumerate(env.P[s][a]):
                 assert (oprob[s, a, k], oreward[s, a, k]) == (p, r)
-                assert onext[s, a, k] == (gym_tasks.END if done else s2)
+                assert onext[s, a, k] == (standard.END if done else s2)
     env = gymnasium.make("Taxi-v4").unwrapped
     t = tasks["taxi"]
     for s in np.flatnonzero(~t.terminal)[::7]:
         for a in range(6):
             (p, s2, r, done), = env.P[s][a]
-            assert t.reward[s, a] == r and t.next[s, a] == (gym_tasks.END if done else s2)
+            assert t.reward[s, a] == r and t.next[s, a] == (standard.END if done else s2)
         row, col, passenger, destination = env.decode(s)
         assert t.coords[s].tolist() == [passenger * 4 + destination, row, col]
 
@@ -135,11 +135,11 @@ CASES = [(algo, twin) for algo, twin in [("pq", pq_twin), ("qlambda", qlambda_tw
 @pytest.mark.parametrize("key", list(TASKS))
 @pytest.mark.parametrize("algo, twin", CASES)
 def test_kernels_equal_twins_on_every_task(tasks, truths, key, algo, twin):
-    from pqrep import params as P
+    from pqrep.learners import params
     t, truth = tasks[key], truths[key]
     starts, actions = scripted_experience(t, truth, 150, 60, seed=5, teacher_share=0.8)
     Q, counters = run_script(t, truth, algo, {}, starts, actions)
-    Q_twin, count = twin(t, P.learner_params(algo, {}), starts, actions, (truth["Q"] > 0).tolist())
+    Q_twin, count = twin(t, params.learner_params(algo, {}), starts, actions, (truth["Q"] > 0).tolist())
     assert np.max(np.abs(Q - np.array(Q_twin))) <= 1e-12
     assert counters[BACKUPS] == count["backups"]
     assert np.count_nonzero(Q) >= 6  # it learned something
@@ -151,8 +151,8 @@ def test_pq_propagates_inside_one_layer_only(tasks):
     figure 1's factor of their distance on the 5 x 5 grid."""
     from pqrep.learners.common import N_COUNTERS
     from pqrep.learners.pq import spatial_propagation
-    from pqrep.run import make_learner
-    from pqrep.params import learner_params
+    from pqrep.learners.run import make_learner
+    from pqrep.learners.params import learner_params
     t = tasks["taxi"]
     learner = make_learner("pq", t, learner_params("pq", {"beta": 0.3}))
     Q = np.zeros((t.n_states, 6))
@@ -216,8 +216,8 @@ def test_slippery_greedy_return_is_below_the_optimum_only_by_the_cut(tasks, trut
     ({"name": "cliffwalking", "slip": 0.1}, "task.slip: applies to the robot task only"),
 ])
 def test_bad_tasks_stop_with_one_line(task, message):
-    with pytest.raises(C.ConfigError, match=f"^{message}"):
-        C.validate({"task": task})
+    with pytest.raises(config.ConfigError, match=f"^{message}"):
+        config.validate({"task": task})
 
 
 def test_a_task_without_grid_coordinates_is_refused():
@@ -241,8 +241,9 @@ def test_tasks_table_and_claims_by_hand():
     which the mean return gap first reaches 5%, who wins, and claims 12, 13."""
     import pandas as pd
 
-    from pqrep import claims as K
-    from pqrep import tasks_table as T
+    from pqrep.judge import claims
+    from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED  # noqa: F401
+    from pqrep.judge import tasks as tasks_table
     rows = []
     gaps = {("a", "pq"): [0.5, 0.04, 0.0], ("a", "q"): [0.5, 0.2, 0.01],
             ("b", "pq"): [0.9, 0.9, 0.9], ("b", "q"): [0.5, 0.03, 0.02]}
@@ -254,18 +255,19 @@ def test_tasks_table_and_claims_by_hand():
                              "ci_high": mean})
     summary = pd.DataFrame(rows)
     diag = {"positive_share": 1.0, "stochastic": False, "overshoot_share": 0.1, "misleading_share": 0.0}
-    frame = T.table(summary, {"a": ("a", 10, 4, diag), "b": ("b", 10, 4, {**diag, "positive_share": 0.0})})
+    frame = tasks_table.table(summary, {"a": ("a", 10, 4, diag), "b": ("b", 10, 4, {**diag, "positive_share": 0.0})})
     pq_a = frame[(frame.task == "a") & (frame.algo == "pq")].iloc[0]
     assert (pq_a.episode_within, pq_a.backups_within) == (20, 2000)
-    verdicts = T.claims(frame)
+    verdicts = tasks_table.claims(frame)
     assert verdicts.per_episode.tolist() == [True, False]  # a: 20 < 40; b: never < 20
     assert verdicts.per_backup.tolist() == [True, False]   # a: 2000 < 5000
     assert verdicts.why.tolist() == ["", "every value is negative: nothing is ever promoted "
                                          "(assumption 2 fails)"]
-    table = K.table(summary, {}, verdicts)
+    declared = {12: {"family": "tasks"}, 13: {"family": "tasks"}}
+    table = claims.table(summary, {}, declared, verdicts)
     c12 = table[table.id == 12].iloc[0]
-    assert c12.verdict == K.PARTLY and c12.measured.startswith("PQ wins 1 of 2: a self: PQ 20 vs q 40")
-    assert K.table(summary, {}).set_index("id").loc[13, "verdict"] == K.UNMEASURED
+    assert c12.verdict == PARTLY and c12.measured.startswith("PQ wins 1 of 2: a self: PQ 20 vs q 40")
+    assert claims.table(summary, {}, declared).set_index("id").loc[13, "verdict"] == UNMEASURED
 
 
 def test_smoothness_diagnostics_by_hand():
@@ -273,10 +275,10 @@ def test_smoothness_diagnostics_by_hand():
     reach, rho 0.5), two actions; counted by hand: 4 (u, n) pairs, 6 (u, n, b)
     with Q*(u, b) > 0, of which 4 overshoot, and 1 pair, (1, 2), where action 1
     promoted to 1.5 would beat V*(2) = 1."""
-    from pqrep import tasks_table as T
+    from pqrep.judge import tasks as tasks_table
     Q = np.array([[10.0, 0.0], [4.0, 3.0], [1.0, 0.0]])
     truth = {"terminal": np.zeros(3, dtype=bool), "Q": Q, "V": Q.max(axis=1),
              "policy": Q.argmax(axis=1), "outcome_prob": np.zeros((0, 0, 0))}
-    d = T.diagnostics(truth, np.array([[0, 0, 0], [0, 0, 1], [0, 0, 2]]), 0.5)
+    d = tasks_table.diagnostics(truth, np.array([[0, 0, 0], [0, 0, 1], [0, 0, 2]]), 0.5)
     assert d == {"positive_share": 1.0, "stochastic": False, "overshoot_share": 4 / 6,
                  "misleading_share": 1 / 4}

@@ -4,10 +4,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from pqrep import config as C
-from pqrep import scale as S
-from pqrep.aggregate import LONG_COLUMNS, LONG_METRICS, SUMMARY_COLUMNS, SUMMARY_METRICS
-from pqrep.metrics import RUN_COLUMNS
+from pqrep.workflow import config, plan
+from pqrep.measure import scale
+from pqrep.measure.aggregate import LONG_COLUMNS, LONG_METRICS, SUMMARY_COLUMNS, SUMMARY_METRICS
+from pqrep.measure.metrics import RUN_COLUMNS
 
 from workflow_helpers import ROOT, TEST_CONFIG, snakemake
 
@@ -16,11 +16,12 @@ FIGURES = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]
 
 @pytest.fixture(scope="module")
 def cfg():
-    return C.load(TEST_CONFIG)
+    return config.load(TEST_CONFIG)
 
 
 def all_runs(cfg):
-    return [r for name, v in C.variants(cfg).items() for r in C.runs(name, v)]
+    """Every run a table reads, as (variant, regime, algo, seed)."""
+    return [(r.variant, r.regime, r.algo, r.seed) for r in plan.build(cfg).runs]
 
 
 def n_states(variant):
@@ -28,7 +29,11 @@ def n_states(variant):
 
 
 def test_ground_truth_artefacts(done, cfg):
-    for name, variant in C.variants(cfg).items():
+    the_plan = plan.build(cfg)
+    # scale_x1 is the paper's setting: its runs are the paper's, it needs no ground truth of its own
+    assert "scale_x1" not in the_plan.truths and not (done / "results/ground_truth/scale_x1.npz").exists()
+    for name in the_plan.truths:
+        variant = the_plan.variants[name]
         S = n_states(variant)
         with np.load(done / f"results/ground_truth/{name}.npz") as z:
             assert z["next"].dtype == np.int64 and z["next"].shape == (S, 4)
@@ -46,9 +51,13 @@ def test_run_artefacts(done, cfg):
     # baselines: 3 algos x 2 seeds; noise: 2 algos x 2 seeds; continuous: 1 algo x 2 seeds;
     # scale: 2 variants x 2 algos x 1 seed
     assert len(runs) == 28
+    # scale_x1's two runs have the paper's setting: computed once, under the paper's name
+    computed = plan.build(cfg).computed
+    assert len(computed) == 26 and not any(r.variant == "scale_x1" for r in computed)
+    assert not (done / "results/runs/scale_x1").exists()
     K = len(cfg["run"]["checkpoints"])
-    variants = C.variants(cfg)
-    for variant, regime, algo, seed in runs:
+    variants = config.variants(cfg)
+    for variant, regime, algo, seed in [(r.variant, r.regime, r.algo, r.seed) for r in computed]:
         base = done / f"results/runs/{variant}/{regime}/{algo}/seed{seed}"
         S = n_states(variants[variant])
         with np.load(f"{base}.npz") as z:
@@ -76,6 +85,11 @@ def test_tables(done, cfg):
     assert list(summary.columns) == list(SUMMARY_COLUMNS)
     groups = {(v, r, a) for v, r, a, _ in runs}
     assert len(summary) == len(groups) * K * len(SUMMARY_METRICS)
+    # a shared run's rows stand under each variant's name, with the same values
+    shared = long[(long.regime == "directed") & (long.algo == "pq") & (long.seed == 0)]
+    x1, paper = (shared[shared.variant == v].drop(columns="variant").reset_index(drop=True)
+                 for v in ("scale_x1", "paper"))
+    assert len(x1) == K * len(LONG_METRICS) and x1.equals(paper)
     # the summary's mean is the mean over seeds of metrics.csv
     row = summary[(summary.variant == "paper") & (summary.regime == "directed") & (summary.algo == "pq")
                   & (summary.episode == 80) & (summary.metric == "pct_learned")].iloc[0]
@@ -107,7 +121,7 @@ def test_figures_are_valid_png_and_pdf(done):
 
 def test_scale_table(done):
     t = pd.read_csv(done / "results/tables/scale_scale.csv")
-    assert list(t.columns) == list(S.COLUMNS)
+    assert list(t.columns) == list(scale.COLUMNS)
     assert sorted(zip(t.algo, t.states)) == [("pq", 400), ("pq", 1600), ("qlambda", 400), ("qlambda", 1600)]
     assert (t.episode == 80).all() and (t.cpu_seconds > 0).all()
     for algo, rows in t.groupby("algo"):  # each learner's exponent, from its own two points

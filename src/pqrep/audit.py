@@ -14,10 +14,11 @@ import tempfile
 from pathlib import Path
 
 
-from pqrep import config as C
-from pqrep import io
+from pqrep import artefacts, layout
 from pqrep.provenance import fingerprint, sha256
-from pqrep.stages import read_params
+from pqrep.workflow import config, plan
+from pqrep.workflow.plan import Run
+from pqrep.workflow.stages.jobs import read_params
 
 TOL = 1e-12
 NOT_ARTEFACTS = ("results/manifest.json", "results/report.html")  # made outside the DAG's records
@@ -84,29 +85,31 @@ def _stale(root, path, wanted, keys=None):
         if keys:
             got = {k: got.get(k) for k in keys}
         return [f"{rel}: stale: {d}" for d in _diff(got, wanted)]
-    except io.ArtefactError as e:
+    except artefacts.ArtefactError as e:
         return [str(e).replace(f"{root}/", "")]
 
 
-def check_params(root, cfg, audit):
-    variants = C.variants(cfg)
-    expected = {r for name, v in variants.items() for r in C.runs(name, v)}
+def check_params(root, the_plan, audit):
+    """Every ground truth and computed run against the config; returns the
+    computed runs."""
     failures, n = [], 0
-    for name, v in variants.items():
-        path = root / f"results/ground_truth/{name}.npz"
+    for name in the_plan.truths:
+        v = the_plan.variants[name]
+        path = root / layout.truth_path(name)
         if path.is_file():
             n += 1
             failures += _stale(root, path, {"task": v["task"], "gamma": v["gamma"]}, keys=("task", "gamma"))
-    for variant, regime, algo, seed in sorted(expected):
-        rel = f"results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"
+    expected = set(the_plan.computed)
+    for run in sorted(expected):
+        rel = run.path()
         if not (root / rel).is_file():
             failures.append(f"{rel}: missing (the config asks for it)")
             continue
         n += 1
-        failures += _stale(root, root / rel, C.run_spec(variants, variant, regime, algo, seed))
+        failures += _stale(root, root / rel, the_plan.run_spec(run))
     for p in sorted((root / "results/runs").glob("*/*/*/seed*.npz")):
         variant, regime, algo = p.parts[-4:-1]
-        if (variant, regime, algo, int(p.stem[4:])) not in expected:
+        if Run(variant, regime, algo, int(p.stem[4:])) not in expected:
             failures.append(f"{p.relative_to(root)}: not asked for by the config")
     audit.add("parameters vs config", n, failures)
     return expected
@@ -118,24 +121,27 @@ def _close(a, b):
     return abs(float(a) - float(b)) <= TOL
 
 
-def check_metrics(root, audit):
-    from pqrep.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
-    from pqrep.metrics import metrics
-    from pqrep.stages import RUN_KEYS, TRUTH_KEYS, read_params, return_table
-    long = io.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
+def check_metrics(root, the_plan, audit):
+    from pqrep.measure.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
+    from pqrep.measure.metrics import metrics
+    from pqrep.layout import RUN_KEYS, TRUTH_KEYS
+    from pqrep.workflow.stages.learn import return_table
+    long = artefacts.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
     failures, n = [], 0
     truths = {}
     for (variant, regime, algo, seed), rows in long.groupby(["variant", "regime", "algo", "seed"]):
-        rel = f"results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"
+        # a run shared by several variants lies under the first one's name
+        source = the_plan.source.get(Run(variant, regime, algo, int(seed)), Run(variant, regime, algo, int(seed)))
+        rel = source.path()
         try:
-            if variant not in truths:
-                truths[variant] = io.load_npz(root / f"results/ground_truth/{variant}.npz", TRUTH_KEYS)
-            run = io.load_npz(root / rel, RUN_KEYS)
+            if source.variant not in truths:
+                truths[source.variant] = artefacts.load_npz(root / layout.truth_path(source.variant), TRUTH_KEYS)
+            run = artefacts.load_npz(root / rel, RUN_KEYS)
             spec = read_params(root / rel)
-        except io.ArtefactError as e:
+        except artefacts.ArtefactError as e:
             failures.append(str(e).replace(str(root) + "/", ""))
             continue
-        t = truths[variant]
+        t = truths[source.variant]
         table = return_table(t, spec["task"], spec["gamma"])
         for k, episode in enumerate(run["episodes"]):
             m = metrics(run["Q"][k], t["Q"], t["V"], t["terminal"], table)
@@ -154,9 +160,9 @@ def check_metrics(root, audit):
 
 
 def check_summary(root, long, cfg, audit):
-    from pqrep.aggregate import SUMMARY_COLUMNS, summary
+    from pqrep.measure.aggregate import SUMMARY_COLUMNS, summary
     b = cfg["bootstrap"]
-    cached = io.load_csv(root / "results/tables/summary.csv", SUMMARY_COLUMNS)
+    cached = artefacts.load_csv(root / "results/tables/summary.csv", SUMMARY_COLUMNS)
     fresh = summary(long, b["confidence"], b["resamples"], b["method"], b["seed"])
     keys = ["variant", "regime", "algo", "episode", "metric"]
     merged = cached.merge(fresh, on=keys, how="outer", suffixes=("", "_fresh"), indicator="side")
@@ -172,23 +178,21 @@ def check_summary(root, long, cfg, audit):
     audit.add("summary.csv vs metrics.csv", len(merged), failures)
 
 
-def check_reruns(root, cfg, expected, n_random, named, seed, audit):
-    from pqrep.stages import learn
-    variants = C.variants(cfg)
+def check_reruns(root, the_plan, expected, n_random, named, seed, audit):
+    from pqrep.workflow.stages.learn import learn
     chosen = [tuple(x.split("/")) for x in named]
-    chosen = [(v, r, a, int(s.removeprefix("seed"))) for v, r, a, s in chosen]
+    chosen = [Run(v, r, a, int(s.removeprefix("seed"))) for v, r, a, s in chosen]
     pool = sorted(set(expected) - set(chosen))
     chosen += random.Random(seed).sample(pool, min(n_random, len(pool)))
     failures = []
     with tempfile.TemporaryDirectory() as tmp:
-        for variant, regime, algo, s in chosen:
-            rel = f"results/runs/{variant}/{regime}/{algo}/seed{s}.npz"
-            if (variant, regime, algo, s) not in expected:
+        for run in chosen:
+            rel = run.path()
+            if run not in expected:
                 failures.append(f"{rel}: not a run of the config")
                 continue
             out = Path(tmp) / "run.npz"
-            learn(root / f"results/ground_truth/{variant}.npz", out,
-                  C.run_spec(variants, variant, regime, algo, s), log=open("/dev/null", "w"))
+            learn(root / layout.truth_path(run.variant), out, the_plan.run_spec(run), log=open("/dev/null", "w"))
             if fingerprint(out) != fingerprint(root / rel):
                 failures.append(f"{rel}: rerun from scratch differs from the cached run")
     audit.add("runs recomputed from scratch", len(chosen), failures)
@@ -203,17 +207,18 @@ def run_audit(results, config_path=None, rerun=0, runs=(), seed=0):
     try:
         manifest = json.loads(manifest_path.read_text())
     except FileNotFoundError:
-        raise io.ArtefactError(f"{manifest_path}: missing (run the workflow first)") from None
+        raise artefacts.ArtefactError(f"{manifest_path}: missing (run the workflow first)") from None
     except ValueError:
-        raise io.ArtefactError(f"{manifest_path}: corrupt (not JSON)") from None
+        raise artefacts.ArtefactError(f"{manifest_path}: corrupt (not JSON)") from None
     if config_path:
-        cfg = C.load(C.workflow_files([config_path] if isinstance(config_path, (str, Path)) else config_path))
+        cfg = config.load(config.workflow_files([config_path] if isinstance(config_path, (str, Path)) else config_path))
     else:  # the files and --config values the run was given, read again
-        cfg = C.load(manifest["config_files"], manifest["config_overrides"])
+        cfg = config.load(manifest["config_files"], manifest["config_overrides"])
+    the_plan = plan.build(cfg)
     check_files(root, manifest, audit)
-    expected = check_params(root, cfg, audit)
-    long = check_metrics(root, audit)
+    expected = check_params(root, the_plan, audit)
+    long = check_metrics(root, the_plan, audit)
     check_summary(root, long, cfg, audit)
     if rerun or runs:
-        check_reruns(root, cfg, expected, rerun, runs, seed, audit)
+        check_reruns(root, the_plan, expected, rerun, runs, seed, audit)
     return audit

@@ -10,16 +10,17 @@ audit exits 1.
 import argparse
 import sys
 
-from pqrep import config as C
-from pqrep.io import ArtefactError
+from pqrep.workflow import config
+from pqrep.artefacts import ArtefactError
 
 
 def validate(args):
-    cfg = C.load(C.workflow_files(args.config))
-    variants = C.variants(cfg)
-    n_runs = sum(len(C.runs(name, v)) for name, v in variants.items())
-    names = " + ".join(map(str, args.config)) or str(C.DEFAULT_FILE)
-    print(f"{names}: valid; {len(variants)} variants ({', '.join(variants)}), {n_runs} runs")
+    from pqrep.workflow import plan
+    the_plan = plan.build(config.load(config.workflow_files(args.config)))
+    variants = the_plan.variants
+    names = " + ".join(map(str, args.config)) or str(config.DEFAULT_FILE)
+    print(f"{names}: valid; {len(variants)} variants ({', '.join(variants)}), {len(the_plan.runs)} runs, "
+          f"{len(the_plan.computed)} computed (the others share their setting)")
     return 0
 
 
@@ -53,7 +54,7 @@ def main(argv=None):
     args = parser().parse_args(argv)
     try:
         return args.func(args)
-    except (C.ConfigError, ArtefactError) as e:
+    except (config.ConfigError, ArtefactError) as e:
         print(f"pqrep: {e}", file=sys.stderr)
         return 2
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pqrep import io
+from pqrep import artefacts
 
 TIMING = "cpu_seconds"
 TIMING_PREFIX = "cpu_"  # the columns of CPU-time measurements (cpu_seconds, cpu_low, ...)
@@ -55,9 +55,9 @@ def fingerprint(path):
 
 
 def save_npz(path, arrays):
-    """io.save_npz, and the file's fingerprint taken from the arrays in memory:
+    """artefacts.save_npz, and the file's fingerprint taken from the arrays in memory:
     the next job of this process that reads it need not read it twice."""
-    io.save_npz(path, arrays)
+    artefacts.save_npz(path, arrays)
     _FINGERPRINTS[_stat_key(path)] = _npz_fingerprint(arrays)
 
 
@@ -75,7 +75,7 @@ def _fingerprint(path):
     if path.name.startswith(TIMING_FIGURES) and path.suffix in (".png", ".pdf"):
         return "drawn-against-cpu-seconds:" + path.name
     if path.suffix == ".npz":
-        return _npz_fingerprint(io.load_npz(path))
+        return _npz_fingerprint(artefacts.load_npz(path))
     if path.suffix == ".csv":
         lines = path.read_text().splitlines()
         header = lines[0].split(",") if lines else []
@@ -125,7 +125,7 @@ def write_record(smk):
     outputs = [p for p in smk.output if p != smk.output.prov]
     rec = record(smk.rule, dict(smk.wildcards.items()), dict(smk.params.items()),
                  list(smk.input), outputs)
-    io.save_json(smk.output.prov, rec)
+    artefacts.save_json(smk.output.prov, rec)
 
 
 def versions():
@@ -153,10 +153,10 @@ def build_manifest(record_paths, truth_paths, repo, src):
     """The manifest of every artefact named by the provenance records, and of
     the ground truths (whose .npz holds their parameters).  Refuses records whose
     input fingerprints no longer match the files (stale DAG)."""
-    artefacts = {}
+    entries = {}
     for path in sorted(truth_paths):
-        params = json.loads(io.load_npz(path, ("params",))["params"].item())
-        artefacts[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
+        params = json.loads(artefacts.load_npz(path, ("params",))["params"].item())
+        entries[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
                            "fingerprint": fingerprint(path), "rule": "ground_truth",
                            "wildcards": {"variant": Path(path).stem}, "params": params,
                            "inputs": {}, "provenance": path}
@@ -164,11 +164,11 @@ def build_manifest(record_paths, truth_paths, repo, src):
         rec = json.loads(Path(rp).read_text())
         for path, fp in rec["inputs"].items():
             if path.startswith("results/") and fingerprint(path) != fp:
-                raise io.ArtefactError(f"{path}: changed after {rp} recorded it")
+                raise artefacts.ArtefactError(f"{path}: changed after {rp} recorded it")
         for path in rec["outputs"] + [rp]:
-            artefacts[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
+            entries[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
                                "fingerprint": fingerprint(path), "rule": rec["rule"],
                                "wildcards": rec["wildcards"], "params": rec["params"],
                                "inputs": rec["inputs"], "provenance": rp}
     return {"versions": versions(), "git": git_state(repo), "source_sha256": source_hash(src),
-            "artefacts": dict(sorted(artefacts.items()))}
+            "artefacts": dict(sorted(entries.items()))}

@@ -1,18 +1,22 @@
-# SPEC section 2: policy iteration on the known transition table, per variant.
-# Cacheable between workflows (`--cache`, SNAKEMAKE_OUTPUT_CACHE): the key is
-# the task, gamma and code, not the variant's name, so every sweep on one
-# machine or cluster computes each ground truth once.  Its .npz carries its
-# own parameters, so it needs no separate provenance record.
+# Policy iteration on the known transition table, per variant (equation 2
+# of the paper; docs/method.md, "Ground truth").  Cacheable between workflows
+# (`--cache`, SNAKEMAKE_OUTPUT_CACHE): the key is the task, gamma and code,
+# not the variant's name.  Its .npz carries its own parameters, so it needs no
+# separate provenance record.
+from pqrep.workflow.stages import lazy
+from pqrep.workflow.stages.jobs import job
+
+truth_stage = lazy("truth")
 
 
 rule ground_truth:
     output:
         "results/ground_truth/{variant}.npz",
     params:
-        task=lambda w: VARIANTS[w.variant]["task"],
-        gamma=lambda w: VARIANTS[w.variant]["gamma"],
-        require_positive=lambda w: VARIANTS[w.variant]["ground_truth"]["require_positive"],
-        code=CODE["ground_truth"],
+        task=lambda w: PLAN.variants[w.variant]["task"],
+        gamma=lambda w: PLAN.variants[w.variant]["gamma"],
+        require_positive=lambda w: PLAN.variants[w.variant]["ground_truth"]["require_positive"],
+        code=PLAN.code("ground_truth"),
     cache: "omit-software"
     # first: every variant's runs wait on it, the largest grids the longest
     priority: 1
@@ -20,5 +24,4 @@ rule ground_truth:
         "logs/ground_truth/{variant}.log",
     run:
         with job(rule, input, output, params, wildcards, log):
-            stages.ground_truth(output[0], params.task, params.gamma, params.require_positive,
-                                params.code)
+            truth_stage.ground_truth(output[0], params.task, params.gamma, params.require_positive, params.code)

@@ -1,5 +1,12 @@
-# SPEC sections 3 and 4: one learning run per (variant, regime, algo, seed),
-# and its metrics, measured on the snapshots while they are in memory.
+# One learning run per (variant, regime, algo, seed) that the plan computes
+# (docs/method.md, "Learners" and "Metrics"), and its metrics, measured on
+# the snapshots while they are in memory.
+from pqrep.provenance import provenance_path
+from pqrep.workflow.plan import Run
+from pqrep.workflow.stages import lazy
+from pqrep.workflow.stages.jobs import job
+
+learn_stage = lazy("learn")
 
 
 rule learn:
@@ -8,10 +15,10 @@ rule learn:
     output:
         run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
         table="results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
-        prov=prov("results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"),
+        prov=provenance_path("results/runs/{variant}/{regime}/{algo}/seed{seed}.npz"),
     params:
-        spec=lambda w: C.run_spec(VARIANTS, w.variant, w.regime, w.algo, w.seed),
-        code=lambda w: CODE["learn"][w.algo],
+        spec=lambda w: PLAN.run_spec(Run(w.variant, w.regime, w.algo, int(w.seed))),
+        code=lambda w: PLAN.learn_code(w.algo),
     threads: 1
     resources:
         mem_mb=1000,
@@ -20,5 +27,4 @@ rule learn:
         "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log",
     run:
         with job(rule, input, output, params, wildcards, log) as progress:
-            stages.learn(input.truth, output.run, params.spec, log=progress, threads=threads,
-                         table=output.table)
+            learn_stage.learn(input.truth, output.run, params.spec, log=progress, threads=threads, table=output.table)

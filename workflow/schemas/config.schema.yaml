@@ -1,1 +1,1 @@
-../../src/pqrep/schemas/config.schema.yaml
+../../src/pqrep/workflow/schemas/config.schema.yaml

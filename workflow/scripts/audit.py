@@ -1,6 +1,6 @@
 from pqrep.audit import run_audit
-from pqrep.io import save_text
-from pqrep.stages import script_context
+from pqrep.artefacts import save_text
+from pqrep.workflow.stages.jobs import script_context
 
 with script_context(snakemake):
     result = run_audit("results", rerun=snakemake.params.rerun)

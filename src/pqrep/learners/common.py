@@ -11,8 +11,9 @@ from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from pqrep import numba_cache, task
-from pqrep.task import FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
+from pqrep import numba_cache
+from pqrep.tasks import task
+from pqrep.tasks.task import FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
@@ -25,7 +26,7 @@ EXPLORE_ANY = 2
 numba_cache.use_keyed_cache()  # before the first njit(cache=True) below
 
 # the task's own dynamics (SPEC section 1), compiled: one implementation for the
-# transition table and for the continuous simulation, and pqrep.task (read by
+# transition table and for the continuous simulation, and pqrep.tasks.task (read by
 # the Snakefile and the config checks) stays free of numba
 move = njit(cache=True, inline="always")(task.move)
 outcome = njit(cache=True, inline="always")(task.outcome)

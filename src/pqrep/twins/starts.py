@@ -1,7 +1,7 @@
 """SPEC 8's ground start in plain Python: the twin of learners.common.ground_start."""
 import math
 
-from pqrep.task import GROUND, SUCCESS, THETA_MAX, outcome
+from pqrep.tasks.task import GROUND, SUCCESS, THETA_MAX, outcome
 
 
 def ground_start_twin(task, stream):

@@ -1,0 +1,32 @@
+# The reading search (docs/method.md, "Readings"): the paper's open choices,
+# each a decision whose options set config paths; 3 x 2 x 4 x 2 x 2 x 2 x 3 =
+# 576 readings over 96 PQ and 48 Q(lambda) run settings per regime and seed
+# (a decision a learner ignores shares its runs).  The first option of each
+# decision is the `spec` reading, config/config.yaml's.
+study: readings
+readings:
+  decisions:
+    gamma:
+      "0.9": {gamma: 0.9}
+      "0.95": {gamma: 0.95}
+      "0.99": {gamma: 0.99}
+    alpha:
+      "0.5": {learners.pq.alpha: 0.5, learners.qlambda.alpha: 0.5}
+      "1.0": {learners.pq.alpha: 1.0, learners.qlambda.alpha: 1.0}
+    beta:
+      "0.2": {learners.pq.beta: 0.2}
+      "0.1": {learners.pq.beta: 0.1}
+      "0.05": {learners.pq.beta: 0.05}
+      "0.02": {learners.pq.beta: 0.02}
+    explore:
+      others: {regimes.self.explore: others, regimes.directed.explore: others}
+      any: {regimes.self.explore: any, regimes.directed.explore: any}
+    start:
+      states: {task.start: states}
+      ground: {task.start: ground}
+    trace:
+      watkins: {learners.qlambda.naive: false}
+      naive: {learners.qlambda.naive: true}
+  measures:
+    error: {q: value_error, v: value_error_v, greedy: value_error_greedy}
+  exclude: []

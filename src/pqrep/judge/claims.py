@@ -1,0 +1,88 @@
+"""The claims table: the paper's claims (judge.paper) and those of every
+study the config runs (judge.beyond, judge.tasks) beside what was measured,
+as CSV, Markdown and HTML."""
+from html import escape
+
+import pandas as pd
+
+from pqrep.judge import beyond, paper
+from pqrep.judge import tasks as task_judge
+from pqrep.judge.verdicts import COLOURS
+
+COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule")
+CLAIMS = paper.PAPER_CLAIMS + beyond.BEYOND_CLAIMS + task_judge.TASK_CLAIMS
+PAPER_IDS = {c[0] for c in paper.PAPER_CLAIMS}  # always judged: the paper variant is always run
+TASK_IDS = {c[0] for c in task_judge.TASK_CLAIMS}  # judged from tasks_claims.csv, not summary.csv
+
+
+def table(summary, states, declared, tasks=None, readings=None):
+    """The claims table: claims 1 to 6, then each claim the config's studies
+    declare.  `declared`: claim id -> what it compares (the config's
+    `claims:`, with the family of its variants; see plan.claims); `states`:
+    variant -> its number of states (the scale claim needs them); `tasks`:
+    tasks_claims.csv when the config runs standard tasks; `readings`:
+    readings_summary.csv when it runs a reading search, which adds, for claims
+    1 to 6, how many readings each holds under and the reading closest to the
+    paper's figure."""
+    rows = []
+    for cid, figure, words, judge in CLAIMS:
+        if cid not in PAPER_IDS and cid not in declared:
+            continue
+        names = declared.get(cid, {})
+        episode, measured, verdict, rule = judge(tasks) if cid in TASK_IDS else judge(summary, states, names)
+        rows.append({"id": cid, "figure": figure.format(**names), "claim": words,
+                     "episode": "" if episode is None else int(episode),
+                     "measured": measured, "verdict": verdict, "rule": rule})
+    frame = pd.DataFrame(rows, columns=list(COLUMNS))
+    if readings is not None:
+        by_claim = readings.set_index("claim")
+        frame["readings"] = [
+            f"holds under {r['holds']} of {r['readings']} ({r['partly']} partly)" if cid in by_claim.index else ""
+            for cid in frame.id for r in [by_claim.loc[cid] if cid in by_claim.index else None]]
+        frame["closest reading"] = [by_claim.loc[cid, READING_CLOSEST] if cid in by_claim.index else ""
+                                    for cid in frame.id]
+    return frame
+
+
+READING_CLOSEST = "the reading closest to the paper's figure"
+
+
+def markdown(claims):
+    extra = "readings" in claims.columns  # a reading search's counts
+    lines = ["| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |"
+             + (" readings | closest reading |" if extra else ""),
+             "| --- | --- | --- | --- | --- | --- | --- |" + (" --- | --- |" if extra else "")]
+    for r in claims.to_dict("records"):
+        lines.append(f"| {r['id']} | {r['figure']} | {r['claim']} | {r['episode']} | {r['measured']} | "
+                     f"**{r['verdict']}** | {r['rule']} |"
+                     + (f" {r['readings']} | {r['closest reading']} |" if extra else ""))
+    return "\n".join(lines) + "\n"
+
+
+def _badge(verdict):
+    return (f'<span class="verdict" style="background:{COLOURS.get(verdict, "#57606a")};'
+            f'color:#fff;border-radius:4px;padding:1px 6px;white-space:nowrap">{escape(verdict)}</span>')
+
+
+def html(claims, columns=COLUMNS):
+    """The claims as an HTML table (a fragment), each verdict a coloured badge."""
+    names = {"id": "#", "figure": "figure", "claim": "the paper claims", "episode": "episode",
+             "measured": "we measured (mean [95% CI])", "verdict": "verdict", "rule": "rule",
+             "readings": "readings", "closest reading": "the reading closest to the paper"}
+    cell = 'style="border-bottom:1px solid #d0d7de;padding:4px 6px;vertical-align:top;text-align:left"'
+    head = "".join(f"<th {cell}>{names[c]}</th>" for c in columns)
+    rows = []
+    for r in claims.to_dict("records"):
+        cells = "".join(f"<td {cell}>{_badge(r[c]) if c == 'verdict' else escape(str(r[c]))}</td>"
+                        for c in columns)
+        rows.append(f'<tr class="claim" data-verdict="{escape(r["verdict"])}">{cells}</tr>')
+    return (f'<table class="claims" style="border-collapse:collapse;font-size:13px">'
+            f"<thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>\n")
+
+
+def html_page(claims, title):
+    """A standalone page of the whole table, for the report's Claims category."""
+    return (f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{escape(title)}</title></head>'
+            f'<body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'
+            f"<h1 style='font-size:18px'>{escape(title)}</h1>{html(claims, tuple(claims.columns))}"
+            "</body></html>\n")

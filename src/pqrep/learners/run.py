@@ -1,0 +1,92 @@
+"""One learning run: a learner, a regime and a seed over the checkpoint
+schedule (SPEC 3.4), returning the Q snapshots and cumulative counters."""
+import time
+
+import numpy as np
+
+from pqrep.learners import params
+from pqrep.learners import learner_class
+from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS, STEPS, no_script
+
+PROGRESS_CHUNK = 256  # episodes between progress reports
+
+
+def make_learner(algo, task, learner_params):
+    return learner_class(algo)(task, learner_params)
+
+
+def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
+        progress=None, explore="others"):
+    """Run `algo` for max(checkpoints) episodes; snapshot Q at each checkpoint.
+
+    `truth` supplies the teacher's pi* (directed regime) and the mask Q* > 0,
+    used only to count `decreases`; the learner never reads Q*.
+    `progress(episode, total, counters)` is called every PROGRESS_CHUNK episodes.
+    """
+    p = params.learner_params(algo, learner_params)
+    regime_code, epsilon = params.regime_params(regime, epsilon, explore)
+    checkpoints = params.checkpoints(checkpoints)
+    learner = make_learner(algo, task, p)
+    S, A = task.next.shape
+    Q = np.zeros((S, A))
+    positive = truth["Q"] > 0
+    teacher = np.ascontiguousarray(truth["policy"], dtype=np.int64)
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    rng = np.array([params.seed(seed)], dtype=np.uint64)
+    script = no_script()
+
+    def advance(n):
+        learner.episodes(n, Q, positive, counters, rng, regime_code, epsilon, teacher, script)
+
+    advance(0)  # compile (or load from numba's cache) before the clock starts
+    K = len(checkpoints)
+    out = {"episodes": np.array(checkpoints, dtype=np.int64),
+           "Q": np.zeros((K, S, A)),
+           "steps": np.zeros(K, dtype=np.int64),
+           "backups": np.zeros(K, dtype=np.int64),
+           "decreases": np.zeros(K, dtype=np.int64),
+           "cpu_seconds": np.zeros(K),
+           "memory_bytes": np.zeros(K, dtype=np.int64)}
+    done, cpu = 0, 0.0
+    for k, target in enumerate(checkpoints):
+        while done < target:
+            n = min(PROGRESS_CHUNK, target - done)
+            t0 = time.thread_time()  # this thread's CPU: workflow jobs may share a process
+            advance(n)
+            cpu += time.thread_time() - t0
+            done += n
+            if not np.isfinite(Q).all():
+                raise FloatingPointError(f"{algo}: Q holds NaN or infinity after episode {done}")
+            if progress is not None:
+                progress(done, checkpoints[-1], counters)
+        out["Q"][k] = Q
+        out["steps"][k] = counters[STEPS]
+        out["backups"][k] = counters[BACKUPS]
+        out["decreases"][k] = counters[DECREASES]
+        out["cpu_seconds"][k] = cpu
+        out["memory_bytes"][k] = Q.nbytes + learner.memory_bytes()  # its arrays in use
+    return out
+
+
+def script_arrays(starts, actions):
+    """The flat arrays the kernels read a script from (see common.episode_start)."""
+    if any(len(acts) == 0 for acts in actions):
+        raise ValueError("every scripted episode needs at least one action")
+    offsets = np.concatenate([[0], np.cumsum([len(x) for x in actions])]).astype(np.int64)
+    flat = np.fromiter((a for acts in actions for a in acts), dtype=np.int64, count=offsets[-1])
+    return np.asarray(starts, dtype=np.int64), flat, offsets
+
+
+def run_script(task, truth, algo, learner_params, starts, actions):
+    """Drive a learner by scripted experience: episode e starts at starts[e]
+    and takes actions[e] (a list) until the list ends or the episode does.
+    Returns the final Q and counters; used to test kernels against twins."""
+    learner = make_learner(algo, task, params.learner_params(algo, learner_params))
+    script = script_arrays(starts, actions)
+    S, A = task.next.shape
+    Q = np.zeros((S, A))
+    counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    rng = np.zeros(1, dtype=np.uint64)
+    teacher = np.zeros(S, dtype=np.int64)
+    learner.episodes(len(starts), Q, truth["Q"] > 0, counters, rng, 0, 0.0, teacher, script)
+    return Q, counters

@@ -1,0 +1,121 @@
+"""The paper's measures of a learned Q table (SPEC section 4)."""
+import numpy as np
+
+METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
+           "value_error_v", "value_error_greedy", "return_gap")
+OPTIMAL_TOL = 1e-9
+SEMI_OPTIMAL = 0.9  # semi-optimal: Q* of the chosen action >= 90% of V*
+
+
+def _means(samples):
+    """The mean of each sample (NaN for an empty one)."""
+    return [float(np.mean(x)) if x.size else float("nan") for x in samples]
+
+
+def _shares(masks, counts):
+    return [float(m.sum() / n) if n else float("nan") for m, n in zip(masks, counts)]
+
+
+def snapshot_metrics(Q, Q_true, V_true, terminal, table=None):
+    """The measures of each snapshot Q[k] (Q: [K, S, A]), as lists over k.
+    Relative errors are taken over the pairs with Q* > 0 of non-terminal
+    states, in state-then-action order.  `table` (see return_table) gives
+    return_gap; without it, it is NaN."""
+    K, S, A = Q.shape
+    N = ~terminal
+    V_hat = Q.max(axis=2)
+    learned = N & (V_hat > 0)  # [K, S]: V(s) > 0
+    pairs = np.flatnonzero((N[:, None] & (Q_true > 0)).ravel())  # (s, a) with Q* > 0, s in N
+    qt = Q_true.ravel()[pairs]
+    errors = np.abs(Q.reshape(K, S * A)[:, pairs] - qt) / qt  # [K, pairs]
+    a_hat = Q.argmax(axis=2)  # ties to the lowest index
+    q_chosen = np.take_along_axis(Q_true[None], a_hat[:, :, None], axis=2)[:, :, 0]  # Q*(s, a_hat)
+    n_learned, n_states = learned.sum(axis=1), int(N.sum())
+    # SPEC 8's other readings of "the averaged value error", over learned states:
+    # of V (where V* > 0), and of Q at the greedy action (where Q*(s, a_hat) > 0)
+    v_rel = np.abs(V_hat - V_true) / np.where(V_true > 0, V_true, np.nan)
+    q_hat = np.take_along_axis(Q, a_hat[:, :, None], axis=2)[:, :, 0]  # Q(s, a_hat)
+    greedy_rel = np.abs(q_hat - q_chosen) / np.where(q_chosen > 0, q_chosen, np.nan)
+    return {
+        "pct_learned": [n / n_states for n in n_learned.tolist()],
+        "value_error": _means(e[m] for e, m in zip(errors, learned[:, pairs // A])),
+        "value_error_all": _means(errors),
+        "acc_optimal": _shares(learned & (q_chosen >= V_true - OPTIMAL_TOL), n_learned),
+        "acc_semi": _shares(learned & (q_chosen >= SEMI_OPTIMAL * V_true), n_learned),
+        "value_error_v": _means(v[m] for v, m in zip(v_rel, learned & (V_true > 0))),
+        "value_error_greedy": _means(g[m] for g, m in zip(greedy_rel, learned & (q_chosen > 0))),
+        "return_gap": [return_gap(a, table) if table else float("nan") for a in a_hat],
+    }
+
+
+# --- the greedy policy's return (issue 17) ------------------------------------
+
+def return_table(truth, slip, gamma, horizon):
+    """What return_gap needs, from a ground truth's arrays (stages.TRUTH_KEYS)."""
+    outcomes = None
+    if truth["outcome_prob"].size:
+        outcomes = (truth["outcome_next"], truth["outcome_reward"], truth["outcome_prob"])
+    starts = truth["starts"]
+    return {"next": truth["next"], "reward": truth["reward"], "outcomes": outcomes, "slip": slip,
+            "starts": starts, "gamma": gamma, "horizon": int(horizon),
+            "optimum": float(np.mean(truth["V"][starts]))}
+
+
+def return_gap(policy, table):
+    """(J* - J(policy)) / |J*|: J is the expected discounted return of an
+    episode from a start drawn uniformly from the task's starts, cut after
+    `horizon` steps as the learners' episodes are, and J* the mean V* of the
+    starts.  0 is optimal; NaN when J* is 0."""
+    J = greedy_return(policy, table)
+    optimum = table["optimum"]
+    return (optimum - J) / abs(optimum) if optimum != 0 else float("nan")
+
+
+def greedy_return(policy, table):
+    """J(policy), computed on the task's table: exactly for a deterministic
+    table (pqrep.measure.returns: returns over 2^k steps, doubled), by carrying the
+    distribution over states step by step for a stochastic one."""
+    if table["outcomes"] is None and table["slip"] == 0:
+        from pqrep.measure.returns import deterministic_return
+        return deterministic_return(policy, table["next"], table["reward"], table["starts"],
+                                    table["gamma"], table["horizon"])
+    return _stochastic_return(policy, table)
+
+
+def _stochastic_return(policy, table):
+    S, A = table["next"].shape
+    rows = np.arange(S)
+    if table["outcomes"] is not None:
+        onext, oreward, oprob = (x[rows, policy] for x in table["outcomes"])  # [S, K]
+    else:  # slip p: the chosen action with 1 - p, each other with p / (A - 1)
+        p = table["slip"]
+        oprob = np.where(np.arange(A)[None, :] == policy[:, None], 1 - p, p / (A - 1))
+        onext, oreward = table["next"], table["reward"]
+    expected = (oprob * oreward).sum(axis=1)
+    d = np.bincount(table["starts"], minlength=S) / len(table["starts"])
+    J, scale = 0.0, 1.0
+    for _ in range(table["horizon"]):
+        J += scale * float(d @ expected)
+        flow = d[:, None] * oprob
+        going = onext >= 0
+        d = np.bincount(onext[going], weights=flow[going], minlength=S)
+        scale *= table["gamma"]
+    return J
+
+
+def metrics(Qh, Q_true, V_true, terminal, table=None):
+    """pct_learned, value errors (figs. 5, 9), decision accuracies (figs. 7,
+    10) and the greedy policy's return gap of one Q table."""
+    return {name: values[0]
+            for name, values in snapshot_metrics(Qh[None], Q_true, V_true, terminal, table).items()}
+
+
+COUNTERS = ("steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
+RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
+
+
+def run_rows(run, Q_true, V_true, terminal, table=None):
+    """One row per checkpoint of a run's snapshots: its counters and metrics."""
+    m = snapshot_metrics(run["Q"], Q_true, V_true, terminal, table)
+    return [[int(episode), *(run[c][k].item() for c in COUNTERS), *(m[c][k] for c in METRICS)]
+            for k, episode in enumerate(run["episodes"])]

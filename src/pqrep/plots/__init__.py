@@ -1,0 +1,1 @@
+"""Plotting: one module per kind of figure over a shared style."""

@@ -1,0 +1,218 @@
+"""Curves against episodes (figures 4, 5, 7 to 10, ablation families) and
+final metrics against a swept parameter or against compute: the mean over
+seeds with its confidence band and faint per-seed lines."""
+import matplotlib
+import numpy as np
+from matplotlib.collections import LineCollection
+from matplotlib.lines import Line2D
+
+from pqrep.plots.style import (COLORS, LABELS, MANY, METRIC_LABELS, legend_below, log2_episodes, log_x,
+                               scale_of, span_episodes, subplots)
+
+CURVE_KEYS = ["variant", "regime", "algo", "metric"]
+
+
+def _rows_of(frame, variants, regimes):
+    return frame[frame.variant.isin(list(variants)) & frame.regime.isin(list(regimes))]
+
+
+def by_curve(frame, variants, regimes):
+    """The rows of each curve of these variants and regimes (a table of
+    seeds' values: the faint per-seed lines), found once."""
+    return {key: r for key, r in _rows_of(frame, variants, regimes).groupby(CURVE_KEYS, sort=False)}
+
+
+SUMMARY_ARRAYS = ("episode", "mean", "ci_low", "ci_high")
+
+
+def summary_curves(frame, variants, regimes):
+    """Each curve of these variants and regimes in the summary table, as arrays
+    in the order of its (distinct) episodes: one sort of the rows a figure
+    draws, then slices.  A figure of a sweep draws hundreds of curves;
+    filtering the table for each, or grouping it into frames, cost seconds."""
+    rows = _rows_of(frame, variants, regimes).sort_values(CURVE_KEYS + ["episode"], kind="mergesort")
+    keys = list(zip(*(rows[c].tolist() for c in CURVE_KEYS)))
+    columns = {c: rows[c].to_numpy() for c in SUMMARY_ARRAYS}
+    starts = [i for i in range(len(keys)) if i == 0 or keys[i] != keys[i - 1]]
+    return {keys[a]: {c: v[a:b] for c, v in columns.items()} for a, b in zip(starts, starts[1:] + [len(keys)])}
+
+
+def summary_of(summary, variant, regime, algo, metric):
+    """One curve of summary_curves, or a one-line error naming it."""
+    key = (variant, regime, algo, metric)
+    if key not in summary:
+        raise ValueError(f"summary has no rows for {variant}/{regime}/{algo}/{metric}")
+    return summary[key]
+
+
+def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-"):
+    """Mean over seeds, its confidence band, and each seed faintly; `summary`
+    as summary_curves gives it, `long` as by_curve."""
+    s = summary_of(summary, variant, regime, algo, metric)
+    k = scale_of(metric)
+    runs = long.get((variant, regime, algo, metric))
+    for _, r in runs.groupby("seed") if runs is not None else ():
+        r = r.sort_values("episode")
+        ax.plot(r.episode, k * r.value, color=color, linestyle=linestyle, alpha=0.2, lw=0.7)
+    ax.fill_between(s["episode"], k * s["ci_low"], k * s["ci_high"], color=color, alpha=0.2, lw=0)
+    ax.plot(s["episode"], k * s["mean"], color=color, linestyle=linestyle, marker="o", ms=3, lw=1.5,
+            label=label)
+    span_episodes(ax, s["episode"])
+
+
+def many_curves(ax, lines, lw=1.0):
+    """More than MANY curves in a panel: the lines alone (no markers, bands or
+    seeds), as one LineCollection rather than a Line2D each: a sweep's family
+    figure drew 6,322 lines, most of its time.  `lines`: (x, y, color,
+    linestyle, label) each; like a Line2D, a curve breaks where x or y is NaN."""
+    segments, colors, styles = [], [], []
+    for x, y, color, style, _ in lines:
+        finite = np.isfinite(x) & np.isfinite(y)
+        breaks = np.flatnonzero(finite[1:] != finite[:-1]) + 1
+        for run in np.split(np.arange(len(x)), breaks):
+            if len(run) > 1 and finite[run[0]]:
+                segments.append(np.column_stack([x[run], y[run]]))
+                colors.append(color)
+                styles.append(style)
+    ax.add_collection(LineCollection(segments, colors=colors, linestyles=styles, linewidths=lw))
+
+
+def line_handles(lines, lw=1.0):
+    """The legend's handle of each of many_curves' `lines` (one panel's: every
+    panel draws the same curves)."""
+    return [Line2D([], [], color=color, linestyle=style, lw=lw, label=label) for _, _, color, style, label in lines]
+
+
+def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
+    """One axes: a curve per (algo, metric); several metrics get line styles."""
+    fig, ax = subplots(figsize=(7.2, 3.8))
+    summary, long = summary_curves(summary, [variant], [regime]), by_curve(long, [variant], [regime])
+    styles = ["-", "--", ":", "-."]
+    for m, metric in enumerate(metrics):
+        for algo in algos:
+            label = LABELS.get(algo, algo)
+            if len(metrics) > 1:
+                label += ", " + ("optimal" if metric == "acc_optimal" else
+                                 "semi-optimal" if metric == "acc_semi" else metric)
+            curve(ax, summary, long, variant, regime, algo, metric, label,
+                  COLORS.get(algo), styles[m % len(styles)])
+    log2_episodes(ax)
+    ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
+    ax.set_title(title, fontsize=10)
+    # beside the axes, never over a curve
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=8, frameon=False,
+              title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7, alignment="left")
+    fig.tight_layout()
+    return fig
+
+
+def ablation_figure(summary, long, curves, regimes, metrics, title):
+    """A family of variants side by side: rows metrics, columns regimes; one
+    curve per (variant, algo) of `curves`, colour by variant, style by algo
+    (a family of one variant beside the paper's: colour by algo, style by variant)."""
+    fig, axes = subplots(len(metrics), len(regimes), figsize=(5 * len(regimes), 3.3 * len(metrics)),
+                         squeeze=False)
+    variants = list(dict.fromkeys(v for v, _ in curves))
+    algos = list(dict.fromkeys(a for _, a in curves))
+    detail = len(curves) <= MANY  # each seed drawn, or the means alone
+    summary = summary_curves(summary, variants, regimes)
+    long = by_curve(long, variants, regimes) if detail else {}
+    cmap = matplotlib.colormaps["viridis"]
+    styles = ["-", "--", ":", "-."]
+    handles = None
+    for c, regime in enumerate(regimes):
+        for r, metric in enumerate(metrics):
+            ax = axes[r, c]
+            lines = []
+            for variant, algo in curves:
+                v = variants.index(variant)
+                if len(variants) <= 2:
+                    color, style = COLORS.get(algo), styles[v % len(styles)]
+                else:
+                    color = cmap(0.9 * v / max(1, len(variants) - 1))
+                    style = styles[algos.index(algo) % len(styles)]
+                label = f"{variant} {LABELS.get(algo, algo)}"
+                if detail:
+                    curve(ax, summary, long, variant, regime, algo, metric, label, color, style)
+                else:
+                    s = summary_of(summary, variant, regime, algo, metric)
+                    lines.append((s["episode"], scale_of(metric) * s["mean"], color, style, label))
+                    span_episodes(ax, s["episode"])
+            if lines:
+                many_curves(ax, lines)
+                handles = handles or line_handles(lines)
+            log2_episodes(ax)
+            ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+            ax.set_title(f"{regime}: {metric}", fontsize=9)
+    legend_below(fig, axes, title, handles)
+    return fig
+
+
+def sweep_figure(summary, points, regimes, metrics, parameter, title):
+    """Final-checkpoint metrics (rows) against a swept parameter, one line per
+    learner, one column per regime.  `points`: (value, variant, algo)."""
+    fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
+                         squeeze=False)
+    episode = summary.episode.max()
+    last = summary[summary.episode == episode]
+    # (variant, regime, algo, metric) -> (mean, ci_low, ci_high) at the last checkpoint
+    final = dict(zip(zip(last.variant, last.regime, last.algo, last.metric),
+                     zip(last["mean"], last.ci_low, last.ci_high)))
+    algos = list(dict.fromkeys(a for _, _, a in points))
+    for c, regime in enumerate(regimes):
+        for r, metric in enumerate(metrics):
+            ax = axes[r, c]
+            k = scale_of(metric)
+            for algo in algos:
+                xs, ys, lo, hi = [], [], [], []
+                for x, variant, _ in sorted(p for p in points if p[2] == algo):
+                    if (variant, regime, algo, metric) in final:
+                        mean, ci_low, ci_high = final[(variant, regime, algo, metric)]
+                        xs.append(x), ys.append(k * mean), lo.append(k * ci_low), hi.append(k * ci_high)
+                ax.fill_between(xs, lo, hi, color=COLORS.get(algo), alpha=0.15, lw=0)
+                ax.plot(xs, ys, marker="o", ms=4, color=COLORS.get(algo), label=LABELS.get(algo, algo))
+            ax.set_xlabel(parameter)
+            ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+            ax.set_title(f"{regime}, episode {int(episode)}", fontsize=9)
+            ax.grid(True, alpha=0.3)
+    legend_below(fig, axes, title)
+    return fig
+
+
+COMPUTE = {"episode": "learning episodes", "steps": "environment steps",
+           "backups": "backups (writes of a Q value)", "cpu_seconds": "CPU seconds"}
+
+
+def compute_figure(summary, curves, regimes, metric, title):
+    """The metric against episodes, steps, backups and CPU seconds (rows),
+    one column per regime: is a learner better per unit of compute?"""
+    fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),
+                         squeeze=False)
+    k = scale_of(metric)
+    summary = summary_curves(summary, [v for v, _ in curves], regimes)
+    detail = len(curves) <= MANY
+    handles = None
+    for c, regime in enumerate(regimes):
+        for r, (x, xlabel) in enumerate(COMPUTE.items()):
+            ax = axes[r, c]
+            lines = []
+            for i, (variant, algo) in enumerate(curves):
+                y = summary_of(summary, variant, regime, algo, metric)
+                xs = y["episode"] if x == "episode" else summary_of(summary, variant, regime, algo, x)["mean"]
+                color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
+                label = f"{LABELS.get(algo, algo)} ({variant})"
+                if detail:
+                    ax.fill_between(xs, k * y["ci_low"], k * y["ci_high"], color=color, alpha=0.15, lw=0)
+                    ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3, label=label)
+                else:
+                    lines.append((xs, k * y["mean"], color, "-", label))
+            if lines:
+                many_curves(ax, lines, lw=0.8)
+                handles = handles or line_handles(lines, lw=0.8)
+            log_x(ax, 2 if x == "episode" else 10)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(METRIC_LABELS.get(metric, metric))
+            ax.grid(True, alpha=0.3)
+            ax.set_title(regime, fontsize=9)
+    legend_below(fig, axes, title, handles)
+    return fig

@@ -1,0 +1,97 @@
+"""The figures' shared style: learners' labels and colours, metric labels,
+the legend below the panels, log axes with plain labels, byte-stable saving."""
+import io
+import threading
+
+import numpy as np
+from matplotlib import ticker
+from matplotlib.figure import Figure
+
+from pqrep.artefacts import save_bytes
+
+# Figures are built without pyplot (no global figure registry) and the
+# workflow's figure jobs share one process, so one job draws at a time:
+# `with DRAWING:` around building and saving a figure.
+DRAWING = threading.Lock()
+
+LABELS = {"pq": "PQ", "qlambda": "Q(λ)", "pq_sp": "PQ, spatial only", "pq_tp": "PQ, temporal only",
+          "q": "Q", "dyna_q": "Dyna-Q", "psweep": "prioritized sweeping"}
+COLORS = {"pq": "tab:red", "qlambda": "tab:blue", "pq_sp": "tab:orange", "pq_tp": "tab:purple",
+          "q": "tab:gray", "dyna_q": "tab:green", "psweep": "tab:brown"}
+METRIC_LABELS = {
+    "pct_learned": "states learned (%)",
+    "value_error": "averaged value error (%)",
+    "value_error_all": "averaged value error, all states (%)",
+    "acc_optimal": "prediction accuracy (%)",
+    "acc_semi": "prediction accuracy (%)",
+    "return_gap": "greedy return below the optimum (%)",
+}
+PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi", "return_gap"}
+
+
+def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
+
+
+MANY = 12  # curves in a panel beyond which seeds are not drawn and the legend is thinned
+
+
+def legend_below(fig, axes, title, handles=None):
+    """One legend for all panels, below them, out of the data (every panel of
+    these figures draws the same curves: the first panel's, or `handles`),
+    then the layout around it.  Of many curves (a sweep's family), every k-th
+    is named, MANY at most."""
+    if handles is None:
+        handles, labels = axes.flat[0].get_legend_handles_labels()
+    else:
+        labels = [h.get_label() for h in handles]
+    if len(labels) > MANY:
+        k = -(-len(labels) // MANY)
+        title = f"{title} ({len(labels)} curves, every {k}th named)"
+        handles, labels = handles[::k], labels[::k]
+    ncol = min(len(labels), 3)
+    rows = -(-len(labels) // ncol)
+    bottom = (0.2 * rows + 0.15) / fig.get_figheight()
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, bottom, 1, 1))
+
+
+def scale_of(metric):
+    return 100.0 if metric in PERCENT else 1.0
+
+
+def span_episodes(ax, episodes):
+    """The episodes span the x axis even where nothing was measured (all NaN):
+    a log axis without data cannot place its ticks."""
+    ax.update_datalim(np.column_stack([episodes, np.zeros(len(episodes))]), updatey=False)
+
+
+def log_x(ax, base):
+    """A log x axis labelled with plain numbers: matplotlib's default labels
+    are mathtext, which costs most of a figure's drawing time."""
+    ax.set_xscale("log", base=base)
+    ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    ax.xaxis.set_minor_locator(ticker.NullLocator())  # unlabelled minor ticks: drawing time
+
+
+def log2_episodes(ax, xlabel="learning episodes"):
+    log_x(ax, 2)
+    ax.set_xlabel(xlabel)
+    ax.grid(True, which="major", alpha=0.3)
+
+
+
+def save(fig, png, pdf=None):
+    """PNG and PDF, byte-stable (no dates in the metadata), written atomically."""
+    # tight_layout() leaves a placeholder layout engine behind, which makes each
+    # savefig draw the whole figure once more; the layout is already done
+    fig.set_layout_engine(None)
+    for path, fmt, meta in ((png, "png", {"Software": None}),
+                            (pdf, "pdf", {"CreationDate": None, "Producer": None, "Creator": None})):
+        if path is None:
+            continue
+        buf = io.BytesIO()
+        fig.savefig(buf, format=fmt, dpi=150, metadata=meta)
+        save_bytes(path, buf.getvalue())

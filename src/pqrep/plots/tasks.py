@@ -1,0 +1,77 @@
+"""The standard tasks: the greedy return's gap against episodes, and PQ
+against the best baseline in episodes and backups."""
+import numpy as np
+
+from pqrep.plots.curves import summary_curves
+from pqrep.plots.style import COLORS, LABELS, log2_episodes, scale_of, span_episodes, subplots
+
+def tasks_figure(summary, frame):
+    """Issue 17: the greedy policy's return gap against episodes, one column
+    per task, one row per regime, a curve per learner; the 5% line dashed."""
+    from pqrep.judge.tasks import WITHIN
+    tasks = list(dict.fromkeys(zip(frame.task, frame.variant)))
+    regimes = list(dict.fromkeys(frame.regime))
+    fig, axes = subplots(len(regimes), len(tasks), figsize=(2.6 * len(tasks), 2.4 * len(regimes) + 1),
+                         squeeze=False)
+    rows = summary_curves(summary, [v for _, v in tasks], regimes)
+    algos = list(dict.fromkeys(frame.algo))
+    for c, (label, variant) in enumerate(tasks):
+        for r, regime in enumerate(regimes):
+            ax = axes[r, c]
+            for algo in algos:
+                if (variant, regime, algo, "return_gap") in rows:
+                    s = rows[(variant, regime, algo, "return_gap")]
+                    ax.plot(s["episode"], scale_of("return_gap") * s["mean"], color=COLORS.get(algo), lw=1.0,
+                            label=LABELS.get(algo, algo))
+                    span_episodes(ax, s["episode"])
+            ax.axhline(100 * WITHIN, color="k", ls="--", lw=0.8)
+            ax.set_yscale("symlog", linthresh=1)
+            log2_episodes(ax, "episodes" if r == len(regimes) - 1 else "")
+            ax.set_title(f"{label}, {regime}", fontsize=8)
+            if c == 0:
+                ax.set_ylabel("return gap (%)", fontsize=8)
+    handles = {}
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles),
+               fontsize=7, frameon=False)
+    fig.suptitle("Greedy return below the optimum on each task (mean of seeds); dashed: 5%", fontsize=10)
+    fig.tight_layout(rect=(0, 0.6 / fig.get_figheight(), 1, 1))
+    return fig
+
+
+def tasks_why_figure(frame, verdicts):
+    """Issue 17: episodes (left) and backups (right) until the greedy return
+    is within 5% of the optimum, PQ against the best baseline, per task and
+    regime; a bar that never got there is drawn hatched at the budget, and
+    what stands against PQ is written under its task."""
+    fig, axes = subplots(1, 2, figsize=(11, 1.0 + 0.55 * len(verdicts) + 1.2))
+    labels = [f"{r.task}, {r.regime}" for r in verdicts.itertuples()]
+    y = np.arange(len(verdicts))
+    for ax, (kind, pq_col, best_col, best_algo) in zip(axes, (
+            ("episodes", "pq_episode", "best_episode", "best_by_episode"),
+            ("backups", "pq_backups", "best_backups", "best_by_backups"))):
+        for k, r in enumerate(verdicts.itertuples()):
+            budget = frame[(frame.task == r.task) & (frame.regime == r.regime)]
+            cap = float(budget.episodes_budget.max()) if kind == "episodes" else \
+                float(np.nanmax(np.r_[budget.backups_within.to_numpy(), 1.0]))
+            for dy, value, colour, name in ((-0.2, getattr(r, pq_col), COLORS["pq"], "PQ"),
+                                            (0.2, getattr(r, best_col), "tab:gray",
+                                             LABELS.get(getattr(r, best_algo), getattr(r, best_algo)))):
+                never = not np.isfinite(value)
+                ax.barh(k + dy, cap if never else value, height=0.38, color=colour,
+                        alpha=0.35 if never else 0.9, hatch="//" if never else None)
+                ax.text(cap if never else value, k + dy, f" {name}" + (" (never)" if never else ""),
+                        va="center", fontsize=6)
+        ax.set_xscale("log")
+        ax.set_yticks(y, labels if kind == "episodes" else [""] * len(y), fontsize=7)
+        ax.invert_yaxis()
+        ax.set_xlabel(f"{kind} until the greedy return is within 5% of the optimum")
+        ax.grid(True, axis="x", alpha=0.3)
+    reasons = [f"{r.task}: {r.why}" for r in verdicts.drop_duplicates("task").itertuples() if r.why]
+    fig.suptitle("PQ against the best baseline on each task", fontsize=10)
+    fig.text(0.01, 0.01, "\n".join(reasons) or "nothing in the tasks stands against PQ", fontsize=7,
+             va="bottom")
+    fig.tight_layout(rect=(0, (0.25 + 0.14 * len(reasons)) / fig.get_figheight(), 1, 1))
+    return fig

@@ -1,0 +1,373 @@
+"""The plan of a workflow, built once from the validated config: the
+variants, every run a table reads and the run that computes it, the
+families and what each draws, the figures of the paper, and every rule's
+code version.  The .smk files declare rules and take their inputs, outputs
+and params from here; nothing is planned in them.
+
+Runs are shared by content: a run whose setting (everything it depends on,
+its variant's name aside) an earlier variant already has is that variant's
+run, computed once; its rows in the tables still carry its own variant's
+name.  The paper's variant comes first, then the families in the order the
+config files declare them.
+"""
+import functools
+import json
+from dataclasses import dataclass, field
+
+from pqrep import layout
+from pqrep.layout import PAPER
+from pqrep.learners import ALGOS, family
+from pqrep.learners.params import snapshot_episodes
+from pqrep.tasks.task import make_grid, n_states
+from pqrep.workflow import code, config
+
+# The paper's figures (docs/method.md, "Figures"): the curves from the tables ...
+CURVES = {
+    "fig4": ("self", ["pct_learned"], "Figure 4. Learning efficiency by self-learning"),
+    "fig5": ("self", ["value_error"], "Figure 5. Averaged value errors by self-learning"),
+    "fig7": ("self", ["acc_optimal", "acc_semi"], "Figure 7. Prediction accuracy by self-learning"),
+    "fig8": ("directed", ["pct_learned"], "Figure 8. Learning efficiency by directed-learning"),
+    "fig9": ("directed", ["value_error"], "Figure 9. Averaged value errors by directed-learning"),
+    "fig10": ("directed", ["acc_optimal", "acc_semi"], "Figure 10. Prediction accuracy by directed-learning"),
+}
+# ... and figure 6's value maps from the snapshots: rows ground truth, Q(lambda), PQ
+MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
+              "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
+MAP_ALGOS = {"qlambda": "Q(λ)", "pq": "PQ"}
+ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
+BEST = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]  # the best reading's figures
+
+# Each rule's stage module (code versions are derived from what it imports)
+STAGES = {
+    "ground_truth": "pqrep.workflow.stages.truth",
+    "learn": "pqrep.workflow.stages.learn",
+    "aggregate": "pqrep.workflow.stages.tables",
+    "figures": "pqrep.workflow.stages.figures",
+    "claims": "pqrep.workflow.stages.claims",
+    "tasks": "pqrep.workflow.stages.tasks",
+    "task_figures": "pqrep.workflow.stages.task_figures",
+    "readings": "pqrep.workflow.stages.readings",
+    "reading_figures": "pqrep.workflow.stages.reading_figures",
+    "manifest": "pqrep.workflow.stages.manifest",
+}
+
+
+@dataclass(frozen=True, order=True)
+class Run:
+    """One learning run: a learner in a regime with a seed, in a variant."""
+    variant: str
+    regime: str
+    algo: str
+    seed: int
+
+    def path(self, ext: str = "npz") -> str:
+        return layout.run_path(self.variant, self.regime, self.algo, self.seed, ext)
+
+    @property
+    def name(self) -> str:
+        return f"{self.variant}/{self.regime}/{self.algo}/seed{self.seed}"
+
+
+@dataclass(frozen=True)
+class Family:
+    """An ablation family: its variants (in declaration order) and study."""
+    name: str
+    study: str
+    variants: tuple[str, ...]
+    swept: str | None  # the one parameter every variant overrides, if any
+    scales: bool  # a variant changes the resolution
+
+
+@dataclass
+class Plan:
+    cfg: dict
+    variants: dict[str, dict]
+    runs: list[Run]  # every run a table reads, in order
+    source: dict[Run, Run]  # each of those -> the run that computes it
+    families: dict[str, Family] = field(default_factory=dict)
+
+    # --- runs -------------------------------------------------------------
+    @property
+    def computed(self) -> list[Run]:
+        """The runs the workflow computes, each once."""
+        return list(dict.fromkeys(self.source.values()))
+
+    def run_spec(self, run: Run) -> dict:
+        return run_spec(self.variants[run.variant], run)
+
+    def learn_code(self, algo: str) -> str:
+        """The learn rule's code version for `algo`: its stage and its learner's file."""
+        return code.version(STAGES["learn"], f"pqrep.learners.{family(algo)}")
+
+    def code(self, rule: str) -> str:
+        return code.version(STAGES[rule])
+
+    @property
+    def truths(self) -> list[str]:
+        """The variants whose ground truth some computed run (or the tasks table) reads."""
+        needed = {r.variant for r in self.computed} | set(self.task_variants) | {PAPER}
+        return [v for v in self.variants if v in needed]
+
+    @property
+    def episodes(self) -> dict[str, list[int]]:
+        """variant -> the episodes every run of it keeps a snapshot at."""
+        return {name: snapshot_episodes(v["run"]) for name, v in self.variants.items()}
+
+    # --- the paper's figures ----------------------------------------------
+    @property
+    def paper_run(self) -> dict:
+        return self.variants[PAPER]["run"]
+
+    @property
+    def curves(self) -> dict[str, tuple]:
+        return {f: c for f, c in CURVES.items() if c[0] in self.paper_run["regimes"]}
+
+    @property
+    def maps(self) -> dict[str, tuple]:
+        """figure -> (regime, episode, title) of figure 6's maps this config draws."""
+        m = self.cfg["maps"]
+        return {f: (regime, m[f"{regime}_episode"], title) for f, (regime, title) in MAP_TITLES.items()
+                if regime in self.paper_run["regimes"]}
+
+    @property
+    def map_algos(self) -> list[str]:
+        return [a for a in MAP_ALGOS if a in self.paper_run["algos"]]
+
+    @property
+    def grid(self) -> tuple[int, int]:
+        task = self.variants[PAPER]["task"]
+        g = make_grid(task["d_bin"], task["theta_bin"])
+        return g.n_d, g.n_theta
+
+    def curve_spec(self, fig: str) -> dict:
+        regime, metrics, title = CURVES[fig]
+        return {"variant": PAPER, "regime": regime, "metrics": metrics, "title": title,
+                "algos": self.paper_run["algos"], "n_seeds": len(self.paper_run["seeds"])}
+
+    def map_runs(self, fig: str) -> list[str]:
+        regime = self.maps[fig][0]
+        return [self.source[Run(PAPER, regime, a, self.cfg["maps"]["seed"])].path() for a in self.map_algos]
+
+    def map_spec(self, fig: str) -> dict:
+        _, episode, title = self.maps[fig]
+        n_d, n_theta = self.grid
+        return {"episode": episode, "title": f"{title} in {episode} episodes, seed {self.cfg['maps']['seed']}",
+                "labels": [MAP_ALGOS[a] for a in self.map_algos], "n_d": n_d, "n_theta": n_theta}
+
+    @property
+    def figures(self) -> list[str]:
+        """The paper's figures this config draws, PNG and PDF."""
+        return [layout.figure_path(f"{f}.{ext}") for f in [*self.curves, *self.maps] for ext in ("png", "pdf")]
+
+    # --- families ---------------------------------------------------------
+    def family_spec(self, name: str) -> dict:
+        return self.cfg["ablations"][name]
+
+    def ablation_spec(self, name: str) -> dict:
+        """A family's curves: the paper's own runs of the learners it varies (the
+        reference), then every (variant, algo) of the family."""
+        fam, spec = self.families[name], self.family_spec(name)
+        run = self.variants[fam.variants[0]]["run"]
+        paper_algos = self.paper_run["algos"]
+        reference = spec.get("reference")
+        if reference is None:
+            reference = dict.fromkeys(a if a in paper_algos else family(a) for a in run["algos"])
+        reference = [a for a in reference if a in paper_algos]
+        curves = [(PAPER, a) for a in reference] + [(n, a) for n in fam.variants for a in run["algos"]]
+        regimes = [r for r in run["regimes"] if r in self.paper_run["regimes"]]
+        return {"family": name, "curves": curves, "regimes": regimes,
+                "metrics": spec.get("metrics", ABLATION_METRICS),
+                "compute_metric": spec.get("compute_metric", "value_error"),
+                "title": f"Ablation {name}: {variant_list(fam.variants)}"
+                         + (" beside the paper's settings" if reference else "")}
+
+    def sweep_spec(self, name: str) -> dict:
+        """(value, variant, algo) of the family's runs and of its paper reference."""
+        key = self.families[name].swept
+        spec = self.ablation_spec(name)
+        points = []
+        for variant, algo in spec["curves"]:
+            node = self.variants[variant]
+            for k in key.split("."):
+                node = node[k]
+            points.append((node, variant, algo))
+        return {"family": name, "parameter": key, "points": points, "regimes": spec["regimes"]}
+
+    def scale_spec(self, name: str) -> dict:
+        """(variant, algo, states) of the family's runs, and its regimes."""
+        names = self.families[name].variants
+        points = [(n, a, self.states[n]) for n in names for a in self.variants[n]["run"]["algos"]]
+        return {"family": name, "points": points, "regimes": self.variants[names[0]]["run"]["regimes"]}
+
+    @property
+    def sweeps(self) -> list[str]:
+        return [f for f, fam in self.families.items() if fam.swept]
+
+    @property
+    def scales(self) -> list[str]:
+        return [f for f, fam in self.families.items() if fam.scales]
+
+    @functools.cached_property
+    def states(self) -> dict[str, int]:
+        """variant -> its number of states (the scale figures and claim 11)."""
+        return {n: n_states(v["task"]) for n, v in self.variants.items()}
+
+    # --- the claims ---------------------------------------------------------
+    @property
+    def claims(self) -> dict[int, dict]:
+        """claim id -> what it compares (the config's `claims:`) and the family
+        of its variants (the claims table's figure column)."""
+        out = {}
+        for cid, names in sorted(self.cfg["claims"].items()):
+            first = names.get("variant") or (names.get("variants") or [None])[0]
+            out[cid] = {**names, "family": self.variants[first]["family"] if first else "tasks"}
+        return out
+
+    # --- standard tasks ---------------------------------------------------
+    @property
+    def task_variants(self) -> list[str]:
+        """The variants whose task is not the robot's."""
+        return [n for n, v in self.variants.items() if v["task"].get("name", "robot") != "robot"]
+
+    def tasks_spec(self) -> list[dict]:
+        """The tasks rule's variants, in the order of its truths: the paper's robot
+        and every variant of another task, each with its label, task and PQ's
+        beta (for the smoothness diagnostic)."""
+        return [{"variant": n, "label": n if n != PAPER else "robot (paper)", "task": self.variants[n]["task"],
+                 "beta": self.variants[n]["learners"]["pq"]["beta"]} for n in [PAPER, *self.task_variants]]
+
+    # --- the reading search -------------------------------------------------
+    @functools.cached_property
+    def reading_plan(self) -> dict | None:
+        if "readings" not in self.cfg:
+            return None
+        readings, assignment, _ = config.reading_plan(self.cfg)
+        spec = self.cfg["readings"]
+        return {"readings": readings, "assignment": assignment, "run_decisions": list(spec["decisions"]),
+                "decisions": list(spec["decisions"]) + list(spec.get("measures", {})),
+                "measures": spec.get("measures", {})}
+
+    def best_reading_spec(self) -> dict:
+        """The reading plan, with what best_reading draws and the paths it reads."""
+        plan = self.reading_plan
+        seed = self.cfg["maps"]["seed"]
+        runs = {f"{v}/{r}/{a}": self.source[Run(v, r, a, seed)].path()
+                for chosen in plan["assignment"] for a, v in chosen.items() for r in self.paper_run["regimes"]}
+        truths = {v: layout.truth_path(self.source_variant(v)) for chosen in plan["assignment"]
+                  for v in chosen.values()}
+        return {**plan, "curves": self.curves, "maps": self.maps, "seed": seed,
+                "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
+                "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
+
+    def source_variant(self, variant: str) -> str:
+        """The variant whose ground truth a variant's computed runs read (its own
+        when any of its runs is computed under its name)."""
+        owners = {self.source[r].variant for r in self.runs if r.variant == variant}
+        return variant if variant in owners or not owners else sorted(owners)[0]
+
+    # --- what `snakemake` (rule all) makes ----------------------------------
+    def targets(self) -> list[str]:
+        tables, figures = layout.table_path, layout.figure_path
+        out = [tables("metrics.csv"), tables("summary.csv"), tables("claims.csv"), *self.figures]
+        for f in self.families:
+            out += [figures(f"ablation_{f}.png"), figures(f"ablation_{f}.pdf"), figures(f"compute_{f}.png"),
+                    figures(f"compute_{f}.pdf"), tables(f"ablation_{f}.csv")]
+        for f in self.sweeps:
+            out += [figures(f"sweep_{f}.png"), figures(f"sweep_{f}.pdf")]
+        for f in self.scales:
+            out += [figures(f"scale_{f}.png"), figures(f"scale_{f}.pdf"), tables(f"scale_{f}.csv")]
+        if self.reading_plan:
+            out += [tables(n) for n in ("readings.csv", "readings_summary.csv", "readings_summary.md",
+                                        "readings_shares.csv", "reading_variants.csv")]
+            out += [figures("readings.png"), figures("readings.pdf")]
+            out += [figures(f"best/{f}.png") for f in BEST]
+        if self.task_variants:
+            out += [tables("tasks.csv"), tables("tasks_claims.csv"), tables("tasks.md")]
+            out += [figures(n) for n in ("tasks.png", "tasks.pdf", "tasks_why.png", "tasks_why.pdf")]
+        return out + ["results/manifest.json"]
+
+    # --- what the manifest covers ------------------------------------------
+    def artefacts(self) -> list[str]:
+        """Every artefact with a provenance record (the ground truths carry
+        their own parameters)."""
+        out = [r.path() for r in self.computed]  # a run's record covers its .npz and .csv
+        out += [layout.table_path("metrics.csv"), layout.table_path("claims.csv")]
+        out += [f for f in self.figures if f.endswith(".png")]
+        out += [layout.figure_path(f"ablation_{f}.png") for f in self.families]
+        out += [layout.figure_path(f"sweep_{f}.png") for f in self.sweeps]
+        out += [layout.figure_path(f"scale_{f}.png") for f in self.scales]
+        if self.reading_plan:
+            out += [layout.table_path("readings.csv"), layout.figure_path("readings.png"),
+                    layout.figure_path("best/fig4.png")]
+        if self.task_variants:
+            out += [layout.table_path("tasks.csv"), layout.figure_path("tasks.png")]
+        return out
+
+
+def variant_list(names, most=6) -> str:
+    """A title's list of variants; a sweep's hundred would run off the figure."""
+    if len(names) <= most:
+        return ", ".join(names)
+    return f"{len(names)} variants, {', '.join(names[:2])} ... {names[-1]}"
+
+
+def run_spec(variant: dict, run: Run) -> dict:
+    """Everything one learning run depends on: the learn rule's params, stored
+    in the run's .npz, and what `pqrep audit` compares with the config."""
+    fam = family(run.algo)
+    return {
+        "variant": run.variant,
+        "regime": run.regime,
+        "algo": run.algo,
+        "seed": int(run.seed),
+        "task": variant["task"],
+        "gamma": variant["gamma"],
+        "learners": {fam: variant["learners"][fam]},
+        "epsilon": variant["regimes"][run.regime]["epsilon"],
+        "explore": variant["regimes"][run.regime]["explore"],
+        "episodes": variant["run"]["episodes"],
+        "checkpoints": variant["run"]["checkpoints"],
+    }
+
+
+def declared_runs(variants: dict[str, dict]) -> list[Run]:
+    return [Run(name, regime, algo, seed) for name, v in variants.items()
+            for regime in v["run"]["regimes"] for algo in v["run"]["algos"] for seed in v["run"]["seeds"]]
+
+
+def shared_by_content(variants: dict[str, dict], runs: list[Run]) -> dict[Run, Run]:
+    """Each run -> the first run with the same setting (its variant's name aside)."""
+    first, source = {}, {}
+    for run in runs:
+        spec = run_spec(variants[run.variant], run)
+        key = json.dumps({k: v for k, v in spec.items() if k != "variant"}, sort_keys=True)
+        source[run] = first.setdefault(key, run)
+    return source
+
+
+def _swept(spec: dict) -> str | None:
+    keys = {tuple(o) for o in spec["variants"].values()}
+    return keys.pop()[0] if len(keys) == 1 and len(next(iter(keys))) == 1 else None
+
+
+def _changes_resolution(spec: dict) -> bool:
+    return any(k in ("task.d_bin", "task.theta_bin") for o in spec["variants"].values() for k in o)
+
+
+def build(cfg: dict) -> Plan:
+    """The plan of a validated config (config.load)."""
+    variants = config.variants(cfg)
+    runs = declared_runs(variants)
+    families = {name: Family(name, spec.get("study", name), tuple(spec["variants"]), _swept(spec),
+                             _changes_resolution(spec))
+                for name, spec in cfg["ablations"].items()}
+    return Plan(cfg, variants, runs, shared_by_content(variants, runs), families)
+
+
+WILDCARDS = {
+    "variant": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+    "regime": "|".join(["self", "directed"]),
+    "algo": "|".join(ALGOS),
+    "seed": r"\d+",
+    "family": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+}

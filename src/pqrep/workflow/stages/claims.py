@@ -1,0 +1,22 @@
+"""The claims stage: the claims table beside the paper's words."""
+from pqrep import artefacts
+from pqrep.judge import claims as paper_claims
+from pqrep.judge import tasks as task_judge
+from pqrep.measure import aggregate
+
+
+def claims(summary_path, states, declared, out, tasks_paths=(), readings_paths=()):
+    """The claims table as `out.csv`, `out.md`, `out.html` (a page of its own)
+    and `out.landing` (the short table the report opens on).  `states`:
+    variant -> its number of states; `declared`: the claims beyond the paper
+    that the config's studies judge (plan.claims); `tasks_paths`: [tasks_claims.csv] when
+    the config runs standard tasks; `readings_paths`: [readings_summary.csv]
+    when it runs a reading search."""
+    tasks = artefacts.load_csv(tasks_paths[0], task_judge.CLAIM_COLUMNS) if tasks_paths else None
+    readings = artefacts.load_csv(readings_paths[0]) if readings_paths else None
+    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    table = paper_claims.table(summary, states, {int(k): v for k, v in declared.items()}, tasks, readings)
+    artefacts.save_csv(out.csv, table)
+    artefacts.save_text(out.md, paper_claims.markdown(table))
+    artefacts.save_text(out.html, paper_claims.html_page(table, "The paper's claims beside what this replication measured"))
+    artefacts.save_text(out.landing, paper_claims.html(table, ("id", "claim", "verdict", "measured")))

@@ -1,0 +1,99 @@
+"""What every stage shares: a run's parameters as an array, the job context
+around a stage in a rule (its log, its provenance record, one-line errors)."""
+import json
+import sys
+import time
+
+import numpy as np
+
+from pqrep import artefacts, provenance
+
+
+def params_array(params):
+    """A run's parameters as JSON in a 0-d string array: readable with allow_pickle=False."""
+    return np.array(json.dumps(params, sort_keys=True))
+
+
+def read_params(path):
+    """The parameters an artefact (.npz) carries."""
+    try:
+        return json.loads(artefacts.load_npz(path, ("params",))["params"].item())
+    except ValueError:
+        raise artefacts.ArtefactError(f"{path}: its parameters are not JSON") from None
+
+
+class StageError(Exception):
+    """A stage refused a bad artefact or parameter; the message is one line."""
+
+
+class job_context:
+    """`with job_context(smk) as log:` around a stage in a rule's `run:` block.
+    Snakemake runs these jobs in threads of its own process (the default
+    profile's `force-use-threads`), so nothing global is swapped: progress goes
+    to `log`, the rule's log file.  On success the job's provenance record is
+    written (output `prov`); a bad artefact or parameter fails the job with a
+    StageError of one line naming it (also in the log)."""
+
+    def __init__(self, smk):
+        self.smk = smk
+        self.log_path = smk.log[0] if smk.log else None
+
+    def __enter__(self):
+        self.t0 = time.perf_counter()
+        self.log = open(self.log_path, "w") if self.log_path else sys.stderr
+        return self.log
+
+    def __exit__(self, kind, error, tb):
+        if error is None and hasattr(self.smk.output, "prov"):
+            provenance.write_record(self.smk)
+        if isinstance(error, (artefacts.ArtefactError, ValueError, FloatingPointError)):
+            print(f"pqrep: {error}", file=self.log)
+        elif error is None:
+            print(f"{self.smk.rule}: done in {time.perf_counter() - self.t0:.2f} s", file=self.log)
+        if self.log_path:
+            self.log.close()
+        if isinstance(error, (artefacts.ArtefactError, ValueError, FloatingPointError)):
+            raise StageError(f"pqrep: {error}") from None
+        return False
+
+
+class script_context:
+    """`with script_context(snakemake):` around a stage in a workflow script:
+    progress goes to the rule's log; on success the job's provenance record is
+    written (output `prov`); a bad artefact or parameter ends the job with one
+    line naming it (in the log and on the terminal), no traceback."""
+
+    def __init__(self, smk):
+        self.smk = smk
+        self.log_path = smk.log[0] if smk.log else None
+
+    def __enter__(self):
+        self.terminal = sys.stderr
+        if self.log_path:
+            sys.stderr = open(self.log_path, "w")
+        return self
+
+    def __exit__(self, kind, error, tb):
+        if self.log_path:
+            sys.stderr.close()
+            sys.stderr = self.terminal
+        if error is None and hasattr(self.smk.output, "prov"):
+            provenance.write_record(self.smk)
+        if isinstance(error, (artefacts.ArtefactError, ValueError, FloatingPointError)):
+            line = f"pqrep: {error}"
+            if self.log_path:
+                with open(self.log_path, "a") as f:
+                    print(line, file=f)
+            print(line, file=self.terminal)
+            sys.exit(1)
+        return False
+
+
+def job(rule, input, output, params, wildcards, log):
+    """`with job(rule, input, output, params, wildcards, log) as progress:` in
+    a rule's run: block (see job_context).  The rules run in Snakemake's own
+    process, in threads with the default profile: numba and the kernels load
+    once for the whole workflow, not once per job."""
+    from types import SimpleNamespace
+    return job_context(SimpleNamespace(rule=rule, input=input, output=output, params=params,
+                                       wildcards=wildcards, log=log))

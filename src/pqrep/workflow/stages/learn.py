@@ -1,0 +1,62 @@
+"""The learn stage: one run of one learner, and its metrics from the
+snapshots in memory."""
+import sys
+
+import numpy as np
+
+from pqrep import artefacts, provenance
+from pqrep.learners import family
+from pqrep.layout import RUN_KEYS, TRUTH_KEYS
+from pqrep.learners.params import snapshot_episodes
+from pqrep.workflow.stages.jobs import params_array, read_params
+from pqrep.measure.metrics import RUN_COLUMNS, return_table as metric_table, run_rows
+from pqrep.workflow.stages.truth import load_truth
+
+
+def return_table(truth, task_params, gamma):
+    """What the return_gap metric needs: the truth's arrays, the task's slip
+    and episode cap, gamma."""
+    return metric_table(truth, task_params.get("slip", 0.0), gamma, task_params.get("max_steps", 1000))
+
+
+def learn(truth_path, out, spec, log=None, threads=1, table=None):
+    """One run.  `spec`: variant, regime, algo, seed, task, gamma, learners,
+    epsilon, episodes, checkpoints (as the workflow's learn rule passes them).
+    With `table`, the run's metrics are written there too, from the snapshots
+    in memory (the same rows as run_metrics reads back from the file).
+    Numba's threads (of this thread) are capped to the job's `threads`."""
+    import numba
+
+    from pqrep.learners.run import run  # numba: imported by the jobs that run it
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    task, truth = load_truth(truth_path, spec["task"])
+    algo = spec["algo"]
+    params = {**spec["learners"][family(algo)], "gamma": spec["gamma"]}
+    checkpoints = snapshot_episodes(spec)
+    name = f"{spec['variant']}/{spec['regime']}/{algo}/seed{spec['seed']}"
+
+    def progress(done, total, counters):
+        print(f"{name}: episode {done}/{total}, {counters[0]} steps, {counters[1]} backups",
+              file=log or sys.stderr, flush=True)
+
+    result = run(task, truth, algo, params, spec["regime"], spec["epsilon"], spec["seed"],
+                 checkpoints, progress=progress, explore=spec["explore"])
+    provenance.save_npz(out, {**result, "params": params_array(spec)})
+    if table is not None:
+        artefacts.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
+                                                  return_table(truth, spec["task"], spec["gamma"])))
+
+
+def run_metrics(run_path, truth_path, out):
+    """A run's metrics table from its .npz alone (the workflow's learn job
+    writes it from memory; this reads a cached run back)."""
+    truth = artefacts.load_npz(truth_path, TRUTH_KEYS)
+    result = artefacts.load_npz(run_path, RUN_KEYS)
+    if result["Q"].shape[1:] != truth["Q"].shape:
+        raise artefacts.ArtefactError(f"{run_path}: Q has shape {result['Q'].shape[1:]}, "
+                               f"the ground truth {truth['Q'].shape}")
+    if not np.isfinite(result["Q"]).all():
+        raise artefacts.ArtefactError(f"{run_path}: Q holds NaN or infinity")
+    spec = read_params(run_path)
+    artefacts.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
+                                            return_table(truth, spec["task"], spec["gamma"])))

@@ -1,0 +1,12 @@
+"""The manifest of every artefact (docs/method.md, "Artefacts")."""
+from pathlib import Path
+
+from pqrep import artefacts, provenance
+
+
+def manifest(record_paths, truth_paths, out, about):
+    """`about`: repo (the checkout), config_files and config_overrides (what
+    --configfile and --config gave), config (validated)."""
+    repo = about["repo"]
+    m = provenance.build_manifest(record_paths, truth_paths, repo, Path(repo) / "src" / "pqrep")
+    artefacts.save_json(out, {k: about[k] for k in ("config_files", "config_overrides", "config")} | m)

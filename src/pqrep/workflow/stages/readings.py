@@ -1,0 +1,50 @@
+"""The reading search's stage: every reading judged on claims 1 to 6 (the
+specification curves: stages.figures.readings)."""
+import pandas as pd
+
+from pqrep import artefacts
+from pqrep.judge import readings as readings_judge
+from pqrep.measure import aggregate
+
+
+def reading_variants(plan):
+    """variant, algo and, per run decision, the option its runs were made
+    with (empty where the learner ignores the decision: readings with several
+    of its options share the runs)."""
+    decisions = plan["run_decisions"]
+    pairs = list(zip(plan["readings"], plan["assignment"]))
+    used = {}
+    for reading, chosen in pairs:
+        for algo, variant in chosen.items():
+            used.setdefault((variant, algo), reading)
+
+    def ignored(algo, d):
+        """Readings that differ in d alone always share algo's runs."""
+        runs = {}
+        for reading, chosen in pairs:
+            others = tuple(reading[x] for x in decisions if x != d)
+            runs.setdefault(others, set()).add(chosen[algo])
+        return all(len(v) == 1 for v in runs.values())
+
+    skip = {(algo, d) for algo in {a for _, a in used} for d in decisions if ignored(algo, d)}
+    rows = [{"variant": variant, "algo": algo, **{d: "" if (algo, d) in skip else r[d] for d in decisions}}
+            for (variant, algo), r in used.items()]
+    return pd.DataFrame(rows, columns=["variant", "algo", *decisions])
+
+
+def readings(summary_path, plan, out):
+    """SPEC 8: every reading judged on claims 1 to 6 (`out.table`), what
+    decides them (`out.summary`, `out.md`, `out.shares`) and the run setting
+    each learner's runs belong to (`out.variants`).  `plan`: readings, assignment (see
+    config.reading_plan), run_decisions, decisions (all, measures last),
+    measures (decision -> option -> metric)."""
+    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    table = readings_judge.judge(summary, plan["readings"], plan["assignment"], plan["measures"])
+    words = {cid: w for cid, _, w, _ in readings_judge.PAPER_CLAIMS}
+    brief, shares = readings_judge.summary_table(table, plan["decisions"], words)
+    artefacts.save_csv(out.table, table)
+    artefacts.save_csv(out.summary, brief)
+    artefacts.save_csv(out.shares, shares)
+    artefacts.save_text(out.md, readings_judge.markdown(brief))
+    artefacts.save_text(out.landing, brief.drop(columns=["the paper claims"]).to_html(index=False, border=0))
+    artefacts.save_csv(out.variants, reading_variants(plan))

@@ -1,0 +1,18 @@
+"""The standard tasks' figures, from the tasks table (stages.tasks)."""
+from pqrep import artefacts
+from pqrep.judge import tasks as task_judge
+from pqrep.measure import aggregate
+from pqrep.plots import tasks as task_plots
+from pqrep.plots.style import DRAWING, save
+
+
+def tasks(summary_path, table_path, claims_path, out):
+    """The standard tasks' figures from their table: `out.png`/`out.pdf`
+    (return gap against episodes) and `out.why_png`/`out.why_pdf` (PQ
+    against the best baseline, and what stands against it)."""
+    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    frame = artefacts.load_csv(table_path, task_judge.COLUMNS)
+    verdicts = artefacts.load_csv(claims_path, task_judge.CLAIM_COLUMNS)
+    with DRAWING:
+        save(task_plots.tasks_figure(summary, frame), out.png, out.pdf)
+        save(task_plots.tasks_why_figure(frame, verdicts), out.why_png, out.why_pdf)
