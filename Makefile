@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate all test test-slow setup clean browser
+.PHONY: replicate all docs test test-slow setup clean browser
 
 setup: $(STAMP)
 
@@ -26,6 +26,10 @@ STUDIES := config/config.yaml $(wildcard config/studies/*.yaml)
 all: $(STAMP)
 	$(VENV)/bin/snakemake --cores $(CORES) --configfile $(STUDIES)
 	$(VENV)/bin/snakemake --configfile $(STUDIES) --report results/report.html
+
+# docs/figures/, docs/results/ and the README's verdict table from results/ (after make all)
+docs: $(STAMP)
+	$(VENV)/bin/pqrep docs results --docs docs --readme README.md
 
 # the report's browser test renders it in Debian's Chromium, installed here
 # when missing and this is root (elsewhere the test says it is skipped)

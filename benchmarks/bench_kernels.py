@@ -4,9 +4,9 @@ on the same scripted work, in one invocation.
 
     .venv/bin/python benchmarks/bench_kernels.py [--repeats 5]
 
-Prints medians over the repeats.  Targets (issue 2): PQ <= 20 ns per backup,
+Prints medians over the repeats.  Targets: PQ <= 20 ns per backup,
 Q(lambda) >= 20 million steps per second, each kernel >= 100x its twin;
-(issue 15) PQ at beta 0.02 at most 3 times its time at beta 0.2 (not met: 24 times).
+PQ at beta 0.02 at most 3 times its time at beta 0.2 (not met: 24 times).
 """
 import argparse
 import os
@@ -87,7 +87,7 @@ def main():
         print(f"{algo:8s} {regime:8s} {secs * 1e3:8.2f} ms  {EPISODES / secs:10.0f} episodes/s  "
               f"{c[STEPS] / secs / 1e6:7.2f} M steps/s  {secs / c[BACKUPS] * 1e9:7.1f} ns/backup  "
               f"({c[STEPS]} steps, {c[BACKUPS]} backups)")
-    # PQ's neighbourhood has (2 ceil(1 / beta) + 1)^2 cells (issue 15)
+    # PQ's neighbourhood has (2 ceil(1 / beta) + 1)^2 cells
     base = None
     for beta in (0.2, 0.05, 0.02):
         secs = statistics.median(kernel_run(task, truth, "pq", "self", 0.8, {"beta": beta})[0]

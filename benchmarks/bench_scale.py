@@ -1,4 +1,4 @@
-"""How each learner's cost grows with the number of states (issue 7, scale).
+"""How each learner's cost grows with the number of states (scale).
 
     .venv/bin/python benchmarks/bench_scale.py [--multipliers 1 2 4] [--regime directed]
 

@@ -1,4 +1,4 @@
-"""What Snakemake itself costs per job (issue 15): a workflow of N jobs that do
+"""What Snakemake itself costs per job: a workflow of N jobs that do
 nothing but write their outputs, shaped like pqrep's learn jobs (three
 outputs and a log each, params, a `run:` block in a thread) and run with the
 default profile's scheduling settings.  No job of a workflow can cost less, so

@@ -1,4 +1,4 @@
-"""Wall time of the whole workflow (issue 3), from an empty folder, and of
+"""Wall time of the whole workflow, from an empty folder, and of
 `snakemake -n` on the finished folder ("Nothing to be done").
 
     .venv/bin/python benchmarks/bench_workflow.py [--repeats 3] [--cores 2]

@@ -1,6 +1,6 @@
-"""The behaviour policy of SPEC 3.4 (common.behaviour_action), which draws
+"""The behaviour policy of docs/method.md, "Regimes" (common.behaviour_action), which draws
 without branching (common.peek), against a plain-Python twin that draws in
-the order the SPEC reads: a tie draw only when there is a tie, then u, then
+the order the method.md reads: a tie draw only when there is a tie, then u, then
 the other action only when u >= 1 - epsilon."""
 import numpy as np
 import pytest
@@ -10,7 +10,7 @@ from test_params import splitmix64
 
 
 class Stream:
-    """The splitmix64 stream, one draw at a time, as the SPEC states it."""
+    """The splitmix64 stream, one draw at a time, as the method.md states it."""
 
     def __init__(self, state):
         self.state = state
@@ -90,7 +90,7 @@ def test_prefetch_changes_no_value_and_never_faults():
 
 
 def twin_behaviour_any(row, regime, epsilon, teacher_action, stream):
-    """SPEC 8's explore "any": with probability epsilon one of all four actions."""
+    """the readings of docs/method.md explore "any": with probability epsilon one of all four actions."""
     g = twin_greedy(row, stream) if regime == SELF else teacher_action
     if stream.uniform() < 1.0 - epsilon:
         return g
@@ -169,7 +169,7 @@ def test_ground_starts_are_valid_and_follow_the_two_points_in_a_square_law(groun
 @pytest.mark.parametrize("algo", ["pq", "qlambda", "dyna_q", "psweep"])
 @pytest.mark.parametrize("dynamics", ["discrete", "continuous"])
 def test_every_learner_runs_from_ground_starts_and_explores_any(small_truth, algo, dynamics):
-    """The two options of SPEC 8 reach every kernel: a run from ground starts
+    """The two options of docs/method.md, "Readings" reach every kernel: a run from ground starts
     with explore "any" learns, and differs from the default run."""
     from pqrep.learners.run import run
     from pqrep.tasks.task import make_task

@@ -62,8 +62,9 @@ def test_slurm_profile_plans_without_a_cluster(tmp_path):
     p = snakemake(tmp_path / "work", "-n", "--profile", str(ROOT / "profiles/slurm"))
     out = p.stdout + p.stderr
     assert "learn" in out and "This was a dry-run" in out
-    # 28 runs, of which scale_x1's 2 are the paper's; no ground truth for scale_x1 alone
-    assert re.search(r"learn\s+26\n", out) and re.search(r"ground_truth\s+7\n", out)
+    # 28 runs, of which scale_x1's 2 are the paper's; 4 ground truths (paper, slip_0.1,
+    # continuous, scale_x2: the others have the paper's task and gamma)
+    assert re.search(r"learn\s+26\n", out) and re.search(r"ground_truth\s+4\n", out)
 
 
 def test_ground_truth_is_computed_once_between_workflows(tmp_path, monkeypatch):

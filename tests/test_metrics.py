@@ -31,7 +31,7 @@ def test_metrics_hand_case():
     assert m["value_error_all"] == pytest.approx(np.mean(errs_all), abs=1e-15)
     assert m["acc_optimal"] == 0.5  # state 1 only
     assert m["acc_semi"] == 0.5
-    # SPEC 8: V of the learned states (50 vs 100, 150 vs 200), and Q at the
+    # docs/method.md, "Readings": V of the learned states (50 vs 100, 150 vs 200), and Q at the
     # greedy action (state 0: fwd60, 50 vs 50; state 1: fwd30, 150 vs 200)
     assert m["value_error_v"] == pytest.approx((50 / 100 + 50 / 200) / 2, abs=1e-15)
     assert m["value_error_greedy"] == pytest.approx((0 / 50 + 50 / 200) / 2, abs=1e-15)

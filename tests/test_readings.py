@@ -1,4 +1,4 @@
-"""The reading search of SPEC 8: its declaration, its expansion into shared
+"""The reading search of docs/method.md, "Readings": its declaration, its expansion into shared
 run settings, and a tiny search run end to end on the test grid."""
 import pandas as pd
 import pytest
@@ -23,7 +23,7 @@ def tiny_cfg(**change):
 def test_the_full_space_of_spec_8():
     cfg = config.load(config.workflow_files([ROOT / "config" / "studies" / "readings.yaml"]))
     readings, assignment, families = config.reading_plan(cfg)
-    # SPEC 8 writes "3 x 2 x 4 x 2 x 2 x 2 x 3 = 1,152": the product is 576
+    # docs/method.md, "Readings" writes "3 x 2 x 4 x 2 x 2 x 2 x 3 = 1,152": the product is 576
     assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 3 == 576
     # 96 PQ and 48 Q(lambda) run settings, the paper variant's among them
     assert len({a["pq"] for a in assignment}) == 96 and len({a["qlambda"] for a in assignment}) == 48

@@ -1,4 +1,4 @@
-"""Bad input, interruption, corruption, determinism and safety (issue 5)."""
+"""Bad input, interruption, corruption, determinism and safety."""
 import json
 import os
 import re

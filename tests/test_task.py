@@ -18,7 +18,7 @@ def sid(i, j, n_theta=100):
     return i * n_theta + j
 
 
-# (i, j, action) -> (next, reward), worked out by hand from SPEC section 1
+# (i, j, action) -> (next, reward), worked out by hand from docs/method.md, "The task"
 @pytest.mark.parametrize("i, j, a, nxt, reward", [
     # turn left at (102.5 cm, 10.5 deg): theta' = 5.5 -> bin (20, 55)
     (20, 60, 2, sid(20, 55), 0.0),

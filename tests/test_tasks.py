@@ -1,4 +1,4 @@
-"""The task interface and the standard tasks of the field (issue 17): their
+"""The task interface and the standard tasks of the field: their
 tables against gymnasium's, their ground truths by hand, every learner's
 kernel against its twin on each task, and the greedy policy's return."""
 import math

@@ -1,5 +1,5 @@
 """The whole workflow on config/test.yaml in a temporary folder; the artefacts
-of SPEC section 7 are checked, not just the exit code."""
+of docs/method.md, "Artefacts" are checked, not just the exit code."""
 import numpy as np
 import pandas as pd
 import pytest

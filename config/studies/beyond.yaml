@@ -4,7 +4,7 @@
 # families; each claim names below, under `claims:`, the variants it compares.
 study: beyond
 ablations:
-  baselines:        # beyond the paper (SPEC 3.3): model-based learners beside PQ and Q(lambda)
+  baselines:        # beyond the paper (docs/method.md, Baselines beyond the paper): model-based learners beside PQ and Q(lambda)
     algos: [q, dyna_q, psweep]
     reference: [pq, qlambda]
     variants:

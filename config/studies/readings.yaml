@@ -1,4 +1,4 @@
-# The reading search (docs/method.md, "Readings"): the paper's open choices,
+# The reading search (docs/method.md, Readings): the paper's open choices,
 # each a decision whose options set config paths; 3 x 2 x 4 x 2 x 2 x 2 x 3 =
 # 576 readings over 96 PQ and 48 Q(lambda) run settings per regime and seed
 # (a decision a learner ignores shares its runs).  The first option of each

@@ -135,7 +135,7 @@ def check_metrics(root, the_plan, audit):
         rel = source.path()
         try:
             if source.variant not in truths:
-                truths[source.variant] = artefacts.load_npz(root / layout.truth_path(source.variant), TRUTH_KEYS)
+                truths[source.variant] = artefacts.load_npz(root / the_plan.truth_path(source.variant), TRUTH_KEYS)
             run = artefacts.load_npz(root / rel, RUN_KEYS)
             spec = read_params(root / rel)
         except artefacts.ArtefactError as e:
@@ -192,7 +192,7 @@ def check_reruns(root, the_plan, expected, n_random, named, seed, audit):
                 failures.append(f"{rel}: not a run of the config")
                 continue
             out = Path(tmp) / "run.npz"
-            learn(root / layout.truth_path(run.variant), out, the_plan.run_spec(run), log=open("/dev/null", "w"))
+            learn(root / the_plan.truth_path(run.variant), out, the_plan.run_spec(run), log=open("/dev/null", "w"))
             if fingerprint(out) != fingerprint(root / rel):
                 failures.append(f"{rel}: rerun from scratch differs from the cached run")
     audit.add("runs recomputed from scratch", len(chosen), failures)

@@ -3,6 +3,8 @@
     pqrep validate [CONFIG ...]        check what `snakemake --configfile CONFIG ...` runs:
                                        the variants and runs it makes
     pqrep audit [RESULTS] [--config CONFIG] [--rerun N] [--run VARIANT/REGIME/ALGO/seedK]
+    pqrep docs [RESULTS] [--docs DOCS] [--readme README]
+                                       copy what `make all` measured into docs/ and the README
 
 Bad input gets one line naming the field or file, and exit status 2; a failed
 audit exits 1.
@@ -31,6 +33,13 @@ def audit(args):
     return 0 if result.ok else 1
 
 
+def docs(args):
+    from pqrep.docs import make_docs
+    written = make_docs(args.results, args.docs, args.readme)
+    print(f"pqrep docs: {len(written)} files from {args.results}")
+    return 0
+
+
 def parser():
     p = argparse.ArgumentParser(prog="pqrep", description="PQ-learning replication tools")
     sub = p.add_subparsers(dest="command", required=True)
@@ -47,6 +56,11 @@ def parser():
                    help="recompute this run (repeatable)")
     a.add_argument("--seed", type=int, default=0, help="seed of the random pick of --rerun")
     a.set_defaults(func=audit)
+    d = sub.add_parser("docs", help="copy the figures and tables the docs show from a results/ folder")
+    d.add_argument("results", nargs="?", default="results")
+    d.add_argument("--docs", default="docs")
+    d.add_argument("--readme", default="README.md")
+    d.set_defaults(func=docs)
     return p
 
 

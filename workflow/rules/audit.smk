@@ -1,4 +1,4 @@
-# The manifest of every artefact (docs/method.md, "Artefacts"), and `pqrep
+# The manifest of every artefact (docs/method.md, Artefacts), and `pqrep
 # audit` as a rule (`snakemake audit`; not part of `all`).
 from pqrep.layout import truth_path
 from pqrep.provenance import provenance_path

@@ -1,4 +1,4 @@
-# The claims table (docs/method.md, "Claims"): the paper's claims, and those
+# The claims table (docs/method.md, Claims): the paper's claims, and those
 # of every study the config runs, beside what was measured.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy

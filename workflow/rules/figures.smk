@@ -1,4 +1,4 @@
-# The paper's figures (docs/method.md, "Figures"): one rule per figure, drawn
+# The paper's figures (docs/method.md, Figures): one rule per figure, drawn
 # from the tables (curves) or the snapshots (maps) only.  Restyling one
 # figure reruns that rule alone.
 from pqrep.layout import PAPER, truth_path

@@ -1,5 +1,5 @@
 # Policy iteration on the known transition table, per variant (equation 2
-# of the paper; docs/method.md, "Ground truth").  Cacheable between workflows
+# of the paper; docs/method.md, Ground truth).  Cacheable between workflows
 # (`--cache`, SNAKEMAKE_OUTPUT_CACHE): the key is the task, gamma and code,
 # not the variant's name.  Its .npz carries its own parameters, so it needs no
 # separate provenance record.

@@ -1,5 +1,5 @@
 # One learning run per (variant, regime, algo, seed) that the plan computes
-# (docs/method.md, "Learners" and "Metrics"), and its metrics, measured on
+# (docs/method.md, Learners and "Metrics"), and its metrics, measured on
 # the snapshots while they are in memory.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.plan import Run
@@ -11,7 +11,7 @@ learn_stage = lazy("learn")
 
 rule learn:
     input:
-        truth="results/ground_truth/{variant}.npz",
+        truth=lambda w: PLAN.truth_path(w.variant),
     output:
         run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
         table="results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",

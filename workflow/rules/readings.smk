@@ -1,4 +1,4 @@
-# The reading search (docs/method.md, "Readings"), when the config declares
+# The reading search (docs/method.md, Readings), when the config declares
 # one: every reading judged on claims 1 to 6 from the summary, by the claims
 # table's own rules; its run settings are the ablation families readings_pq
 # and readings_qlambda (pqrep.workflow.config.reading_plan).

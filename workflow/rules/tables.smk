@@ -1,5 +1,5 @@
 # Every run's metrics (written by its learn job) in long form, and over seeds
-# (docs/method.md, "Metrics").  A run shared by several variants is read
+# (docs/method.md, Metrics).  A run shared by several variants is read
 # once for each, under each one's name.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy

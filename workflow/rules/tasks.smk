@@ -1,7 +1,6 @@
 # The learners on standard tasks of the field: every variant whose task is
 # not the robot's is set beside the paper's robot in one table, its rows of
 # the claims table and two figures.
-from pqrep.layout import truth_path
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
 from pqrep.workflow.stages.jobs import job
@@ -17,7 +16,7 @@ if PLAN.task_variants:
         localrule: True
         input:
             summary="results/tables/summary.csv",
-            truths=[truth_path(v["variant"]) for v in PLAN.tasks_spec()],
+            truths=[PLAN.truth_path(v["variant"]) for v in PLAN.tasks_spec()],
         output:
             table=report("results/tables/tasks.csv", caption="../report/tasks.rst", category="Study: tasks",
                          labels={"shows": "2 every task side by side"}),

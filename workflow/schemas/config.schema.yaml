@@ -1,1 +1,219 @@
-../../src/pqrep/workflow/schemas/config.schema.yaml
+# The configuration of a replication (config/config.yaml).  Validated at the
+# start of every workflow run and by the `pqrep` console script; the defaults
+# below are filled in.  Every value is explained in docs/REPLICATION.md.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+type: object
+additionalProperties: false
+properties:
+  task:
+    description: the task; the robot of docs/method.md, The task unless `name` says another
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      name: {type: string, description: "robot (the default), frozenlake, cliffwalking, taxi or mountaincar (pqrep.gym_tasks)"}
+      slippery: {type: boolean, description: "frozenlake: its is_slippery"}
+      position_bin: {type: number, exclusiveMinimum: 0, description: "mountaincar: position bin; must divide 1.8"}
+      velocity_bin: {type: number, exclusiveMinimum: 0, description: "mountaincar: velocity bin; must divide 0.14"}
+      d_bin: {type: number, exclusiveMinimum: 0, default: 5, description: "distance bin in cm; must divide 500"}
+      theta_bin: {type: number, exclusiveMinimum: 0, default: 1, description: "angle bin in degrees; must divide 100"}
+      max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
+      dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
+      slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
+      start: {enum: [states, ground], default: states, description: "start states: uniform over the non-terminal states (docs/method.md, The task), or robot and goal uniform on the 5 m x 5 m ground (docs/method.md, Readings)"}
+  ground_truth:
+    description: the ground truth of docs/method.md, Ground truth
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      require_positive: {type: boolean, default: true, description: "refuse a noise-free task with a non-terminal state whose V* <= 0 (the paper's second assumption); finer grids than the paper's have such doomed states"}
+  gamma: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "discount rate, ground truth and learners"}
+  learners:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      pq:
+        description: PQ-learning (docs/method.md, PQ-learning); also used by pq_sp and pq_tp
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          beta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "distance factor of the reducing factor, per bin"}
+          threshold: {type: number, exclusiveMinimum: 0, default: 0.001}
+          spatial: {type: boolean, default: true}
+          temporal: {type: boolean, default: true}
+      qlambda:
+        description: Watkins's Q(lambda) (docs/method.md, Q(lambda))
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          lambda: {type: number, minimum: 0, maximum: 1, default: 0.9}
+          trace: {enum: [replacing, accumulating], default: replacing}
+          naive: {type: boolean, default: false}
+      dyna_q:
+        description: Dyna-Q, Sutton & Barto (2018) 8.2 (docs/method.md, Baselines beyond the paper)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          n: {type: integer, minimum: 1, default: 10, description: "planning updates per real step"}
+      psweep:
+        description: prioritized sweeping, Sutton & Barto (2018) 8.4 (docs/method.md, Baselines beyond the paper)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+          n: {anyOf: [{type: integer, minimum: 1}, {const: .inf}], default: 10, description: "backups per real step; .inf: until the queue is empty"}
+          threshold: {type: number, exclusiveMinimum: 0, default: 0.001}
+  regimes:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      self:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          epsilon: {type: number, minimum: 0, maximum: 1, default: 0.8}
+          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the greedy one, or of all four (docs/method.md, Readings)"}
+      directed:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          epsilon: {type: number, minimum: 0, maximum: 1, default: 0.4}
+          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the teacher's, or of all four (docs/method.md, Readings)"}
+  run:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      algos:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+        default: [pq, qlambda]
+      regimes:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [self, directed]}
+        default: [self, directed]
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [0, 1, 2, 3, 4]
+      episodes: {type: integer, minimum: 1, default: 5120}
+      checkpoints:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+        default: [10, 20, 40, 80, 160, 320, 640, 1280, 2560, 5120]
+  maps:
+    description: figure 6, drawn from one seed's snapshots
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seed: {type: integer, minimum: 0, default: 0}
+      self_episode: {type: integer, minimum: 1, default: 5120}
+      directed_episode: {type: integer, minimum: 1, default: 160}
+  bootstrap:
+    description: the 95% confidence interval over seeds (scipy.stats.bootstrap)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
+      resamples: {type: integer, minimum: 100, default: 10000}
+      method: {enum: [percentile, basic, BCa], default: percentile}
+      seed: {type: integer, minimum: 0, default: 0}
+  readings:
+    description: "a reading search (docs/method.md, Readings): decisions with named options, each option the config paths it sets; see pqrep.readings"
+    type: object
+    additionalProperties: false
+    required: [decisions]
+    properties:
+      study:
+        description: "the study the search belongs to (set from the file that declares it)"
+        type: string
+      decisions:
+        type: object
+        additionalProperties: {type: object, additionalProperties: {type: object}}
+      measures:
+        type: object
+        additionalProperties: {type: object, additionalProperties: {enum: [value_error, value_error_v, value_error_greedy, value_error_all]}}
+      exclude:
+        type: array
+        items: {type: object}
+  claims:
+    description: "the claims beyond the paper that the config's studies judge (7 to 13), each with the variants it compares"
+    type: object
+    default: {}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        variant: {type: string}
+        variants: {type: array, minItems: 2, uniqueItems: true, items: {type: string}}
+  study: {type: string, description: "the name of the study this file's families and reading search belong to (default: the file's name)"}
+  audit_rerun: {type: integer, minimum: 0, default: 2, description: "runs that `snakemake audit` recomputes from scratch"}
+  ablations:
+    description: "families of variants; each variant overrides parameters by dotted path"
+    type: object
+    default: {}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [variants]
+      properties:
+        study:
+          description: "the study the family belongs to (set from the file that declares it)"
+          type: string
+        algos:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+        regimes:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [self, directed]}
+        seeds:
+          description: "the family's seeds (default: run.seeds)"
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: integer, minimum: 0}
+        reference:
+          description: "the paper variant's learners drawn beside the family (default: those it varies)"
+          type: array
+          uniqueItems: true
+          items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+        metrics:
+          description: "the metrics of the family's figure against episodes (default: pct_learned, value_error, acc_semi)"
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [pct_learned, value_error, value_error_all, acc_optimal, acc_semi, value_error_v, value_error_greedy, return_gap]}
+        compute_metric:
+          description: "the metric of the family's figure against compute (default: value_error)"
+          enum: [pct_learned, value_error, value_error_all, acc_optimal, acc_semi, value_error_v, value_error_greedy, return_gap]
+        variants:
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: object

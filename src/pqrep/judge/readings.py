@@ -1,4 +1,4 @@
-"""Claims 1 to 6 judged under every reading of a search (SPEC 8), by the
+"""Claims 1 to 6 judged under every reading of a search (docs/method.md, "Readings"), by the
 claims table's own functions, and what decides them.
 
 A reading's summary is the rows of the variants its learners read, labelled as

@@ -16,7 +16,7 @@ ALGOS = {
     "psweep": ("psweep", {}),
 }
 
-# SPEC section 3; config/config.yaml repeats them
+# docs/method.md, "Learners"; config/config.yaml repeats them
 DEFAULTS = {
     "pq": {"alpha": 0.5, "gamma": 0.9, "beta": 0.2, "threshold": 1e-3,
            "spatial": True, "temporal": True},

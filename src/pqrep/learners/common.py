@@ -1,5 +1,5 @@
 """Pieces every learner kernel shares: the random stream, the behaviour policy
-of the two regimes (SPEC 3.4), the start state, the counted write of a Q value.
+of the two regimes (docs/method.md, "Regimes"), the start state, the counted write of a Q value.
 
 All are numba functions on plain arrays.  The random stream is splitmix64 on
 a one-element uint64 array, so a run's whole state lives in arrays that the
@@ -19,13 +19,13 @@ SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
 N_COUNTERS = 3
 SLIP, CONTINUOUS, D_BIN, THETA_BIN, N_D, N_THETA, GROUND_START = range(7)  # slots of Task.world()
-# a flag of the regime code: explore among all four actions (SPEC 8, explore
+# a flag of the regime code: explore among all four actions (docs/method.md, "Readings", explore
 # "any"), not only the three other than the greedy or the teacher's
 EXPLORE_ANY = 2
 
 numba_cache.use_keyed_cache()  # before the first njit(cache=True) below
 
-# the task's own dynamics (SPEC section 1), compiled: one implementation for the
+# the task's own dynamics (docs/method.md, "The task"), compiled: one implementation for the
 # transition table and for the continuous simulation, and pqrep.tasks.task (read by
 # the Snakefile and the config checks) stays free of numba
 move = njit(cache=True, inline="always")(task.move)
@@ -159,10 +159,10 @@ def greedy_random(Q, s, rng):
 
 @njit(cache=True, inline="always")
 def behaviour_action(Q, s, regime, epsilon, teacher, rng):
-    """SPEC 3.4: with probability 1 - epsilon the greedy action (the learner's
+    """docs/method.md, "Regimes": with probability 1 - epsilon the greedy action (the learner's
     own in `self`, the teacher's pi*(s) in `directed`), otherwise one of the
     other actions uniformly: draw u; if u >= 1 - epsilon, draw k among
-    the others (among all actions with the EXPLORE_ANY flag, SPEC 8).  Selects,
+    the others (among all actions with the EXPLORE_ANY flag, docs/method.md, "Readings").  Selects,
     not branches (see peek)."""
     if regime & DIRECTED:
         g = teacher[s]
@@ -195,8 +195,8 @@ def write(Q, s, a, new, positive, counters):
 def episode_start(ep, starts, terminal, world, rng, script_starts, script_offsets, max_steps):
     """(start state, length cap, true d, true theta) of episode ep: scripted
     when a script is given; else uniform over the task's start states (the
-    robot's: the non-terminal states, SPEC 1, the true situation uniform in
-    its bin) or drawn on the ground (SPEC 8)."""
+    robot's: the non-terminal states, docs/method.md, "The task", the true situation uniform in
+    its bin) or drawn on the ground (docs/method.md, "Readings")."""
     if script_starts.shape[0] > 0:
         s = script_starts[ep]
         d, theta = start_situation(s, world, rng)
@@ -211,7 +211,7 @@ def episode_start(ep, starts, terminal, world, rng, script_starts, script_offset
 
 @njit(cache=True, inline="always")
 def ground_start(terminal, world, rng):
-    """SPEC 8's start: robot and goal each uniform on the GROUND x GROUND cm
+    """the readings of docs/method.md start: robot and goal each uniform on the GROUND x GROUND cm
     square, the body heading uniform in [0, 360) degrees; d is their distance,
     theta the goal's bearing from the heading in (-180, 180], positive to the
     left.  Drawn again (five draws each time) until d < 500, |theta| < 50, it
@@ -231,7 +231,7 @@ def ground_start(terminal, world, rng):
 
 @njit(cache=True, inline="always")
 def bin_of(d, theta, world):
-    """The grid state of a continuous situation inside the grid (SPEC 1)."""
+    """The grid state of a continuous situation inside the grid (docs/method.md, "The task")."""
     n_d, n_theta = np.int64(world[N_D]), np.int64(world[N_THETA])
     i = min(np.int64(np.floor(d / world[D_BIN])), n_d - 1)
     j = min(np.int64(np.floor((theta + THETA_MAX) / world[THETA_BIN])), n_theta - 1)

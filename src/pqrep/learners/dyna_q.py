@@ -1,4 +1,4 @@
-"""Dyna-Q, Sutton & Barto (2018) section 8.2 (SPEC 3.3), deterministic model.
+"""Dyna-Q, Sutton & Barto (2018) section 8.2 (docs/method.md, "Baselines beyond the paper"), deterministic model.
 
 Every real step: one-step Q-learning (eq. 1), the model remembers (r, s') for
 (s, a), then n planning updates, each on a previously observed state chosen

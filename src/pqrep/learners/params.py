@@ -55,7 +55,7 @@ def learner_params(algo, given):
     return p
 
 
-EXPLORES = ("others", "any")  # SPEC 8: explore among the other three actions, or all four
+EXPLORES = ("others", "any")  # docs/method.md, "Readings": explore among the other three actions, or all four
 
 
 def regime_params(regime, epsilon, explore="others"):

@@ -1,4 +1,4 @@
-"""PQ-learning, section 2.2 of the paper (figures 1-3; SPEC 3.1).
+"""PQ-learning, section 2.2 of the paper (figures 1-3; docs/method.md, "PQ-learning").
 
 At every real step: the one-step Q-learning update (eq. 1), the experience is
 remembered as a predecessor of the next state, then a FIFO queue of
@@ -85,7 +85,7 @@ def reducing_factor(beta, dist):
 # SEGMENT cells and its segment columns into tiles of SEGMENT rows, and the
 # minimum of each segment and each tile is kept current on every write: a
 # segment (a tile) where even its largest reducing factor times Q(u, b) cannot
-# beat its minimum promotes nothing and is skipped whole (issue 15).  The scan
+# beat its minimum promotes nothing and is skipped whole.  The scan
 # still goes row by row, left to right, so it promotes what fig. 1 promotes in
 # fig. 1's order.  Every write of Q in PQ goes through `set_promotable`.
 SEGMENT = 16  # cells; a power of two, so a cell's segment is cell >> SHIFT

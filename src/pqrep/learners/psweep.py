@@ -1,5 +1,5 @@
 """Prioritized sweeping, Moore & Atkeson (1993); Sutton & Barto (2018)
-section 8.4, deterministic model (SPEC 3.3).
+section 8.4, deterministic model (docs/method.md, "Baselines beyond the paper").
 
 Every real step: the model remembers (r, s') for (s, a) and (s, a) as a
 predecessor of s'; (s, a) enters the priority queue with priority

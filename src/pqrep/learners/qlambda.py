@@ -1,4 +1,4 @@
-"""Watkins's Q(lambda), the paper's baseline (reference [4]; SPEC 3.2).
+"""Watkins's Q(lambda), the paper's baseline (reference [4]; docs/method.md, "Q(lambda)").
 
 Sutton & Barto (1998), figure 7.14, with replacing traces (section 7.8: the
 trace of the taken pair is set to 1 and those of the state's other actions to 0).

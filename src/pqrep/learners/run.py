@@ -1,5 +1,5 @@
 """One learning run: a learner, a regime and a seed over the checkpoint
-schedule (SPEC 3.4), returning the Q snapshots and cumulative counters."""
+schedule (docs/method.md, "Regimes"), returning the Q snapshots and cumulative counters."""
 import time
 
 import numpy as np

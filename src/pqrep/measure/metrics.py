@@ -1,4 +1,4 @@
-"""The paper's measures of a learned Q table (SPEC section 4)."""
+"""The paper's measures of a learned Q table (docs/method.md, "Metrics")."""
 import numpy as np
 
 METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
@@ -31,7 +31,7 @@ def snapshot_metrics(Q, Q_true, V_true, terminal, table=None):
     a_hat = Q.argmax(axis=2)  # ties to the lowest index
     q_chosen = np.take_along_axis(Q_true[None], a_hat[:, :, None], axis=2)[:, :, 0]  # Q*(s, a_hat)
     n_learned, n_states = learned.sum(axis=1), int(N.sum())
-    # SPEC 8's other readings of "the averaged value error", over learned states:
+    # the readings of docs/method.md other readings of "the averaged value error", over learned states:
     # of V (where V* > 0), and of Q at the greedy action (where Q*(s, a_hat) > 0)
     v_rel = np.abs(V_hat - V_true) / np.where(V_true > 0, V_true, np.nan)
     q_hat = np.take_along_axis(Q, a_hat[:, :, None], axis=2)[:, :, 0]  # Q(s, a_hat)
@@ -48,7 +48,7 @@ def snapshot_metrics(Q, Q_true, V_true, terminal, table=None):
     }
 
 
-# --- the greedy policy's return (issue 17) ------------------------------------
+# --- the greedy policy's return ------------------------------------
 
 def return_table(truth, slip, gamma, horizon):
     """What return_gap needs, from a ground truth's arrays (stages.TRUTH_KEYS)."""

@@ -1,4 +1,4 @@
-"""How a learner's cost grows with the number of states (issue 7, scale),
+"""How a learner's cost grows with the number of states (scale),
 from summary.csv: at the last checkpoint its CPU seconds and memory (the
 bytes of its arrays in use, `memory_bytes`), the first checkpoint at which
 the mean share of learned states reaches 90%, and the exponent k of

@@ -6,8 +6,8 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
-from pqrep.plots.style import (COLORS, LABELS, MANY, METRIC_LABELS, legend_below, log2_episodes, log_x,
-                               scale_of, span_episodes, subplots)
+from pqrep.plots.style import (COLORS, LABELS, MANY, METRIC_LABELS, METRIC_TITLES, REGIME_TITLES, legend_below,
+                               log2_episodes, log_x, paper_targets, scale_of, span_episodes, subplots)
 
 CURVE_KEYS = ["variant", "regime", "algo", "metric"]
 
@@ -83,8 +83,10 @@ def line_handles(lines, lw=1.0):
     return [Line2D([], [], color=color, linestyle=style, lw=lw, label=label) for _, _, color, style, label in lines]
 
 
-def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds):
-    """One axes: a curve per (algo, metric); several metrics get line styles."""
+def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds, targets=None):
+    """One axes: a curve per (algo, metric); several metrics get line styles;
+    the episode axis ticked at the checkpoints; `targets`: the paper's stated
+    targets (see style.paper_targets), in percent."""
     fig, ax = subplots(figsize=(7.2, 3.8))
     summary, long = summary_curves(summary, [variant], [regime]), by_curve(long, [variant], [regime])
     styles = ["-", "--", ":", "-."]
@@ -96,14 +98,20 @@ def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds
                                  "semi-optimal" if metric == "acc_semi" else metric)
             curve(ax, summary, long, variant, regime, algo, metric, label,
                   COLORS.get(algo), styles[m % len(styles)])
-    log2_episodes(ax)
+    log2_episodes(ax, ticks=checkpoints(summary))
     ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
+    paper_targets(ax, targets or {})
     ax.set_title(title, fontsize=10)
     # beside the axes, never over a curve
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=8, frameon=False,
               title=f"mean of {n_seeds} seeds, 95% CI", title_fontsize=7, alignment="left")
     fig.tight_layout()
     return fig
+
+
+def checkpoints(summary):
+    """The episodes the curves of summary_curves are measured at."""
+    return sorted({int(e) for s in summary.values() for e in s["episode"]})
 
 
 def ablation_figure(summary, long, curves, regimes, metrics, title):
@@ -131,7 +139,7 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
                 else:
                     color = cmap(0.9 * v / max(1, len(variants) - 1))
                     style = styles[algos.index(algo) % len(styles)]
-                label = f"{variant} {LABELS.get(algo, algo)}"
+                label = f"{LABELS.get(algo, algo)}, {variant}"
                 if detail:
                     curve(ax, summary, long, variant, regime, algo, metric, label, color, style)
                 else:
@@ -141,9 +149,9 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
             if lines:
                 many_curves(ax, lines)
                 handles = handles or line_handles(lines)
-            log2_episodes(ax)
+            log2_episodes(ax, ticks=checkpoints(summary))
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
-            ax.set_title(f"{regime}: {metric}", fontsize=9)
+            ax.set_title(f"{REGIME_TITLES.get(regime, regime)}: {METRIC_TITLES.get(metric, metric)}", fontsize=9)
     legend_below(fig, axes, title, handles)
     return fig
 
@@ -173,7 +181,7 @@ def sweep_figure(summary, points, regimes, metrics, parameter, title):
                 ax.plot(xs, ys, marker="o", ms=4, color=COLORS.get(algo), label=LABELS.get(algo, algo))
             ax.set_xlabel(parameter)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
-            ax.set_title(f"{regime}, episode {int(episode)}", fontsize=9)
+            ax.set_title(f"{REGIME_TITLES.get(regime, regime)}, episode {int(episode):,}", fontsize=9)
             ax.grid(True, alpha=0.3)
     legend_below(fig, axes, title)
     return fig
@@ -200,7 +208,7 @@ def compute_figure(summary, curves, regimes, metric, title):
                 y = summary_of(summary, variant, regime, algo, metric)
                 xs = y["episode"] if x == "episode" else summary_of(summary, variant, regime, algo, x)["mean"]
                 color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
-                label = f"{LABELS.get(algo, algo)} ({variant})"
+                label = f"{LABELS.get(algo, algo)}, {variant}"
                 if detail:
                     ax.fill_between(xs, k * y["ci_low"], k * y["ci_high"], color=color, alpha=0.15, lw=0)
                     ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3, label=label)
@@ -209,10 +217,14 @@ def compute_figure(summary, curves, regimes, metric, title):
             if lines:
                 many_curves(ax, lines, lw=0.8)
                 handles = handles or line_handles(lines, lw=0.8)
-            log_x(ax, 2 if x == "episode" else 10)
-            ax.set_xlabel(xlabel)
+            if x == "episode":
+                log2_episodes(ax, xlabel, ticks=checkpoints(summary))
+            else:
+                log_x(ax, 10)
+                ax.set_xlabel(xlabel)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.grid(True, alpha=0.3)
-            ax.set_title(regime, fontsize=9)
+            ax.set_title(f"{REGIME_TITLES.get(regime, regime)}: {METRIC_TITLES.get(metric, metric)} "
+                         f"against {xlabel}", fontsize=9)
     legend_below(fig, axes, title, handles)
     return fig

@@ -2,18 +2,18 @@
 import matplotlib
 from matplotlib import ticker
 
-from pqrep.plots.style import COLORS, LABELS, log_x, subplots
+from pqrep.plots.style import COLORS, LABELS, REGIME_TITLES, log_x, subplots
 
 SCALE = {"cpu_seconds": "CPU seconds per run", "memory_mb": "memory in use (MB)",
          "episodes_to_90": "episodes to 90% learned states"}
 
 
 def scale_figure(table, title):
-    """Issue 7, scale: CPU seconds, memory and episodes to 90% learned states
+    """CPU seconds, memory and episodes to 90% learned states
     (columns) against the number of states, one row per regime, log-log; the
     legend gives each learner's fitted exponents (see pqrep.measure.scale)."""
     regimes = list(dict.fromkeys(table.regime))
-    fig, axes = subplots(len(regimes), len(SCALE), figsize=(4.6 * len(SCALE), 3.4 * len(regimes)),
+    fig, axes = subplots(len(regimes), len(SCALE), figsize=(4.6 * len(SCALE), 4.2 * len(regimes)),
                          squeeze=False)
     for r, regime in enumerate(regimes):
         rows = table[table.regime == regime]
@@ -36,9 +36,9 @@ def scale_figure(table, title):
             ax.yaxis.set_minor_locator(ticker.NullLocator())
             ax.set_xlabel("states")
             ax.set_ylabel(label)
-            ax.set_title(f"{regime}", fontsize=9)
+            ax.set_title(f"{REGIME_TITLES.get(regime, regime)}: {label}", fontsize=9)
             ax.grid(True, which="major", alpha=0.3)
-            ax.legend(loc="upper left", fontsize=6)
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), fontsize=6, frameon=False, ncol=2)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig

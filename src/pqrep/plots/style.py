@@ -26,7 +26,15 @@ METRIC_LABELS = {
     "acc_semi": "prediction accuracy (%)",
     "return_gap": "greedy return below the optimum (%)",
 }
-PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi", "return_gap"}
+PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi", "return_gap",
+           "value_error_v", "value_error_greedy"}
+# a panel's title in words
+METRIC_TITLES = {"pct_learned": "states learned", "value_error": "value error",
+                 "value_error_all": "value error, all states", "value_error_v": "value error of V",
+                 "value_error_greedy": "value error at the greedy action", "acc_optimal": "optimal accuracy",
+                 "acc_semi": "semi-optimal accuracy", "return_gap": "greedy return below the optimum"}
+REGIME_TITLES = {"self": "self-learning", "directed": "directed learning"}
+TARGET_STYLE = {"color": "0.35", "ls": "--", "lw": 0.9, "zorder": 1}  # the paper's stated targets
 
 
 def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
@@ -76,10 +84,33 @@ def log_x(ax, base):
     ax.xaxis.set_minor_locator(ticker.NullLocator())  # unlabelled minor ticks: drawing time
 
 
-def log2_episodes(ax, xlabel="learning episodes"):
+def log2_episodes(ax, xlabel="learning episodes", ticks=None):
+    """A log2 episode axis; ticked at `ticks` (the checkpoints) when given."""
     log_x(ax, 2)
+    if ticks is not None and len(ticks):
+        ax.set_xticks(list(ticks))
+        ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:,.0f}"))
+        ax.tick_params(axis="x", labelsize=7)
     ax.set_xlabel(xlabel)
     ax.grid(True, which="major", alpha=0.3)
+
+
+def paper_targets(ax, targets):
+    """The paper's stated targets: dashed vertical lines at episodes and
+    horizontal ones at levels (in the axis' units), each named beside it;
+    the y range is widened to hold every level."""
+    for episode, label in targets.get("episodes", []):
+        ax.axvline(episode, **TARGET_STYLE)
+        ax.annotate(label, (episode, 1), xycoords=("data", "axes fraction"), xytext=(3, -3),
+                    textcoords="offset points", fontsize=7, color="0.25", va="top", rotation=90)
+    for level, label in targets.get("levels", []):
+        ax.axhline(level, **TARGET_STYLE)
+        ax.annotate(label, (0, level), xycoords=("axes fraction", "data"), xytext=(3, 2),
+                    textcoords="offset points", fontsize=7, color="0.25", va="bottom")
+    levels = [level for level, _ in targets.get("levels", [])]
+    if levels:
+        low, high = ax.get_ylim()
+        ax.set_ylim(min(low, 0, *levels), max(high, *levels))
 
 
 

@@ -3,11 +3,14 @@ against the best baseline in episodes and backups."""
 import numpy as np
 
 from pqrep.plots.curves import summary_curves
-from pqrep.plots.style import COLORS, LABELS, log2_episodes, scale_of, span_episodes, subplots
+from pqrep.plots.style import COLORS, LABELS, REGIME_TITLES, log2_episodes, scale_of, span_episodes, subplots
+
 
 def tasks_figure(summary, frame):
-    """Issue 17: the greedy policy's return gap against episodes, one column
-    per task, one row per regime, a curve per learner; the 5% line dashed."""
+    """The greedy policy's return gap against episodes, one column per task,
+    one row per regime, a curve per learner with its 95% interval over
+    seeds, PQ drawn on top; the 5% line dashed.  The gap is never negative:
+    the axis starts at 0 (a gap of -1e-16 from rounding is drawn as 0)."""
     from pqrep.judge.tasks import WITHIN
     tasks = list(dict.fromkeys(zip(frame.task, frame.variant)))
     regimes = list(dict.fromkeys(frame.regime))
@@ -21,13 +24,17 @@ def tasks_figure(summary, frame):
             for algo in algos:
                 if (variant, regime, algo, "return_gap") in rows:
                     s = rows[(variant, regime, algo, "return_gap")]
-                    ax.plot(s["episode"], scale_of("return_gap") * s["mean"], color=COLORS.get(algo), lw=1.0,
-                            label=LABELS.get(algo, algo))
+                    k, z = scale_of("return_gap"), 4 if algo == "pq" else 2
+                    ax.fill_between(s["episode"], np.clip(k * s["ci_low"], 0, None), np.clip(k * s["ci_high"], 0, None),
+                                    color=COLORS.get(algo), alpha=0.15, lw=0, zorder=z - 1)
+                    ax.plot(s["episode"], np.clip(k * s["mean"], 0, None), color=COLORS.get(algo),
+                            lw=1.6 if algo == "pq" else 1.0, label=LABELS.get(algo, algo), zorder=z)
                     span_episodes(ax, s["episode"])
-            ax.axhline(100 * WITHIN, color="k", ls="--", lw=0.8)
+            ax.axhline(100 * WITHIN, color="k", ls="--", lw=0.8, zorder=5)
             ax.set_yscale("symlog", linthresh=1)
+            ax.set_ylim(bottom=0)
             log2_episodes(ax, "episodes" if r == len(regimes) - 1 else "")
-            ax.set_title(f"{label}, {regime}", fontsize=8)
+            ax.set_title(f"{label}, {REGIME_TITLES.get(regime, regime)}", fontsize=8)
             if c == 0:
                 ax.set_ylabel("return gap (%)", fontsize=8)
     handles = {}
@@ -36,13 +43,14 @@ def tasks_figure(summary, frame):
             handles.setdefault(lab, h)
     fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles),
                fontsize=7, frameon=False)
-    fig.suptitle("Greedy return below the optimum on each task (mean of seeds); dashed: 5%", fontsize=10)
+    fig.suptitle("Greedy return below the optimum on each task (mean of seeds, 95% interval); dashed: 5%",
+                 fontsize=10)
     fig.tight_layout(rect=(0, 0.6 / fig.get_figheight(), 1, 1))
     return fig
 
 
 def tasks_why_figure(frame, verdicts):
-    """Issue 17: episodes (left) and backups (right) until the greedy return
+    """Episodes (left) and backups (right) until the greedy return
     is within 5% of the optimum, PQ against the best baseline, per task and
     regime; a bar that never got there is drawn hatched at the budget, and
     what stands against PQ is written under its task."""

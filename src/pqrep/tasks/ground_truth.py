@@ -1,9 +1,9 @@
-"""Ground truth by policy iteration, equation 2 of the paper (SPEC section 2).
+"""Ground truth by policy iteration, equation 2 of the paper (docs/method.md, "Ground truth").
 
 Value iteration is kept beside it as an independent cross-check: both must
 agree to 1e-8, and every non-terminal state must have V* > 0 (the paper's
 second assumption), which is checked here rather than assumed.  With slip
-(issue 7's noise) the values are expectations, and the assumption, made for
+(the noise) the values are expectations, and the assumption, made for
 the noise-free task, is not required: states near the edge of sight can be
 worth less than 0.
 """

@@ -6,7 +6,7 @@ pip install -e '.[gym]').
     env = gymnasium.make("pqrep/RobotNav-v0")          # the paper's 100 x 100 grid
     env = gymnasium.make("pqrep/RobotNav-v0", d_bin=25, theta_bin=5)
 
-Observations are state ids (SPEC section 1: s = i * n_theta + j); actions
+Observations are state ids (docs/method.md, "The task": s = i * n_theta + j); actions
 0 fwd30, 1 fwd60, 2 left, 3 right.  An episode terminates on success (+1000),
 failure (-1000) or a step into a terminal bin, and is truncated after
 max_steps.  When it ends in an outcome that is no grid state, the observation

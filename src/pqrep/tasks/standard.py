@@ -5,7 +5,7 @@
 - cliffwalking: CliffWalking-v1 (its `P`);
 - taxi: Taxi-v4 (its `P`; one 5 x 5 layer per passenger place and destination);
 - mountaincar: MountainCar-v0 discretised into bins of `position_bin` x
-  `velocity_bin`, the env's own `step` taken from each bin centre (as SPEC
+  `velocity_bin`, the env's own `step` taken from each bin centre (as method.md
   section 1 does for the robot).
 
 gymnasium 1.4 refuses CliffWalking-v0 and Taxi-v3 as deprecated; v1 and v4

@@ -1,4 +1,4 @@
-"""The simulated robot navigation task of section 3.1 (SPEC section 1).
+"""The simulated robot navigation task of section 3.1 (docs/method.md, "The task").
 
 The robot sees two features: `d`, the distance to the goal in cm, and `theta`,
 the pan angle of its head (the bearing of the goal, positive to the left).
@@ -129,7 +129,7 @@ def transition_table(grid):
 @dataclass(frozen=True)
 class Task:
     """The task interface every learner, the ground truth, the regimes and the
-    metrics take (issue 17).  The robot is one instance (`make_task`); the
+    metrics take.  The robot is one instance (`make_task`); the
     standard tasks of pqrep.tasks.standard are others.
 
     A state s is a row of the transition table; `coords[s]` = (layer, i, j)
@@ -147,7 +147,7 @@ class Task:
     max_steps: int
     slip: float = 0.0  # probability of performing one of the other actions
     continuous: bool = False  # the robot's true (d, theta) evolves; the learner sees its bin
-    ground_start: bool = False  # start: robot and goal uniform on the ground (SPEC 8), not uniform states
+    ground_start: bool = False  # start: robot and goal uniform on the ground (docs/method.md, "Readings"), not uniform states
     name: str = "robot"
     layers: int = 1
     coords: np.ndarray = None  # int64 [S, 3]; the robot's: one layer, row-major
@@ -263,11 +263,11 @@ def robot_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="dis
     """The robot's task; with `slip` > 0 the robot performs, with that probability, one
     of the other three actions instead of the chosen one (the paper's named
     limit, section 4: noise in the state transitions).  With dynamics
-    "continuous" the robot's true situation evolves by SPEC section 1 from a
+    "continuous" the robot's true situation evolves by docs/method.md, "The task" from a
     point drawn uniformly in the start bin, and the learner sees only its bin;
     the transition table (and so the ground truth) stays the discrete one.
-    `start`: "states", uniform over the non-terminal states (SPEC 1), or
-    "ground", robot and goal placed on the 5 m x 5 m ground (SPEC 8)."""
+    `start`: "states", uniform over the non-terminal states (docs/method.md, "The task"), or
+    "ground", robot and goal placed on the 5 m x 5 m ground (docs/method.md, "Readings")."""
     if dynamics not in ("discrete", "continuous"):
         raise ValueError(f"dynamics must be discrete or continuous, got {dynamics!r}")
     if start not in STARTS:

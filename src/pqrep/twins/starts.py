@@ -1,4 +1,4 @@
-"""SPEC 8's ground start in plain Python: the twin of learners.common.ground_start."""
+"""the readings of docs/method.md ground start in plain Python: the twin of learners.common.ground_start."""
 import math
 
 from pqrep.tasks.task import GROUND, SUCCESS, THETA_MAX, outcome
@@ -6,7 +6,7 @@ from pqrep.tasks.task import GROUND, SUCCESS, THETA_MAX, outcome
 
 def ground_start_twin(task, stream):
     """(state, d, theta), drawing from `stream` (twins.rng.SplitMix64) in the
-    SPEC's order: robot x, y, goal x, y, heading; again until the situation is
+    method.md's order: robot x, y, goal x, y, heading; again until the situation is
     inside the grid, not a success, and its bin not terminal."""
     g = task.grid
     while True:

@@ -15,6 +15,7 @@ import json
 from dataclasses import dataclass, field
 
 from pqrep import layout
+from pqrep.judge import paper as paper_claims
 from pqrep.layout import PAPER
 from pqrep.learners import ALGOS, family
 from pqrep.learners.params import snapshot_episodes
@@ -29,6 +30,15 @@ CURVES = {
     "fig8": ("directed", ["pct_learned"], "Figure 8. Learning efficiency by directed-learning"),
     "fig9": ("directed", ["value_error"], "Figure 9. Averaged value errors by directed-learning"),
     "fig10": ("directed", ["acc_optimal", "acc_semi"], "Figure 10. Prediction accuracy by directed-learning"),
+}
+# the paper's stated targets on its figures (claims 1 to 3), in percent
+_ERRORS = {"levels": [[100 * paper_claims.PQ_ERROR, "paper: PQ below 8%"],
+                      [100 * sum(paper_claims.QLAMBDA_ERROR) / 2, "paper: Q(λ) around 40%"]]}
+TARGETS = {
+    "fig4": {"episodes": [[100, "paper: PQ has learned most states"], [1000, "paper: Q(λ) about half"]],
+             "levels": [[100 * paper_claims.MOST, "half of the states"]]},
+    "fig5": _ERRORS,
+    "fig9": _ERRORS,
 }
 # ... and figure 6's value maps from the snapshots: rows ground truth, Q(lambda), PQ
 MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
@@ -85,6 +95,7 @@ class Plan:
     runs: list[Run]  # every run a table reads, in order
     source: dict[Run, Run]  # each of those -> the run that computes it
     families: dict[str, Family] = field(default_factory=dict)
+    truth_of: dict[str, str] = field(default_factory=dict)  # variant -> the variant whose ground truth it reads
 
     # --- runs -------------------------------------------------------------
     @property
@@ -104,9 +115,15 @@ class Plan:
 
     @property
     def truths(self) -> list[str]:
-        """The variants whose ground truth some computed run (or the tasks table) reads."""
-        needed = {r.variant for r in self.computed} | set(self.task_variants) | {PAPER}
+        """The variants whose ground truth the workflow computes: those some
+        computed run, the tasks table or figure 6 reads (shared by content too)."""
+        needed = {self.truth_of[r.variant] for r in self.computed}
+        needed |= {self.truth_of[v] for v in [*self.task_variants, PAPER]}
         return [v for v in self.variants if v in needed]
+
+    def truth_path(self, variant: str) -> str:
+        """The ground truth a variant's runs read."""
+        return layout.truth_path(self.truth_of[variant])
 
     @property
     def episodes(self) -> dict[str, list[int]]:
@@ -142,7 +159,8 @@ class Plan:
     def curve_spec(self, fig: str) -> dict:
         regime, metrics, title = CURVES[fig]
         return {"variant": PAPER, "regime": regime, "metrics": metrics, "title": title,
-                "algos": self.paper_run["algos"], "n_seeds": len(self.paper_run["seeds"])}
+                "algos": self.paper_run["algos"], "n_seeds": len(self.paper_run["seeds"]),
+                "targets": TARGETS.get(fig, {})}
 
     def map_runs(self, fig: str) -> list[str]:
         regime = self.maps[fig][0]
@@ -253,17 +271,10 @@ class Plan:
         seed = self.cfg["maps"]["seed"]
         runs = {f"{v}/{r}/{a}": self.source[Run(v, r, a, seed)].path()
                 for chosen in plan["assignment"] for a, v in chosen.items() for r in self.paper_run["regimes"]}
-        truths = {v: layout.truth_path(self.source_variant(v)) for chosen in plan["assignment"]
-                  for v in chosen.values()}
-        return {**plan, "curves": self.curves, "maps": self.maps, "seed": seed,
+        truths = {v: self.truth_path(v) for chosen in plan["assignment"] for v in chosen.values()}
+        return {**plan, "curves": self.curves, "maps": self.maps, "seed": seed, "targets": TARGETS,
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
                 "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
-
-    def source_variant(self, variant: str) -> str:
-        """The variant whose ground truth a variant's computed runs read (its own
-        when any of its runs is computed under its name)."""
-        owners = {self.source[r].variant for r in self.runs if r.variant == variant}
-        return variant if variant in owners or not owners else sorted(owners)[0]
 
     # --- what `snakemake` (rule all) makes ----------------------------------
     def targets(self) -> list[str]:
@@ -345,6 +356,16 @@ def shared_by_content(variants: dict[str, dict], runs: list[Run]) -> dict[Run, R
     return source
 
 
+def shared_truths(variants: dict[str, dict]) -> dict[str, str]:
+    """Each variant -> the first variant with the same ground truth (task,
+    gamma and the V* > 0 check: what the ground truth depends on)."""
+    first, out = {}, {}
+    for name, v in variants.items():
+        key = json.dumps([v["task"], v["gamma"], v["ground_truth"]["require_positive"]], sort_keys=True)
+        out[name] = first.setdefault(key, name)
+    return out
+
+
 def _swept(spec: dict) -> str | None:
     keys = {tuple(o) for o in spec["variants"].values()}
     return keys.pop()[0] if len(keys) == 1 and len(next(iter(keys))) == 1 else None
@@ -361,7 +382,7 @@ def build(cfg: dict) -> Plan:
     families = {name: Family(name, spec.get("study", name), tuple(spec["variants"]), _swept(spec),
                              _changes_resolution(spec))
                 for name, spec in cfg["ablations"].items()}
-    return Plan(cfg, variants, runs, shared_by_content(variants, runs), families)
+    return Plan(cfg, variants, runs, shared_by_content(variants, runs), families, shared_truths(variants))
 
 
 WILDCARDS = {

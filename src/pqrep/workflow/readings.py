@@ -1,4 +1,4 @@
-"""The reading search of SPEC section 8: the paper's open choices declared as
+"""The reading search of docs/method.md, "Readings": the paper's open choices declared as
 decisions with named options, crossed into readings, each judged on claims 1
 to 6 by the claims table's own functions.
 

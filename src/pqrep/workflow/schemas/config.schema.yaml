@@ -6,7 +6,7 @@ type: object
 additionalProperties: false
 properties:
   task:
-    description: the task; the robot of SPEC section 1 unless `name` says another (issue 17)
+    description: the task; the robot of docs/method.md, The task unless `name` says another
     type: object
     additionalProperties: false
     default: {}
@@ -20,9 +20,9 @@ properties:
       max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
       dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
       slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
-      start: {enum: [states, ground], default: states, description: "start states: uniform over the non-terminal states (SPEC 1), or robot and goal uniform on the 5 m x 5 m ground (SPEC 8)"}
+      start: {enum: [states, ground], default: states, description: "start states: uniform over the non-terminal states (docs/method.md, The task), or robot and goal uniform on the 5 m x 5 m ground (docs/method.md, Readings)"}
   ground_truth:
-    description: the ground truth of SPEC section 2
+    description: the ground truth of docs/method.md, Ground truth
     type: object
     additionalProperties: false
     default: {}
@@ -35,7 +35,7 @@ properties:
     default: {}
     properties:
       pq:
-        description: PQ-learning (SPEC 3.1); also used by pq_sp and pq_tp
+        description: PQ-learning (docs/method.md, PQ-learning); also used by pq_sp and pq_tp
         type: object
         additionalProperties: false
         default: {}
@@ -46,7 +46,7 @@ properties:
           spatial: {type: boolean, default: true}
           temporal: {type: boolean, default: true}
       qlambda:
-        description: Watkins's Q(lambda) (SPEC 3.2)
+        description: Watkins's Q(lambda) (docs/method.md, Q(lambda))
         type: object
         additionalProperties: false
         default: {}
@@ -56,7 +56,7 @@ properties:
           trace: {enum: [replacing, accumulating], default: replacing}
           naive: {type: boolean, default: false}
       dyna_q:
-        description: Dyna-Q, Sutton & Barto (2018) 8.2 (SPEC 3.3)
+        description: Dyna-Q, Sutton & Barto (2018) 8.2 (docs/method.md, Baselines beyond the paper)
         type: object
         additionalProperties: false
         default: {}
@@ -64,7 +64,7 @@ properties:
           alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
           n: {type: integer, minimum: 1, default: 10, description: "planning updates per real step"}
       psweep:
-        description: prioritized sweeping, Sutton & Barto (2018) 8.4 (SPEC 3.3)
+        description: prioritized sweeping, Sutton & Barto (2018) 8.4 (docs/method.md, Baselines beyond the paper)
         type: object
         additionalProperties: false
         default: {}
@@ -83,14 +83,14 @@ properties:
         default: {}
         properties:
           epsilon: {type: number, minimum: 0, maximum: 1, default: 0.8}
-          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the greedy one, or of all four (SPEC 8)"}
+          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the greedy one, or of all four (docs/method.md, Readings)"}
       directed:
         type: object
         additionalProperties: false
         default: {}
         properties:
           epsilon: {type: number, minimum: 0, maximum: 1, default: 0.4}
-          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the teacher's, or of all four (SPEC 8)"}
+          explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the teacher's, or of all four (docs/method.md, Readings)"}
   run:
     type: object
     additionalProperties: false
@@ -141,7 +141,7 @@ properties:
       method: {enum: [percentile, basic, BCa], default: percentile}
       seed: {type: integer, minimum: 0, default: 0}
   readings:
-    description: "a reading search (SPEC 8): decisions with named options, each option the config paths it sets; see pqrep.readings"
+    description: "a reading search (docs/method.md, Readings): decisions with named options, each option the config paths it sets; see pqrep.readings"
     type: object
     additionalProperties: false
     required: [decisions]

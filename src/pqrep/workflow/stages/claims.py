@@ -19,4 +19,5 @@ def claims(summary_path, states, declared, out, tasks_paths=(), readings_paths=(
     artefacts.save_csv(out.csv, table)
     artefacts.save_text(out.md, paper_claims.markdown(table))
     artefacts.save_text(out.html, paper_claims.html_page(table, "The paper's claims beside what this replication measured"))
-    artefacts.save_text(out.landing, paper_claims.html(table, ("id", "claim", "verdict", "measured")))
+    landing = ("id", "claim", "verdict", "measured") + (("readings",) if readings is not None else ())
+    artefacts.save_text(out.landing, paper_claims.html(table, landing))

@@ -18,7 +18,7 @@ def curves(summary_path, metrics_path, spec, png, pdf):
     summary, long = load_tables(summary_path, metrics_path)
     with DRAWING:
         fig = curve_plots.curves_figure(summary, long, spec["variant"], spec["regime"], spec["metrics"],
-                                        spec["algos"], spec["title"], spec["n_seeds"])
+                                        spec["algos"], spec["title"], spec["n_seeds"], spec.get("targets"))
         save(fig, png, pdf)
 
 

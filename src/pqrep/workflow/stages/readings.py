@@ -33,7 +33,7 @@ def reading_variants(plan):
 
 
 def readings(summary_path, plan, out):
-    """SPEC 8: every reading judged on claims 1 to 6 (`out.table`), what
+    """docs/method.md, "Readings": every reading judged on claims 1 to 6 (`out.table`), what
     decides them (`out.summary`, `out.md`, `out.shares`) and the run setting
     each learner's runs belong to (`out.variants`).  `plan`: readings, assignment (see
     config.reading_plan), run_decisions, decisions (all, measures last),

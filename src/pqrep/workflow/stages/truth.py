@@ -54,7 +54,7 @@ def load_truth(path, task_params):
     """The ground truth and the task it belongs to; refuses a stale or foreign file.
     The learn jobs of a workflow share one process and a sweep's runs mostly
     one ground truth (its variants change the learners): a truth is read once
-    per content, known by the fingerprint its writer left (issue 15: reading
+    per content, known by the fingerprint its writer left (reading
     it was half of a test-grid run's time).  Read-only, since it is shared."""
     try:
         key = (provenance.fingerprint(path), json.dumps(task_params, sort_keys=True))

@@ -1,0 +1,157 @@
+"""The plan (pqrep.workflow.plan) and the code versions (pqrep.workflow.code):
+what the rules are given, and which jobs an edit of the library reruns."""
+import os
+import re
+import shutil
+import subprocess
+
+import pytest
+
+from pqrep.workflow import code, config, plan
+from pqrep.workflow.plan import Run
+
+from workflow_helpers import ENV, ROOT, SNAKEMAKE, TEST_CONFIG
+
+
+@pytest.fixture(scope="module")
+def test_plan():
+    return plan.build(config.load([config.DEFAULT_FILE, TEST_CONFIG]))
+
+
+def test_runs_and_their_sources(test_plan):
+    # paper 8, beta 4, baselines 6, noise 4, continuous 2, scale 2 x 2
+    assert len(test_plan.runs) == 28 and len(test_plan.computed) == 26
+    # scale_x1 has the paper's setting: its runs are the paper's, its rows its own
+    x1 = Run("scale_x1", "directed", "pq", 0)
+    assert x1 in test_plan.runs and test_plan.source[x1] == Run("paper", "directed", "pq", 0)
+    assert test_plan.source[Run("scale_x2", "directed", "pq", 0)] == Run("scale_x2", "directed", "pq", 0)
+    assert x1.path("csv") == "results/runs/scale_x1/directed/pq/seed0.csv"
+    # a run's spec is all it depends on; a shared run's differs only in its variant's name
+    a, b = test_plan.run_spec(x1), test_plan.run_spec(test_plan.source[x1])
+    assert {k: v for k, v in a.items() if k != "variant"} == {k: v for k, v in b.items() if k != "variant"}
+    # ground truths shared by content too: the beta variants read the paper's
+    assert test_plan.truths == ["paper", "slip_0.1", "continuous", "scale_x2"]
+    assert test_plan.truth_path("beta_0.1") == "results/ground_truth/paper.npz"
+
+
+def test_families_and_their_figures(test_plan):
+    assert list(test_plan.families) == ["beta", "baselines", "noise", "continuous", "scale"]
+    assert {f.study for f in test_plan.families.values()} == {"test"}
+    assert test_plan.sweeps == ["beta", "noise", "continuous"] and test_plan.scales == ["scale"]
+    spec = test_plan.ablation_spec("beta")
+    assert spec["curves"] == [("paper", "pq"), ("beta_0.1", "pq"), ("beta_0.5", "pq")]
+    assert spec["regimes"] == ["directed"]
+    assert test_plan.sweep_spec("beta")["points"] == [(0.2, "paper", "pq"), (0.1, "beta_0.1", "pq"),
+                                                      (0.5, "beta_0.5", "pq")]
+    assert test_plan.scale_spec("scale")["points"] == [("scale_x1", "pq", 400), ("scale_x1", "qlambda", 400),
+                                                       ("scale_x2", "pq", 1600), ("scale_x2", "qlambda", 1600)]
+    # figure 6 reads the paper's seed-0 snapshots at the maps' episodes
+    assert test_plan.maps == {"fig6a": ("self", 80, "Figure 6(a). Self-learning"),
+                              "fig6b": ("directed", 20, "Figure 6(b). Teacher-directed learning")}
+    assert test_plan.map_runs("fig6b") == ["results/runs/paper/directed/qlambda/seed0.npz",
+                                           "results/runs/paper/directed/pq/seed0.npz"]
+
+
+def test_targets_and_claims(test_plan):
+    targets = test_plan.targets()
+    assert targets[-1] == "results/manifest.json" and len(targets) == len(set(targets))
+    assert "results/figures/scale_scale.png" in targets and "results/tables/readings.csv" not in targets
+    assert test_plan.claims[9] == {"variant": "slip_0.1", "family": "noise"}
+    assert test_plan.claims[11]["family"] == "scale"
+
+
+def test_two_studies_declaring_one_family_are_refused(tmp_path):
+    again = tmp_path / "again.yaml"
+    again.write_text("ablations:\n  noise:\n    variants: {slip_0.3: {task.slip: 0.3}}\n")
+    with pytest.raises(config.ConfigError) as e:
+        config.load([config.DEFAULT_FILE, TEST_CONFIG, again])
+    assert str(e.value) == f"ablations.noise: declared in {TEST_CONFIG} and in {again}"
+
+
+def test_studies_given_together_unite(tmp_path):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text("study: mine\nablations:\n  gamma:\n    algos: [pq]\n    variants: {g95: {gamma: 0.95}}\n")
+    cfg = config.load([config.DEFAULT_FILE, TEST_CONFIG, extra])
+    assert list(cfg["ablations"]) == ["beta", "baselines", "noise", "continuous", "scale", "gamma"]
+    assert cfg["ablations"]["gamma"]["study"] == "mine" and cfg["ablations"]["beta"]["study"] == "test"
+    # the default file's families count only when no other file declares a study
+    assert list(config.load([config.DEFAULT_FILE])["ablations"]) == ["beta", "switches"]
+
+
+# --- code versions ---------------------------------------------------------
+
+def names(modules):
+    return {str(p.relative_to(code.ROOT)) for p in code.closure(modules)}
+
+
+def test_a_stage_s_closure_is_what_it_imports():
+    figures = names((plan.STAGES["figures"],))
+    assert "plots/curves.py" in figures and "measure/aggregate.py" in figures
+    assert not any(f.startswith(("learners/", "judge/")) for f in figures)
+    learn = names((plan.STAGES["learn"], "pqrep.learners.pq"))
+    assert {"learners/pq.py", "learners/common.py", "tasks/task.py", "measure/metrics.py"} <= learn
+    assert not any(f.startswith(("plots/", "judge/")) or f == "learners/qlambda.py" for f in learn)
+    assert "judge/claims.py" in names((plan.STAGES["claims"],))
+    assert "judge/claims.py" not in names((plan.STAGES["readings"],))  # it judges by judge/paper
+
+
+def test_imports_inside_functions_count(tmp_path):
+    pkg = tmp_path / "pqrep"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "sub" / "__init__.py").write_text("")
+    (pkg / "a.py").write_text("def f():\n    from pqrep.sub import b\n    return b\n")
+    (pkg / "sub" / "b.py").write_text("import os\nimport pqrep.c\n")
+    (pkg / "c.py").write_text("x = 1\n")
+    (pkg / "d.py").write_text("x = 2\n")
+    got = {str(p.relative_to(pkg)) for p in code.closure(("pqrep.a",), pkg)}
+    assert got == {"__init__.py", "a.py", "sub/__init__.py", "sub/b.py", "c.py"}
+    before = code.version("pqrep.a", root=pkg)
+    (pkg / "d.py").write_text("x = 3\n")  # not imported: the same version
+    assert code.version.__wrapped__("pqrep.a", root=pkg) == before
+    (pkg / "c.py").write_text("x = 4\n")
+    assert code.version.__wrapped__("pqrep.a", root=pkg) != before
+
+
+def planned_after_edit(done, tmp_path, edited):
+    """Job counts of `snakemake -n` on the finished test run, from a copy of
+    the checkout in which `edited` (a file of src/pqrep) gained a statement."""
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    shutil.copy(ROOT / "Snakefile", repo)
+    for part in ("workflow", "src", "config", "profiles"):
+        shutil.copytree(ROOT / part, repo / part, ignore=shutil.ignore_patterns("__pycache__"))
+    if edited:
+        with open(repo / "src" / "pqrep" / edited, "a") as f:
+            f.write("\n_EDITED = True  # a statement that changes no result\n")
+    p = subprocess.run([SNAKEMAKE, "-s", str(repo / "Snakefile"), "--directory", str(done), "-n",
+                        "--configfile", str(TEST_CONFIG)], capture_output=True, text=True, timeout=300,
+                       env={**os.environ, **ENV})
+    out = p.stdout + p.stderr
+    assert p.returncode == 0, out[-3000:]
+    return {m[0]: int(m[1]) for m in re.findall(r"^(\w+)\s+(\d+)$", out, re.M) if m[0] != "total"}
+
+
+@pytest.mark.parametrize("edited, expected", [
+    # the copy's own path is in the manifest's params: the manifest alone replans
+    (None, {"manifest", "all"}),
+    # a plotting module: the figure jobs and what collects them
+    ("plots/style.py", {"manifest", "all", "fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10",
+                        "ablation_beta", "ablation_baselines", "ablation_noise", "ablation_continuous",
+                        "ablation_scale", "sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale"}),
+    # the claims table's module: the claims alone
+    ("judge/claims.py", {"manifest", "all", "claims"}),
+])
+def test_an_edit_replans_only_what_runs_the_edited_code(done, tmp_path, edited, expected):
+    assert set(planned_after_edit(done, tmp_path, edited)) == expected
+
+
+def test_a_learner_edit_replans_its_runs_and_what_reads_them(done, tmp_path):
+    planned = planned_after_edit(done, tmp_path, "learners/dyna_q.py")
+    assert planned["learn"] == 2  # variant baselines, directed, seeds 0 and 1
+    assert "ground_truth" not in planned and planned["aggregate"] == 1
+
+
+def test_a_task_edit_replans_everything(done, tmp_path):
+    planned = planned_after_edit(done, tmp_path, "tasks/task.py")
+    assert planned["ground_truth"] == 4 and planned["learn"] == 26
