@@ -23,19 +23,20 @@ def tiny_cfg(**change):
 def test_the_full_space_of_spec_8():
     cfg = config.load(config.workflow_files([ROOT / "config" / "studies" / "readings.yaml"]))
     readings, assignment, families = config.reading_plan(cfg)
-    # docs/method.md, "Readings" writes "3 x 2 x 4 x 2 x 2 x 2 x 3 = 1,152": the product is 576
-    assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 3 == 576
-    # 96 PQ and 48 Q(lambda) run settings, the paper variant's among them
-    assert len({a["pq"] for a in assignment}) == 96 and len({a["qlambda"] for a in assignment}) == 48
-    assert len(families["pq"]) == 95 and len(families["qlambda"]) == 47
+    # gamma, alpha, beta, explore, start, trace, lambda, error
+    assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 2 * 3 == 1152
+    # 96 PQ and 96 Q(lambda) run settings, the paper variant's among them
+    assert len({a["pq"] for a in assignment}) == 96 and len({a["qlambda"] for a in assignment}) == 96
+    assert len(families["pq"]) == 95 and len(families["qlambda"]) == 95
     assert readings[0] == {"gamma": "0.9", "alpha": "0.5", "beta": "0.2", "explore": "others",
-                           "start": "states", "trace": "watkins", "error": "q"}
+                           "start": "states", "trace": "watkins", "lambda": "0.9", "error": "q"}
     assert assignment[0] == {"pq": "paper", "qlambda": "paper"}  # the spec reading is the paper's runs
     # Q(lambda) ignores beta, PQ the trace: readings that differ only there share runs
     by = {tuple(r.values()): a for r, a in zip(readings, assignment)}
     spec = tuple(readings[0].values())
     assert by[spec[:2] + ("0.02",) + spec[3:]]["qlambda"] == "paper"
-    assert by[spec[:5] + ("naive", "q")]["pq"] == "paper"
+    assert by[spec[:5] + ("naive", "0.9", "q")]["pq"] == "paper"
+    assert by[spec[:6] + ("1.0", "q")]["pq"] == "paper"  # PQ ignores lambda too
     # 3 ground truths: gamma alone changes the task's values
     variants = config.variants(cfg)
     assert len({(str(v["task"] | {"start": None}), v["gamma"]) for v in variants.values()}) == 3
@@ -156,3 +157,20 @@ def test_variance_shares_by_hand():
     assert share["A"] == pytest.approx(100 / 101) and share["B"] == pytest.approx(1 / 101)
     holds = sh.set_index(["decision", "option"]).holds
     assert holds[("A", 1)] == 1.0 and holds[("A", 0)] == 0.0 and holds[("B", 0)] == 0.5
+
+
+def test_a_claim_that_holds_under_no_reading_says_why():
+    """Claim 2 never holds: the most steps Q(lambda) took bounds the states it could learn."""
+    from pqrep.judge.readings import summary_table
+    rows = [{"gamma": g, "claim": 2, "reading": k, "episode": 1280, "statistic": 0.01 * (k + 1),
+             "low": 0.0, "high": 0.1, "steps": steps, "measured": "", "verdict": "does not hold"}
+            for k, (g, steps) in enumerate([("0.9", 1500.0), ("0.99", 2500.0)])]
+    rows += [{"gamma": g, "claim": 6, "reading": k, "episode": 5120, "statistic": share, "low": 0.0,
+              "high": 0.0, "steps": 1.0, "measured": "", "verdict": "partly"}
+             for k, (g, share) in enumerate([("0.9", 0.004), ("0.99", 0.002)])]
+    brief, _ = summary_table(pd.DataFrame(rows), ["gamma"], {2: "half", 6: "monotone"}, 10_000)
+    why = brief.set_index("claim")["why it holds under none"]
+    assert why[2] == ("by episode 1,280 Q(λ) took at most 2,500 environment steps (mean over seeds) under any "
+                      "reading: even if each step had taught it a new state, it could have learned at most 25% "
+                      "of the 10,000 states")
+    assert why[6] == "under every reading some write lowers a value whose Q* > 0: at least 0.200% of PQ's backups"

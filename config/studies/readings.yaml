@@ -1,6 +1,6 @@
 # The reading search (docs/method.md, Readings): the paper's open choices,
-# each a decision whose options set config paths; 3 x 2 x 4 x 2 x 2 x 2 x 3 =
-# 576 readings over 96 PQ and 48 Q(lambda) run settings per regime and seed
+# each a decision whose options set config paths; 3 x 2 x 4 x 2 x 2 x 2 x 2 x 3
+# = 1,152 readings over 96 PQ and 96 Q(lambda) run settings per regime and seed
 # (a decision a learner ignores shares its runs).  The first option of each
 # decision is the `spec` reading, config/config.yaml's.
 study: readings
@@ -27,6 +27,9 @@ readings:
     trace:
       watkins: {learners.qlambda.naive: false}
       naive: {learners.qlambda.naive: true}
+    lambda:
+      "0.9": {learners.qlambda.lambda: 0.9}
+      "1.0": {learners.qlambda.lambda: 1.0}
   measures:
     error: {q: value_error, v: value_error_v, greedy: value_error_greedy}
   exclude: []

@@ -15,7 +15,10 @@ from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
 from pqrep.layout import PAPER
 
 PAPER_CLAIMS = paper.PAPER_CLAIMS
-TABLE_COLUMNS = ("reading", "claim", "episode", "statistic", "low", "high", "measured", "verdict")
+TABLE_COLUMNS = ("reading", "claim", "episode", "statistic", "low", "high", "steps", "measured", "verdict")
+# whose experience each claim's statistic is about: (regime, learner) of its steps column
+EXPERIENCE = {1: ("self", "pq"), 2: ("self", "qlambda"), 3: ("self", "pq"), 4: ("self", "pq"),
+              5: ("directed", "pq"), 6: ("self", "pq")}
 
 
 def reading_summary(by_setting, chosen, error_metric):
@@ -86,8 +89,10 @@ def judge(summary, readings, assignment, measures):
         for cid, _, _, claim in PAPER_CLAIMS:
             episode, measured, verdict, _ = claim(s, {}, {})
             stat, low, high = statistic(cid, s, episode)
+            steps = paper.stat(s, *EXPERIENCE[cid], "steps", episode) if episode else None
             rows.append({**reading, "reading": k, "claim": cid, "episode": episode,
                          "statistic": stat, "low": low, "high": high,
+                         "steps": steps[0] if steps else math.nan,
                          "measured": measured, "verdict": verdict})
     return pd.DataFrame(rows, columns=[*readings[0], *TABLE_COLUMNS])
 
@@ -114,11 +119,29 @@ def shares(table, decisions):
     return pd.DataFrame(rows)
 
 
-def summary_table(table, decisions, paper_words):
+def why_none(cid, t, states):
+    """For a claim that holds under no reading: why, in one measured sentence
+    (empty where the config measures no statistic for it)."""
+    if t.statistic.isna().all():
+        return ""
+    if cid == 2:
+        steps = float(t.steps.max())
+        return (f"by episode {int(t.episode.iloc[0]):,} Q(λ) took at most {steps:,.0f} environment steps "
+                f"(mean over seeds) under any reading: even if each step had taught it a new state, it could "
+                f"have learned at most {min(steps / states, 1):.0%} of the {states:,} states")
+    if cid == 6:
+        return (f"under every reading some write lowers a value whose Q* > 0: at least "
+                f"{100 * float(t.statistic.min()):.3f}% of PQ's backups")
+    return f"its statistic ranges from {float(t.statistic.min()):.3g} to {float(t.statistic.max()):.3g}"
+
+
+def summary_table(table, decisions, paper_words, states):
     """Per claim: readings that hold / partly / do not, the decision that
     matters most (its share of the statistic's variance), the first reading
-    under which the claim holds and the reading whose statistic is closest to
-    the paper's figure (the middle of THRESHOLDS); and the shares (see shares)."""
+    under which the claim holds, the reading whose statistic is closest to
+    the paper's figure (the middle of THRESHOLDS) and, for a claim that holds
+    under none, why (`states`: the task's number of states); and the shares
+    (see shares)."""
     sh = shares(table, decisions)
     rows = []
     for cid, t in table.groupby("claim"):
@@ -139,7 +162,8 @@ def summary_table(table, decisions, paper_words):
                      ", ".join(f"{d}={best[d]}" for d in decisions) if len(held) else "",
                      "the reading closest to the paper's figure":
                      ", ".join(f"{d}={closest[d]}" for d in decisions)
-                     + f" (statistic {closest.statistic:.3g}, {closest.verdict})" if closest is not None else ""})
+                     + f" (statistic {closest.statistic:.3g}, {closest.verdict})" if closest is not None else "",
+                     "why it holds under none": "" if len(held) else why_none(cid, t, states)})
     return pd.DataFrame(rows), sh
 
 

@@ -263,7 +263,7 @@ class Plan:
         spec = self.cfg["readings"]
         return {"readings": readings, "assignment": assignment, "run_decisions": list(spec["decisions"]),
                 "decisions": list(spec["decisions"]) + list(spec.get("measures", {})),
-                "measures": spec.get("measures", {})}
+                "measures": spec.get("measures", {}), "states": self.states[PAPER]}
 
     def best_reading_spec(self) -> dict:
         """The reading plan, with what best_reading draws and the paths it reads."""

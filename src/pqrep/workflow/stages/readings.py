@@ -41,7 +41,7 @@ def readings(summary_path, plan, out):
     summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
     table = readings_judge.judge(summary, plan["readings"], plan["assignment"], plan["measures"])
     words = {cid: w for cid, _, w, _ in readings_judge.PAPER_CLAIMS}
-    brief, shares = readings_judge.summary_table(table, plan["decisions"], words)
+    brief, shares = readings_judge.summary_table(table, plan["decisions"], words, plan["states"])
     artefacts.save_csv(out.table, table)
     artefacts.save_csv(out.summary, brief)
     artefacts.save_csv(out.shares, shares)
