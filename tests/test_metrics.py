@@ -96,3 +96,20 @@ def test_snapshots_measured_at_once_as_one_by_one():
             assert (math.isnan(a) and math.isnan(b)) or a == b, (k, name)
     assert math.isnan(together["value_error"][0]) and together["pct_learned"][0] == 0
     assert together["acc_optimal"][3] == 1.0 and together["value_error_all"][3] == 0.0
+
+
+def test_carry_is_bincount_to_the_bit():
+    """A stochastic policy's distribution carried one step by the compiled
+    kernel equals numpy's bincount of the same flows, bit for bit."""
+    import numpy as np
+    from pqrep.measure.returns import carry
+    rng = np.random.default_rng(3)
+    S, K = 500, 4
+    onext = rng.integers(-2, S, (S, K))  # outcome codes < 0 end the episode
+    oprob = rng.dirichlet(np.ones(K), S)
+    d = rng.dirichlet(np.ones(S))
+    flow = d[:, None] * oprob
+    going = onext >= 0
+    expected = np.bincount(onext[going], weights=flow[going], minlength=S)
+    assert np.array_equal(carry(d, onext, oprob, S), expected)
+    assert carry(d, np.full((S, K), -1), oprob, S).sum() == 0.0

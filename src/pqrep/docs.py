@@ -29,7 +29,8 @@ START, END = "<!-- verdicts: written by `make docs` -->", "<!-- end of verdicts 
 def verdict_table(claims: pd.DataFrame, readings: pd.DataFrame | None) -> str:
     """The README's verdict table: every claim, its verdict under the paper's
     stated setting with the figure it turns on, and for the paper's claims
-    how many readings it holds under and the decision that matters most."""
+    how many readings it holds under, the decision that matters most and,
+    for a claim that holds under none, why."""
     by_claim = readings.set_index("claim") if readings is not None else None
     lines = ["| # | the claim | verdict (the paper's setting) | measured | holds under | what decides it |",
              "| --- | --- | --- | --- | --- | --- |"]
@@ -39,6 +40,9 @@ def verdict_table(claims: pd.DataFrame, readings: pd.DataFrame | None) -> str:
             s = by_claim.loc[r.id]
             held = f"{s['holds']} of {s['readings']} readings ({s['partly']} partly)"
             decides = s["decision that matters most"]
+            why = s.get("why it holds under none")
+            if isinstance(why, str) and why:
+                decides += f"; none holds: {why}"
         lines.append(f"| {r.id} | {r.claim} | **{r.verdict}** | {r.measured} | {held} | {decides} |")
     return "\n".join(lines) + "\n"
 
@@ -55,21 +59,14 @@ def write_readme(readme: Path, table: str) -> None:
 def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     """Copy and write; returns the files written."""
     results, docs = Path(results), Path(docs)
-    written = []
-    for name, flat in FIGURES.items():
-        source = results / "figures" / name
+    copies = [(results / "figures" / name, docs / "figures" / flat) for name, flat in FIGURES.items()]
+    copies += [(results / "tables" / name, docs / "results" / name) for name in TABLES]
+    for source, target in copies:
         if not source.is_file():
             raise artefacts.ArtefactError(f"{source}: missing (run `make all` first)")
-        (docs / "figures").mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(source, docs / "figures" / flat)
-        written.append(str(docs / "figures" / flat))
-    for name in TABLES:
-        source = results / "tables" / name
-        if not source.is_file():
-            raise artefacts.ArtefactError(f"{source}: missing (run `make all` first)")
-        (docs / "results").mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(source, docs / "results" / name)
-        written.append(str(docs / "results" / name))
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, target)
+    written = [str(target) for _, target in copies]
     claims = artefacts.load_csv(results / "tables" / "claims.csv")
     readings = artefacts.load_csv(results / "tables" / "readings_summary.csv")
     table = verdict_table(claims, readings)

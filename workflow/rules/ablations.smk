@@ -18,7 +18,7 @@ def rule_name(family):
 
 
 for family in PLAN.families:
-    study = f"Study: {PLAN.families[family].study}"
+    study = f"Study {PLAN.families[family].study}"
 
     rule:
         name:
@@ -52,7 +52,7 @@ for family in PLAN.families:
 
 
 for family in PLAN.sweeps:
-    study = f"Study: {PLAN.families[family].study}"
+    study = f"Study {PLAN.families[family].study}"
 
     rule:
         name:
@@ -78,7 +78,7 @@ for family in PLAN.sweeps:
 
 
 for family in PLAN.scales:
-    study = f"Study: {PLAN.families[family].study}"
+    study = f"Study {PLAN.families[family].study}"
 
     rule:
         name:

@@ -21,7 +21,7 @@ if PLAN.reading_plan:
         output:
             table="results/tables/readings.csv",
             summary=report("results/tables/readings_summary.csv", caption="../report/readings.rst",
-                           category="Study: readings", labels={"shows": "per claim: readings that hold"}),
+                           category="Study readings", labels={"shows": "per claim: readings that hold"}),
             md="results/tables/readings_summary.md",
             landing="results/tables/readings_landing.html",
             shares="results/tables/readings_shares.csv",
@@ -43,7 +43,7 @@ if PLAN.reading_plan:
             table="results/tables/readings.csv",
         output:
             png=report("results/figures/readings.png", caption="../report/readings.rst",
-                       category="Study: readings", labels={"shows": "specification curves"}),
+                       category="Study readings", labels={"shows": "specification curves"}),
             pdf="results/figures/readings.pdf",
             prov=provenance_path("results/figures/readings.png"),
         params:
@@ -65,7 +65,7 @@ if PLAN.reading_plan:
             runs=sorted(set(PLAN.best_reading_spec()["runs"].values())),
             truths=sorted(set(PLAN.best_reading_spec()["truths"].values())),
         output:
-            figures=[report(f"results/figures/best/{f}.png", category="Study: readings",
+            figures=[report(f"results/figures/best/{f}.png", category="Study readings",
                             labels={"shows": f"best reading: {f}"}) for f in BEST],
             pdfs=[f"results/figures/best/{f}.pdf" for f in BEST],
             name="results/figures/best/reading.txt",

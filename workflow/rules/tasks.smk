@@ -18,7 +18,7 @@ if PLAN.task_variants:
             summary="results/tables/summary.csv",
             truths=[PLAN.truth_path(v["variant"]) for v in PLAN.tasks_spec()],
         output:
-            table=report("results/tables/tasks.csv", caption="../report/tasks.rst", category="Study: tasks",
+            table=report("results/tables/tasks.csv", caption="../report/tasks.rst", category="Study tasks",
                          labels={"shows": "2 every task side by side"}),
             claims="results/tables/tasks_claims.csv",
             md="results/tables/tasks.md",
@@ -40,10 +40,10 @@ if PLAN.task_variants:
             table="results/tables/tasks.csv",
             claims="results/tables/tasks_claims.csv",
         output:
-            png=report("results/figures/tasks.png", caption="../report/tasks.rst", category="Study: tasks",
+            png=report("results/figures/tasks.png", caption="../report/tasks.rst", category="Study tasks",
                        labels={"shows": "1 return gap against episodes"}),
             pdf="results/figures/tasks.pdf",
-            why_png=report("results/figures/tasks_why.png", caption="../report/tasks.rst", category="Study: tasks",
+            why_png=report("results/figures/tasks_why.png", caption="../report/tasks.rst", category="Study tasks",
                            labels={"shows": "3 where PQ wins and why not"}),
             why_pdf="results/figures/tasks_why.pdf",
             prov=provenance_path("results/figures/tasks.png"),

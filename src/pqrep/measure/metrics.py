@@ -83,6 +83,9 @@ def greedy_return(policy, table):
 
 
 def _stochastic_return(policy, table):
+    """The distribution over states carried step by step (measure.returns.carry,
+    compiled), the expected reward of each step summed."""
+    from pqrep.measure.returns import carry
     S, A = table["next"].shape
     rows = np.arange(S)
     if table["outcomes"] is not None:
@@ -94,11 +97,10 @@ def _stochastic_return(policy, table):
     expected = (oprob * oreward).sum(axis=1)
     d = np.bincount(table["starts"], minlength=S) / len(table["starts"])
     J, scale = 0.0, 1.0
+    onext, oprob = np.ascontiguousarray(onext, dtype=np.int64), np.ascontiguousarray(oprob, dtype=np.float64)
     for _ in range(table["horizon"]):
         J += scale * float(d @ expected)
-        flow = d[:, None] * oprob
-        going = onext >= 0
-        d = np.bincount(onext[going], weights=flow[going], minlength=S)
+        d = carry(d, onext, oprob, S)
         scale *= table["gamma"]
     return J
 

@@ -42,3 +42,18 @@ def deterministic_return(policy, nxt, reward, starts, gamma, horizon):
             gain, next_gain = next_gain, gain
             step *= step
     return ret.sum() / starts.shape[0]
+
+
+@njit(cache=True, nogil=True)
+def carry(d, onext, oprob, size):
+    """One step of a stochastic policy's distribution over states:
+    `d'[n]` is the sum of `d[s] * oprob[s, k]` over the outcomes with
+    `onext[s, k] = n >= 0`, added in the order np.bincount adds them (row by
+    row), so that the sums are the same to the bit; free of the GIL."""
+    out = np.zeros(size)
+    for s in range(onext.shape[0]):
+        for k in range(onext.shape[1]):
+            n = onext[s, k]
+            if n >= 0:
+                out[n] += d[s] * oprob[s, k]
+    return out
