@@ -1,8 +1,9 @@
 # A tiny reading search for the test suite, over config/test.yaml:
 #   snakemake --configfile config/test.yaml config/test_readings.yaml
 # 2 x 2 x 2 x 2 = 16 readings less the 4 the exclusion names: 12, on 3 PQ and
-# 4 Q(lambda) run settings (the paper variant's among them), beside
-# config/test.yaml's own families (the files' studies are united).
+# 4 Q(lambda) run settings (the paper variant's among them).  Given with
+# config/test.yaml, its families join the search's (the files' studies are
+# united); the test suite sets them aside with --config ablations={} claims={}.
 study: readings
 readings:
   decisions:

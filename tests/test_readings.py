@@ -76,7 +76,9 @@ def test_a_bad_declaration_stops_with_one_line(tmp_path, capsys, change, words):
 def searched(tmp_path_factory, worker_id):
     with shared(tmp_path_factory, worker_id, "readings") as (work, made):
         if not made:
-            p = snakemake(work, "--cores", "2", "--configfile", str(TEST_CONFIG), str(TINY), config=None)
+            # the search alone on the test grid: test.yaml's own families and claims set aside
+            p = snakemake(work, "--cores", "2", "--configfile", str(TEST_CONFIG), str(TINY),
+                          "--config", "ablations={}", "claims={}", config=None)
             assert p.returncode == 0
     return work
 
