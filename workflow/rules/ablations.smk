@@ -17,7 +17,7 @@ def rule_name(family):
 # one rule of each kind per family, so that the report files it under its study
 
 
-for family in PLAN.families:
+for family in PLAN.drawn:
     study = f"Study {PLAN.families[family].study}"
 
     rule:

@@ -319,7 +319,7 @@ def _add_reading_families(cfg):
         if name in cfg["ablations"]:
             raise ConfigError(f"ablations.{name}: the name is the reading search's")
         if variants_:
-            cfg["ablations"][name] = {"algos": [algo], "variants": variants_,
+            cfg["ablations"][name] = {"algos": [algo], "variants": variants_, "figures": False,
                                       "study": cfg["readings"].get("study", "readings")}
 
 

@@ -86,6 +86,7 @@ class Family:
     variants: tuple[str, ...]
     swept: str | None  # the one parameter every variant overrides, if any
     scales: bool  # a variant changes the resolution
+    drawn: bool = True  # its comparison figures and table are made
 
 
 @dataclass
@@ -218,12 +219,17 @@ class Plan:
         return {"family": name, "points": points, "regimes": self.variants[names[0]]["run"]["regimes"]}
 
     @property
+    def drawn(self) -> list[str]:
+        """The families whose comparison figures and table are made."""
+        return [f for f, fam in self.families.items() if fam.drawn]
+
+    @property
     def sweeps(self) -> list[str]:
-        return [f for f, fam in self.families.items() if fam.swept]
+        return [f for f, fam in self.families.items() if fam.swept and fam.drawn]
 
     @property
     def scales(self) -> list[str]:
-        return [f for f, fam in self.families.items() if fam.scales]
+        return [f for f, fam in self.families.items() if fam.scales and fam.drawn]
 
     @functools.cached_property
     def states(self) -> dict[str, int]:
@@ -280,7 +286,7 @@ class Plan:
     def targets(self) -> list[str]:
         tables, figures = layout.table_path, layout.figure_path
         out = [tables("metrics.csv"), tables("summary.csv"), tables("claims.csv"), *self.figures]
-        for f in self.families:
+        for f in self.drawn:
             out += [figures(f"ablation_{f}.png"), figures(f"ablation_{f}.pdf"), figures(f"compute_{f}.png"),
                     figures(f"compute_{f}.pdf"), tables(f"ablation_{f}.csv")]
         for f in self.sweeps:
@@ -304,7 +310,7 @@ class Plan:
         out = [r.path() for r in self.computed]  # a run's record covers its .npz and .csv
         out += [layout.table_path("metrics.csv"), layout.table_path("claims.csv")]
         out += [f for f in self.figures if f.endswith(".png")]
-        out += [layout.figure_path(f"ablation_{f}.png") for f in self.families]
+        out += [layout.figure_path(f"ablation_{f}.png") for f in self.drawn]
         out += [layout.figure_path(f"sweep_{f}.png") for f in self.sweeps]
         out += [layout.figure_path(f"scale_{f}.png") for f in self.scales]
         if self.reading_plan:
@@ -380,7 +386,7 @@ def build(cfg: dict) -> Plan:
     variants = config.variants(cfg)
     runs = declared_runs(variants)
     families = {name: Family(name, spec.get("study", name), tuple(spec["variants"]), _swept(spec),
-                             _changes_resolution(spec))
+                             _changes_resolution(spec), spec.get("figures", True))
                 for name, spec in cfg["ablations"].items()}
     return Plan(cfg, variants, runs, shared_by_content(variants, runs), families, shared_truths(variants))
 

@@ -182,6 +182,10 @@ properties:
         study:
           description: "the study the family belongs to (set from the file that declares it)"
           type: string
+        figures:
+          description: "draw the family's comparison figures and table (the reading search's run settings: no)"
+          type: boolean
+          default: true
         algos:
           type: array
           minItems: 1
