@@ -7,8 +7,8 @@
 The configs: `paper`, config/config.yaml without ablation families (the paper's
 own DAG); `default`, config/config.yaml as it is (the paper and its two
 ablations, beta and switches: what `make replicate` runs); `beyond`,
-config/studies/beyond.yaml (the studies beyond the paper: `make beyond`); `sweep`
-(issue 15), 100 variants x PQ and Q(lambda) x 2 regimes x 2 seeds on the test
+config/studies/beyond.yaml (the studies beyond the paper, part of `make all`);
+`sweep`, 100 variants x PQ and Q(lambda) x 2 regimes x 2 seeds on the test
 grid of config/test.yaml, 808 runs whose kernels take milliseconds: what the
 pipeline costs per run (printed as wall time per run).  Each run is
 a fresh temporary folder with the default workflow profile, as `make replicate` runs it; the numba cache
@@ -36,24 +36,28 @@ SWEEP_VARIANTS = 100
 def config_file(name, folder):
     """The config file of `name` (see the module doc)."""
     if name in ("default", "beyond"):
-        return ROOT / "config" / ("config.yaml" if name == "default" else "beyond.yaml")
-    if name == "paper":
-        config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-        config["ablations"] = {}
+        return ROOT / "config" / "config.yaml" if name == "default" else ROOT / "config" / "studies" / "beyond.yaml"
+    if name == "paper":  # run with --config ablations={} (PAPER_ONLY): the paper's own DAG
+        config = {}
     else:
         config = yaml.safe_load((ROOT / "config" / "test.yaml").read_text())
         variants = {f"alpha_{0.3 + 0.005 * k:.3f}": {"learners.pq.alpha": round(0.3 + 0.005 * k, 3)}
                     for k in range(SWEEP_VARIANTS)}
         config["ablations"] = {"sweep": {"algos": ["pq", "qlambda"], "variants": variants}}
+        config["claims"] = {}
     path = Path(folder) / f"{name}.yaml"
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path
 
 
+PAPER_ONLY = ["--config", "ablations={}"]
+
+
 def timed(workdir, config, cores, *args):
+    only = PAPER_ONLY if Path(config).stem == "paper" else []
     cmd = [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
            "--workflow-profile", str(ROOT / "profiles" / "default"), "--cores", str(cores),
-           "-q", *args, "--configfile", str(config)]
+           "-q", *args, "--configfile", str(config), *only]
     env = {**os.environ, "NUMBA_CACHE_DIR": str(ROOT / ".numba_cache")}
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)
