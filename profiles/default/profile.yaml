@@ -13,7 +13,7 @@ scheduler: greedy
 # each scheduling round looks at every ready job (its params reset, its inputs'
 # sizes read, the greedy choice made): with a sweep's hundreds or thousands of
 # ready learning jobs that made the main thread the bottleneck, holding
-# Python's lock against the jobs (`make readings`: learning 10 min 38 s -> 6 min 46 s,
-# issue 15).  Choosing among 16 ready jobs drawn at random keeps 2 cores (or
-# many) busy; which job runs first changes nothing in any result.
+# Python's lock against the jobs (docs/performance.md).  Choosing among 16
+# ready jobs drawn at random keeps 2 cores (or many) busy; which job runs
+# first changes nothing in any result.
 scheduler-subsample: 16

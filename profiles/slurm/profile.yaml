@@ -12,7 +12,7 @@ printshellcmds: true
 # Sized from this workflow's measurements on the paper's configuration
 # (10,000 states, 5,120 episodes; 2-core machine): a learn job peaks at 180 MB
 # resident and runs 1-2 s (numba start-up included); a ground truth 0.1 s and
-# 120 MB (a learn job also writes its run's metrics).  The margins cover 16x finer grids (issue 7's
+# 120 MB (a learn job also writes its run's metrics).  The margins cover 16x finer grids (the scale family's
 # scale study: the PQ queue and snapshots grow with the number of states).
 default-resources:
   slurm_partition: "CHANGE-ME-partition"

@@ -1,4 +1,4 @@
-"""The greedy policy's return on a deterministic table (issue 17's
+"""The greedy policy's return on a deterministic table (the
 return_gap), exactly and at a cost that does not depend on how long its
 episodes last: the return over 2^k steps from every state, doubled
 k = 0, 1, ..., and summed over the bits of the horizon.  Compiled, and free of

@@ -1,5 +1,5 @@
 """Standard tasks of the field as instances of the task interface
-(pqrep.tasks.task.Task; issue 17), built from gymnasium itself, not copied:
+(pqrep.tasks.task.Task), built from gymnasium itself, not copied:
 
 - frozenlake: FrozenLake-v1 8x8, `slippery` false or true (its table `P`);
 - cliffwalking: CliffWalking-v1 (its `P`);
