@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate all docs test test-slow setup clean browser
+.PHONY: replicate all docs test test-slow test-slurm setup clean browser
 
 setup: $(STAMP)
 
@@ -34,11 +34,16 @@ docs: $(STAMP)
 # the report's browser test renders it in Debian's Chromium, installed here
 # when missing and this is root (elsewhere the test says it is skipped)
 test: $(STAMP) browser
-	$(VENV)/bin/python -m pytest -m "not slow"
+	$(VENV)/bin/python -m pytest -m "not slow and not slurm"
 
 # the tests of over a minute each (two fresh clones, each compiling every kernel)
 test-slow: $(STAMP)
-	$(VENV)/bin/python -m pytest -m slow
+	$(VENV)/bin/python -m pytest -m "slow and not slurm"
+
+# the SLURM path on a one-node SLURM with accounting, started (and stopped) by
+# tests/slurm/one_node.sh; as root, it installs Debian's packages when missing
+test-slurm: $(STAMP)
+	$(VENV)/bin/python -m pytest -m slurm -n 0 -s
 
 browser:
 	@command -v chromium >/dev/null || [ "$$(id -u)" != 0 ] || \

@@ -50,7 +50,7 @@ report: "workflow/report/workflow.rst"  # the report's front page
 
 
 wildcard_constraints:
-    **planning.WILDCARDS,
+    **planning.wildcards(),
 
 
 include: "workflow/rules/ground_truth.smk"

@@ -5,6 +5,7 @@ import json
 import os
 import re
 
+import pytest
 import yaml
 
 from workflow_helpers import ROOT, snakemake
@@ -30,6 +31,7 @@ def slurm_grouping():
     return flags, rule, size, memory
 
 
+@pytest.mark.slow  # the workflow again, a process per job: make test-slow (CI runs it)
 def test_cluster_generic_executor_matches_a_local_run(done, tmp_path, monkeypatch):
     fake = tmp_path / "cluster"
     monkeypatch.setenv("FAKE_CLUSTER_DIR", str(fake))

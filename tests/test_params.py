@@ -13,7 +13,7 @@ from pqrep.learners.run import run
     ("pq", {"spatial": "yes"}, "spatial"), ("qlambda", {"lambda": 1.1}, "lambda"),
     ("qlambda", {"trace": "dutch"}, "trace"), ("qlambda", {"naive": 1}, "naive"),
     ("pq", {"betta": 0.2}, "betta"), ("qlambda", {"beta": 0.2}, "beta"),
-    ("sarsa", {}, "sarsa"),
+    ("td0", {}, "td0"),
 ])
 def test_bad_learner_params(algo, given, field):
     with pytest.raises(ValueError, match=field):

@@ -87,7 +87,9 @@ def names(modules):
 def test_a_stage_s_closure_is_what_it_imports():
     figures = names((plan.STAGES["figures"],))
     assert "plots/curves.py" in figures and "measure/aggregate.py" in figures
-    assert not any(f.startswith(("learners/", "judge/")) for f in figures)
+    # the learners' labels and colours come from the registry, never a kernel file
+    assert "learners/registry.py" in figures
+    assert not any(f.startswith("judge/") or f in ("learners/pq.py", "learners/common.py") for f in figures)
     learn = names((plan.STAGES["learn"], "pqrep.learners.pq"))
     assert {"learners/pq.py", "learners/common.py", "tasks/task.py", "measure/metrics.py"} <= learn
     assert not any(f.startswith(("plots/", "judge/")) or f == "learners/qlambda.py" for f in learn)

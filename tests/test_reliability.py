@@ -31,7 +31,7 @@ BAD = [
     ("beta 0", "learners: {pq: {beta: 0}}\n", "learners.pq.beta"),
     ("typo", "learners: {pq: {betta: 0.2}}\n", "learners.pq.betta"),
     ("unknown top key", "gama: 0.9\n", "gama"),
-    ("unknown algorithm", "run: {algos: [pq, sarsa]}\n", "run.algos"),
+    ("unknown algorithm", "run: {algos: [pq, td0]}\n", "run.algos"),
     ("unknown regime", "run: {regimes: [self, teacher]}\n", "run.regimes"),
     ("empty seeds", "run: {seeds: []}\n", "run.seeds"),
     ("duplicate seeds", "run: {seeds: [0, 0]}\n", "run.seeds"),
@@ -173,6 +173,7 @@ def manifest_fingerprints(work):
     return {path: e["fingerprint"] for path, e in m["artefacts"].items()}
 
 
+@pytest.mark.slow  # the workflow run twice more: make test-slow (CI runs it)
 def test_sigkill_mid_learning_then_rerun_gives_the_same_results(done, tmp_path):
     work = tmp_path / "killed"
     work.mkdir()
@@ -277,6 +278,7 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["a.npz"]
 
 
+@pytest.mark.slow  # the workflow run twice more: make test-slow (CI runs it)
 def test_cores_1_and_cores_2_give_the_same_results(done, tmp_path):
     work = tmp_path / "one_core"
     snakemake(work, "--cores", "1")

@@ -11,7 +11,7 @@ from pqrep.tasks import standard
 from pqrep.tasks.ground_truth import solve
 from pqrep.learners.common import BACKUPS
 from pqrep.measure.metrics import _stochastic_return, greedy_return, return_gap
-from pqrep.learners.run import run, run_script
+from pqrep.learners.run import run_script
 from pqrep.tasks.task import Grid, Task, make_task
 from pqrep.twins.dyna_q import dyna_q_twin
 from pqrep.twins.pq import pq_twin

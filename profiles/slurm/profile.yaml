@@ -4,6 +4,20 @@
 executor: slurm
 jobs: 100                    # at most this many jobs queued or running at once
 latency-wait: 60             # shared file systems can be slow to show new files
+# the first status check (sacct) this many seconds after a submission, then
+# 10 s later each round in which nothing finished, up to 180 s (the plugin's
+# back-off).  Measured on a one-node SLURM (tests/slurm/one_node.sh): a
+# ground-truth job takes 8 s from sbatch to its end, Snakemake's own start
+# inside the job most of it; the plugin's default of 40 s left the queue idle
+# for 30 s after each one (README, "Running on a SLURM cluster").
+slurm-init-seconds-before-status-checks: 10
+# job states from squeue, not sacct: sacct reports a job cancelled with
+# scancel as "CANCELLED by <uid>", which the plugin (2.8.0) does not take for
+# a failure, and the workflow then waits for it forever (seen on the one-node
+# SLURM); squeue reports "CANCELLED".  squeue knows a finished job for
+# MinJobAge seconds (default 300), longer than the plugin's longest wait
+# between checks (180 s).
+slurm-status-command: squeue
 rerun-incomplete: true
 printshellcmds: true
 # between-workflow cache of the ground truths: add --cache and set

@@ -2,7 +2,7 @@
 # (docs/method.md, Learners and "Metrics"), and its metrics, measured on
 # the snapshots while they are in memory.
 from pqrep.provenance import provenance_path
-from pqrep.workflow.plan import Run
+from pqrep.workflow.runs import Run
 from pqrep.workflow.stages import lazy
 from pqrep.workflow.stages.jobs import job
 

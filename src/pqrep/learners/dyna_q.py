@@ -10,6 +10,18 @@ from numba import njit
 from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
                                    kernel, next_action, randint, value)
 
+# What the workflow knows of this learner (pqrep.learners.registry reads it
+# without importing this file).
+LEARNER = {
+    "family": "dyna_q",
+    "description": "Dyna-Q, Sutton & Barto (2018) 8.2 (docs/method.md, Baselines beyond the paper)",
+    "params": {
+        "alpha": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5},
+        "n": {"type": "integer", "minimum": 1, "default": 10, "description": "planning updates per real step"},
+    },
+    "algos": {"dyna_q": {"label": "Dyna-Q", "colour": "tab:green"}},
+}
+
 
 @njit(cache=True, inline="always")
 def q_update(Q, s, a, r, s2, alpha, gamma, positive, counters):

@@ -1,10 +1,11 @@
 """Checks of every parameter where it enters the library: a ValueError that
 names the parameter, never a numba crash or a silently wrong result."""
-from pqrep.learners import ALGOS, DEFAULTS
+import math
 
-TRACES = ("replacing", "accumulating")
+from pqrep.learners import registry
 
 REGIMES = ("self", "directed")
+GAMMA = 0.9  # the config's default discount (docs/method.md, "Ground truth")
 
 
 def _number(name, x):
@@ -13,19 +14,48 @@ def _number(name, x):
     return float(x)
 
 
-def _flag(name, x):
-    if not isinstance(x, bool):
-        raise ValueError(f"{name} must be true or false, got {x!r}")
-    return x
+def _problem(name, x, bounds):
+    """What is wrong with parameter `name` = x under its declared bounds (the
+    JSON-schema keywords of its learner's LEARNER), or None."""
+    if "anyOf" in bounds:
+        if all(_problem(name, x, b) for b in bounds["anyOf"]):
+            return _problem(name, x, bounds["anyOf"][0]) + " (or " + " or ".join(
+                f"{b['const']!r}" for b in bounds["anyOf"][1:] if "const" in b) + ")"
+        return None
+    if "const" in bounds:
+        return None if x == bounds["const"] else f"{name} must be {bounds['const']!r}, got {x!r}"
+    if "enum" in bounds:
+        return None if x in bounds["enum"] else f"{name} must be one of {', '.join(map(str, bounds['enum']))}, got {x!r}"
+    kind = bounds.get("type")
+    if kind == "boolean":
+        return None if isinstance(x, bool) else f"{name} must be true or false, got {x!r}"
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or math.isnan(x):
+        return f"{name} must be a number, got {x!r}"
+    if kind == "integer" and not float(x).is_integer():
+        return f"{name} must be a whole number, got {x!r}"
+    lo = bounds.get("exclusiveMinimum", bounds.get("minimum"))
+    hi = bounds.get("exclusiveMaximum", bounds.get("maximum"))
+    below = lo is not None and (x <= lo if "exclusiveMinimum" in bounds else x < lo)
+    above = hi is not None and (x >= hi if "exclusiveMaximum" in bounds else x > hi)
+    if not (below or above):
+        return None
+    left = "(" if "exclusiveMinimum" in bounds else "["
+    right = ")" if "exclusiveMaximum" in bounds else "]"
+    if hi is None:
+        return f"{name} must be {'>' if left == '(' else '>='} {lo}, got {x!r}"
+    return f"{name} must lie in {left}{lo}, {hi}{right}, got {x!r}"
 
 
 def learner_params(algo, given):
     """The full parameter dict of learner `algo`: defaults, then `given`, then
-    what the algo fixes (pq_sp, pq_tp); unknown keys are refused."""
-    if algo not in ALGOS:
-        raise ValueError(f"unknown algorithm {algo!r}; known: {', '.join(ALGOS)}")
-    family, fixed = ALGOS[algo]
-    p = dict(DEFAULTS[family])
+    what the algo fixes (pq_sp, pq_tp, q); unknown keys are refused, and each
+    value is checked against the bounds its learner declares."""
+    known = registry.algos()
+    if algo not in known:
+        raise ValueError(f"unknown algorithm {algo!r}; known: {', '.join(known)}")
+    family, fixed = known[algo]
+    declared = registry.families()[family]["params"]
+    p = {"gamma": GAMMA, **registry.defaults(family)}
     unknown = sorted(set(given) - set(p))
     if unknown:
         raise ValueError(f"unknown parameter {unknown[0]!r} for algorithm {algo!r}")
@@ -33,25 +63,10 @@ def learner_params(algo, given):
     p.update(fixed)
     if not 0 < _number("gamma", p["gamma"]) < 1:
         raise ValueError(f"gamma must lie in (0, 1), got {p['gamma']!r}")
-    if not 0 < _number("alpha", p["alpha"]) <= 1:
-        raise ValueError(f"alpha must lie in (0, 1], got {p['alpha']!r}")
-    if "threshold" in p and not _number("threshold", p["threshold"]) > 0:
-        raise ValueError(f"threshold must be > 0, got {p['threshold']!r}")
-    if "n" in p:
-        n = _number("n", p["n"])
-        if not (n == float("inf") or (n >= 1 and n == int(n))):
-            raise ValueError(f"n must be a whole number >= 1 or .inf, got {p['n']!r}")
-    if "beta" in p:
-        if not _number("beta", p["beta"]) > 0:
-            raise ValueError(f"beta must be > 0, got {p['beta']!r}")
-        _flag("spatial", p["spatial"])
-        _flag("temporal", p["temporal"])
-    if "lambda" in p:
-        if not 0 <= _number("lambda", p["lambda"]) <= 1:
-            raise ValueError(f"lambda must lie in [0, 1], got {p['lambda']!r}")
-        if p["trace"] not in TRACES:
-            raise ValueError(f"trace must be one of {', '.join(TRACES)}, got {p['trace']!r}")
-        _flag("naive", p["naive"])
+    for name, bounds in declared.items():
+        problem = _problem(name, p[name], bounds)
+        if problem:
+            raise ValueError(problem)
     return p
 
 

@@ -16,6 +16,20 @@ from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_
                                    kernel, next_action, value)
 from pqrep.learners.pq import model_bytes, new_model, remember
 
+# What the workflow knows of this learner (pqrep.learners.registry reads it
+# without importing this file).  1e999 is the literal of infinity (YAML: .inf).
+LEARNER = {
+    "family": "psweep",
+    "description": "prioritized sweeping, Sutton & Barto (2018) 8.4 (docs/method.md, Baselines beyond the paper)",
+    "params": {
+        "alpha": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5},
+        "n": {"anyOf": [{"type": "integer", "minimum": 1}, {"const": 1e999}], "default": 10,
+              "description": "backups per real step; .inf: until the queue is empty"},
+        "threshold": {"type": "number", "exclusiveMinimum": 0, "default": 0.001},
+    },
+    "algos": {"psweep": {"label": "prioritized sweeping", "colour": "tab:brown"}},
+}
+
 
 @njit(cache=True, inline="always")
 def before(i, j, keys, pri):

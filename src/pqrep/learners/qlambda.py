@@ -11,6 +11,23 @@ from numba import njit
 from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, at, env_step,
                                    episode_start, flat, kernel, next_action, value)
 
+# What the workflow knows of this learner (pqrep.learners.registry reads it
+# without importing this file).
+LEARNER = {
+    "family": "qlambda",
+    "description": "Watkins's Q(lambda) (docs/method.md, Q(lambda)); also used by q",
+    "params": {
+        "alpha": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5},
+        "lambda": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.9},
+        "trace": {"enum": ["replacing", "accumulating"], "default": "replacing"},
+        "naive": {"type": "boolean", "default": False},
+    },
+    "algos": {
+        "qlambda": {"label": "Q(λ)", "colour": "tab:blue"},
+        "q": {"fixes": {"lambda": 0.0}, "label": "Q", "colour": "tab:gray"},  # one-step Q-learning
+    },
+}
+
 REPLACING, ACCUMULATING = 0, 1
 TRACE_CODES = {"replacing": REPLACING, "accumulating": ACCUMULATING}
 

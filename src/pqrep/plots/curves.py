@@ -6,8 +6,8 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
-from pqrep.plots.style import (COLORS, LABELS, MANY, METRIC_LABELS, METRIC_TITLES, REGIME_TITLES, legend_below,
-                               log2_episodes, log_x, paper_targets, scale_of, span_episodes, subplots)
+from pqrep.plots.style import (MANY, METRIC_LABELS, METRIC_TITLES, REGIME_TITLES, learner_colour,
+                               learner_label, legend_below, log2_episodes, log_x, paper_targets, scale_of, span_episodes, subplots)
 
 CURVE_KEYS = ["variant", "regime", "algo", "metric"]
 
@@ -92,12 +92,12 @@ def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds
     styles = ["-", "--", ":", "-."]
     for m, metric in enumerate(metrics):
         for algo in algos:
-            label = LABELS.get(algo, algo)
+            label = learner_label(algo)
             if len(metrics) > 1:
                 label += ", " + ("optimal" if metric == "acc_optimal" else
                                  "semi-optimal" if metric == "acc_semi" else metric)
             curve(ax, summary, long, variant, regime, algo, metric, label,
-                  COLORS.get(algo), styles[m % len(styles)])
+                  learner_colour(algo), styles[m % len(styles)])
     log2_episodes(ax, ticks=checkpoints(summary))
     ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
     paper_targets(ax, targets or {})
@@ -135,11 +135,11 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
             for variant, algo in curves:
                 v = variants.index(variant)
                 if len(variants) <= 2:
-                    color, style = COLORS.get(algo), styles[v % len(styles)]
+                    color, style = learner_colour(algo), styles[v % len(styles)]
                 else:
                     color = cmap(0.9 * v / max(1, len(variants) - 1))
                     style = styles[algos.index(algo) % len(styles)]
-                label = f"{LABELS.get(algo, algo)}, {variant}"
+                label = f"{learner_label(algo)}, {variant}"
                 if detail:
                     curve(ax, summary, long, variant, regime, algo, metric, label, color, style)
                 else:
@@ -177,8 +177,8 @@ def sweep_figure(summary, points, regimes, metrics, parameter, title):
                     if (variant, regime, algo, metric) in final:
                         mean, ci_low, ci_high = final[(variant, regime, algo, metric)]
                         xs.append(x), ys.append(k * mean), lo.append(k * ci_low), hi.append(k * ci_high)
-                ax.fill_between(xs, lo, hi, color=COLORS.get(algo), alpha=0.15, lw=0)
-                ax.plot(xs, ys, marker="o", ms=4, color=COLORS.get(algo), label=LABELS.get(algo, algo))
+                ax.fill_between(xs, lo, hi, color=learner_colour(algo), alpha=0.15, lw=0)
+                ax.plot(xs, ys, marker="o", ms=4, color=learner_colour(algo), label=learner_label(algo))
             ax.set_xlabel(parameter)
             ax.set_ylabel(METRIC_LABELS.get(metric, metric))
             ax.set_title(f"{REGIME_TITLES.get(regime, regime)}, episode {int(episode):,}", fontsize=9)
@@ -207,8 +207,8 @@ def compute_figure(summary, curves, regimes, metric, title):
             for i, (variant, algo) in enumerate(curves):
                 y = summary_of(summary, variant, regime, algo, metric)
                 xs = y["episode"] if x == "episode" else summary_of(summary, variant, regime, algo, x)["mean"]
-                color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
-                label = f"{LABELS.get(algo, algo)}, {variant}"
+                color = learner_colour(algo, matplotlib.colormaps["tab10"](i % 10))
+                label = f"{learner_label(algo)}, {variant}"
                 if detail:
                     ax.fill_between(xs, k * y["ci_low"], k * y["ci_high"], color=color, alpha=0.15, lw=0)
                     ax.plot(xs, k * y["mean"], color=color, marker="o", ms=3, lw=1.3, label=label)

@@ -2,7 +2,7 @@
 import matplotlib
 from matplotlib import ticker
 
-from pqrep.plots.style import COLORS, LABELS, REGIME_TITLES, log_x, subplots
+from pqrep.plots.style import REGIME_TITLES, learner_colour, learner_label, log_x, subplots
 
 SCALE = {"cpu_seconds": "CPU seconds per run", "memory_mb": "memory in use (MB)",
          "episodes_to_90": "episodes to 90% learned states"}
@@ -20,8 +20,8 @@ def scale_figure(table, title):
         for c, (column, label) in enumerate(SCALE.items()):
             ax = axes[r, c]
             for i, (algo, t) in enumerate(rows.groupby("algo", sort=False)):
-                color = COLORS.get(algo, matplotlib.colormaps["tab10"](i % 10))
-                name = LABELS.get(algo, algo)
+                color = learner_colour(algo, matplotlib.colormaps["tab10"](i % 10))
+                name = learner_label(algo)
                 if column == "cpu_seconds":
                     ax.fill_between(t.states, t.cpu_low, t.cpu_high, color=color, alpha=0.15, lw=0)
                     name += f" (k = {t.cpu_exponent.iloc[0]:.2f})"

@@ -8,16 +8,25 @@ from matplotlib import ticker
 from matplotlib.figure import Figure
 
 from pqrep.artefacts import save_bytes
+from pqrep.learners import registry
 
 # Figures are built without pyplot (no global figure registry) and the
 # workflow's figure jobs share one process, so one job draws at a time:
 # `with DRAWING:` around building and saving a figure.
 DRAWING = threading.Lock()
 
-LABELS = {"pq": "PQ", "qlambda": "Q(λ)", "pq_sp": "PQ, spatial only", "pq_tp": "PQ, temporal only",
-          "q": "Q", "dyna_q": "Dyna-Q", "psweep": "prioritized sweeping"}
-COLORS = {"pq": "tab:red", "qlambda": "tab:blue", "pq_sp": "tab:orange", "pq_tp": "tab:purple",
-          "q": "tab:gray", "dyna_q": "tab:green", "psweep": "tab:brown"}
+
+
+def learner_label(algo: str) -> str:
+    """The learner's name in the figures, as its file declares it (pqrep.learners.registry)."""
+    return registry.labels().get(algo, algo)
+
+
+def learner_colour(algo: str, fallback=None):
+    """The learner's colour, as its file declares it."""
+    return registry.colours().get(algo, fallback)
+
+
 METRIC_LABELS = {
     "pct_learned": "states learned (%)",
     "value_error": "averaged value error (%)",

@@ -3,7 +3,8 @@ against the best baseline in episodes and backups."""
 import numpy as np
 
 from pqrep.plots.curves import summary_curves
-from pqrep.plots.style import COLORS, LABELS, REGIME_TITLES, log2_episodes, scale_of, span_episodes, subplots
+from pqrep.plots.style import (REGIME_TITLES, learner_colour, learner_label, log2_episodes, scale_of,
+                               span_episodes, subplots)
 
 
 def tasks_figure(summary, frame):
@@ -26,9 +27,9 @@ def tasks_figure(summary, frame):
                     s = rows[(variant, regime, algo, "return_gap")]
                     k, z = scale_of("return_gap"), 4 if algo == "pq" else 2
                     ax.fill_between(s["episode"], np.clip(k * s["ci_low"], 0, None), np.clip(k * s["ci_high"], 0, None),
-                                    color=COLORS.get(algo), alpha=0.15, lw=0, zorder=z - 1)
-                    ax.plot(s["episode"], np.clip(k * s["mean"], 0, None), color=COLORS.get(algo),
-                            lw=1.6 if algo == "pq" else 1.0, label=LABELS.get(algo, algo), zorder=z)
+                                    color=learner_colour(algo), alpha=0.15, lw=0, zorder=z - 1)
+                    ax.plot(s["episode"], np.clip(k * s["mean"], 0, None), color=learner_colour(algo),
+                            lw=1.6 if algo == "pq" else 1.0, label=learner_label(algo), zorder=z)
                     span_episodes(ax, s["episode"])
             ax.axhline(100 * WITHIN, color="k", ls="--", lw=0.8, zorder=5)
             ax.set_yscale("symlog", linthresh=1)
@@ -64,9 +65,9 @@ def tasks_why_figure(frame, verdicts):
             budget = frame[(frame.task == r.task) & (frame.regime == r.regime)]
             cap = float(budget.episodes_budget.max()) if kind == "episodes" else \
                 float(np.nanmax(np.r_[budget.backups_within.to_numpy(), 1.0]))
-            for dy, value, colour, name in ((-0.2, getattr(r, pq_col), COLORS["pq"], "PQ"),
+            for dy, value, colour, name in ((-0.2, getattr(r, pq_col), learner_colour("pq"), "PQ"),
                                             (0.2, getattr(r, best_col), "tab:gray",
-                                             LABELS.get(getattr(r, best_algo), getattr(r, best_algo)))):
+                                             learner_label(getattr(r, best_algo)))):
                 never = not np.isfinite(value)
                 ax.barh(k + dy, cap if never else value, height=0.38, color=colour,
                         alpha=0.35 if never else 0.9, hatch="//" if never else None)

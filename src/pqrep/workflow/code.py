@@ -3,14 +3,17 @@ hand: the sha256 of every module of pqrep that the rule's stage imports,
 transitively, read from the files themselves (every `import` statement, at the
 top of a module or inside a function), with the packages they lie in.
 
-A learner's own file is loaded by name (pqrep.learners.learner_class), which
-no import statement shows, so the learn rule names it beside its stage.
+A learner's own file is loaded by name (pqrep.learners.registry), which no
+import statement shows, so the learn rule names it beside its stage (or, for
+a learner outside pqrep, its file).
 Snakemake reruns a job whose code version changed: restyling a figure reruns
 the figure rules, never a learning run."""
 import ast
 import functools
 import hashlib
 from pathlib import Path
+
+from pqrep.learners import registry
 
 ROOT = Path(__file__).resolve().parents[1]  # src/pqrep
 PACKAGE = ROOT.name
@@ -64,9 +67,19 @@ def closure(modules: tuple[str, ...], root: Path = ROOT) -> list[Path]:
 
 
 @functools.lru_cache(maxsize=64)
-def version(*modules: str, root: Path = ROOT) -> str:
-    """The code version of a rule whose stage imports `modules`: 16 hex digits."""
+def version(*modules: str, root: Path = ROOT, files: tuple[Path, ...] = (), declarations: bool = True) -> str:
+    """The code version of a rule whose stage imports `modules`: 16 hex
+    digits.  `files`: files outside pqrep the stage runs too (a learner a
+    config adds with learner_files), with what they import of pqrep.  A
+    stage that reads the learner registry (labels, colours) depends on every
+    learner's declaration too, unless `declarations` is False (the learn
+    rule: its learner's file, declaration and all, is hashed already)."""
+    paths = closure(modules + tuple(m for f in files for m in imported(Path(f), root)), root)
     h = hashlib.sha256()
-    for path in closure(modules, root):
+    for path in paths:
         h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes())
+    for path in files:
+        h.update(Path(path).name.encode() + b"\0" + Path(path).read_bytes())
+    if declarations and root / "learners" / "registry.py" in paths:  # it reads the learners' declarations
+        h.update(repr(sorted((f, d["params"], d["algos"]) for f, d in registry.families().items())).encode())
     return h.hexdigest()[:16]

@@ -10,177 +10,32 @@ import json
 import re
 from pathlib import Path
 
-import yaml
-from jsonschema import Draft202012Validator, validators
 
 from pqrep.tasks import standard
 from pqrep.learners import params
-from pqrep.learners import family
+from pqrep.learners.registry import family
 from pqrep.tasks.task import make_grid
+from pqrep.workflow import schema
+from pqrep.workflow.config_files import (DEFAULT_FILE, STUDY_KEYS, ConfigError, merge,  # noqa: F401
+                                        overrides, read, unite_studies, workflow_files)
 
-SCHEMA_PATH = Path(__file__).parent / "schemas" / "config.schema.yaml"
-# the Snakefile's `configfile:`, which every other config file is merged over
-DEFAULT_FILE = Path(__file__).resolve().parents[3] / "config" / "config.yaml"
 from pqrep.layout import PAPER  # noqa: F401  (the name the plan and the judges use)
 SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path component
 VARIANT_KEYS = ("task", "ground_truth", "gamma", "learners", "regimes", "run")  # what ablations may override
 
 
-class ConfigError(ValueError):
-    pass
-
-
-def _with_defaults(cls):
-    check_properties = cls.VALIDATORS["properties"]
-
-    def fill(validator, properties, instance, schema):
-        if isinstance(instance, dict):
-            for key, sub in properties.items():
-                if "default" in sub:
-                    instance.setdefault(key, copy.deepcopy(sub["default"]))
-        yield from check_properties(validator, properties, instance, schema)
-
-    return validators.extend(cls, {"properties": fill})
-
-
-_Validator = _with_defaults(Draft202012Validator)
-
-
-@functools.lru_cache(maxsize=1)
-def _schema_validator():
-    """Parsed once: every variant is validated against it (defaults are deep-copied)."""
-    return _Validator(schema())
-
-
-def schema():
-    return yaml.safe_load(SCHEMA_PATH.read_text())
-
-
-def _dotted(parts):
-    return ".".join(str(p) for p in parts) or "config"
-
-
-def _message(error):
-    where = _dotted(error.absolute_path)
-    if error.validator == "additionalProperties":
-        extra = sorted(set(error.instance) - set(error.schema.get("properties", {})))
-        return f"{_dotted([*error.absolute_path, extra[0]])}: unknown key"
-    return f"{where}: {error.message}"
-
-
 def _validate_schema(cfg, prefix=""):
-    errors = sorted(_schema_validator().iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))
-    if errors:
-        raise ConfigError(prefix + _message(errors[0]))
-
-
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """yaml.SafeLoader (no tags that build objects or run code) that refuses a
-    key given twice in one mapping, which plain YAML would silently overwrite."""
-
-    def construct_mapping(self, node, deep=False):
-        seen = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if key in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"the key {key!r} is given twice", key_node.start_mark)
-            seen.add(key)
-        return super().construct_mapping(node, deep)
-
-
-def read(path):
-    """One YAML config file as a mapping, read safely (nothing in it is run)."""
     try:
-        raw = yaml.load(Path(path).read_text(), Loader=_UniqueKeyLoader)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such config file") from None
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark else ""
-        raise ConfigError(f"{path}: not a valid config{where}: {getattr(e, 'problem', None) or e}") from None
-    if raw is None:
-        return {}
-    if not isinstance(raw, dict):
-        raise ConfigError(f"{path}: config: must be a mapping of keys to values")
-    return raw
+        schema.validate(cfg)
+    except schema.SchemaError as e:
+        raise ConfigError(prefix + str(e)) from None
 
 
-STUDY_KEYS = ("ablations", "readings", "claims")  # what a study declares: families, a search, claims
-
-
-def merge(base, over):
-    """`over` merged into a copy of `base` key by key, as Snakemake merges its
-    config files (the studies are united apart, by unite_studies)."""
-    out = copy.deepcopy(base)
-    for key, value in over.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = merge(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
-
-
-def _declares_study(raw):
-    return any(raw.get(k) for k in STUDY_KEYS)
-
-
-def unite_studies(files):
-    """The studies of config files given together: (path, raw) each, the
-    default file first.  The families and reading search of the files after
-    the first are united (the default file's count only when no other file
-    declares a study); a name declared twice is refused with one line naming
-    both files.  Each family, and the reading search, is tagged with the
-    `study` of the file that declares it (its top-level `study:`, else the
-    file's name)."""
-    declaring = [(p, r) for p, r in files[1:] if _declares_study(r)] or files[:1]
-    ablations, owner, readings, claims = {}, {}, None, {}
-    for path, raw in declaring:
-        for cid, names in (raw.get("claims") or {}).items():
-            if f"claims.{cid}" in owner:
-                raise ConfigError(f"claims.{cid}: declared in {owner[f'claims.{cid}']} and in {path}")
-            owner[f"claims.{cid}"] = path
-            claims[cid] = names
-        study = str(raw.get("study", Path(path).stem))
-        for name, spec in (raw.get("ablations") or {}).items():
-            if name in owner:
-                raise ConfigError(f"ablations.{name}: declared in {owner[name]} and in {path}")
-            owner[name] = path
-            ablations[name] = {**spec, "study": study} if isinstance(spec, dict) else spec
-        if raw.get("readings") is not None:
-            if readings is not None:
-                raise ConfigError(f"readings: declared in {owner['readings']} and in {path}")
-            owner["readings"] = path
-            readings = {**raw["readings"], "study": study} if isinstance(raw["readings"], dict) else raw["readings"]
-    return ablations, readings, claims
-
-
-def _yaml_leaves(value):
-    """--config values: Snakemake reads nested ones as strings (its YAML
-    BaseLoader); each string is read again as a YAML scalar."""
-    if isinstance(value, dict):
-        return {k: _yaml_leaves(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_yaml_leaves(v) for v in value]
-    if isinstance(value, str):
-        try:
-            return yaml.safe_load(value) if value else value
-        except yaml.YAMLError:
-            return value
-    return value
-
-
-def overrides(values):
-    """`--config KEY=VALUE ...` as Snakemake parsed them, checked and typed."""
-    values = {str(k): _yaml_leaves(v) for k, v in dict(values or {}).items()}
-    if "file" in values:
-        raise ConfigError("--config file=...: not read any more; select a config with --configfile FILE")
-    return values
-
-
-def workflow_files(paths):
-    """The files a workflow given `--configfile PATHS` reads: the default, then those."""
-    return [DEFAULT_FILE, *paths]
+def _add_learner_files(cfg):
+    try:
+        schema.add_learner_files(cfg)
+    except schema.SchemaError as e:
+        raise ConfigError(str(e)) from None
 
 
 def load(paths, overrides_=None):
@@ -215,6 +70,7 @@ def validate(raw):
     cfg = copy.deepcopy(raw)
     _option_names_as_text(cfg)
     _claim_ids(cfg)
+    _add_learner_files(cfg)
     _validate_schema(cfg)
     _check_variant(cfg)
     _check_maps(cfg)
@@ -368,10 +224,10 @@ def _override(base, dotted, value, where):
     node[keys[-1]] = value
 
 
-def _variant(base, overrides, where, extra):
-    """A copy of `base` with `overrides` (dotted path -> value), validated."""
+def _variant(base, sets, where, extra):
+    """A copy of `base` with `sets` (dotted path -> value), validated."""
     v = copy.deepcopy(base)
-    for dotted, value in overrides.items():
+    for dotted, value in sets.items():
         _override(v, str(dotted), value, where)
     _validate_schema({**v, **extra}, prefix=f"{where}: ")
     _check_variant(v, prefix=f"{where}: ")
@@ -387,7 +243,7 @@ def variants(cfg):
     for fam, spec in cfg["ablations"].items():
         if not SAFE_NAME.match(fam):
             raise ConfigError(f"ablations.{fam}: not a safe name (letters, digits, _ . + -)")
-        for name, overrides in spec["variants"].items():
+        for name, sets in spec["variants"].items():
             where = f"ablations.{fam}.variants.{name}"
             if not SAFE_NAME.match(name):
                 raise ConfigError(f"{where}: not a safe name (letters, digits, _ . + -)")
@@ -397,7 +253,7 @@ def variants(cfg):
             for k in ("algos", "regimes", "seeds"):
                 if k in spec:
                     v["run"][k] = list(spec[k])
-            out[name] = {**_variant(v, overrides, where, {"maps": cfg["maps"]}), "family": fam}
+            out[name] = {**_variant(v, sets, where, {"maps": cfg["maps"]}), "family": fam}
     return out
 
 

@@ -4,23 +4,20 @@ families and what each draws, the figures of the paper, and every rule's
 code version.  The .smk files declare rules and take their inputs, outputs
 and params from here; nothing is planned in them.
 
-Runs are shared by content: a run whose setting (everything it depends on,
-its variant's name aside) an earlier variant already has is that variant's
-run, computed once; its rows in the tables still carry its own variant's
-name.  The paper's variant comes first, then the families in the order the
-config files declare them.
+Runs are shared by content (pqrep.workflow.runs).  The paper's variant comes
+first, then the families in the order the config files declare them.
 """
 import functools
-import json
 from dataclasses import dataclass, field
 
 from pqrep import layout
 from pqrep.judge import paper as paper_claims
 from pqrep.layout import PAPER
-from pqrep.learners import ALGOS, family
+from pqrep.learners import registry
 from pqrep.learners.params import snapshot_episodes
 from pqrep.tasks.task import make_grid, n_states
 from pqrep.workflow import code, config
+from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths  # noqa: F401
 
 # The paper's figures (docs/method.md, "Figures"): the curves from the tables ...
 CURVES = {
@@ -43,7 +40,7 @@ TARGETS = {
 # ... and figure 6's value maps from the snapshots: rows ground truth, Q(lambda), PQ
 MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
               "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
-MAP_ALGOS = {"qlambda": "Q(λ)", "pq": "PQ"}
+MAP_ALGOS = ("qlambda", "pq")
 ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 BEST = ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10"]  # the best reading's figures
 
@@ -60,22 +57,6 @@ STAGES = {
     "reading_figures": "pqrep.workflow.stages.reading_figures",
     "manifest": "pqrep.workflow.stages.manifest",
 }
-
-
-@dataclass(frozen=True, order=True)
-class Run:
-    """One learning run: a learner in a regime with a seed, in a variant."""
-    variant: str
-    regime: str
-    algo: str
-    seed: int
-
-    def path(self, ext: str = "npz") -> str:
-        return layout.run_path(self.variant, self.regime, self.algo, self.seed, ext)
-
-    @property
-    def name(self) -> str:
-        return f"{self.variant}/{self.regime}/{self.algo}/seed{self.seed}"
 
 
 @dataclass(frozen=True)
@@ -109,7 +90,10 @@ class Plan:
 
     def learn_code(self, algo: str) -> str:
         """The learn rule's code version for `algo`: its stage and its learner's file."""
-        return code.version(STAGES["learn"], f"pqrep.learners.{family(algo)}")
+        if registry.shipped(algo):
+            return code.version(STAGES["learn"], f"pqrep.learners.{registry.family(algo)}",
+                                declarations=False)
+        return code.version(STAGES["learn"], files=(registry.source(algo),), declarations=False)
 
     def code(self, rule: str) -> str:
         return code.version(STAGES[rule])
@@ -171,7 +155,7 @@ class Plan:
         _, episode, title = self.maps[fig]
         n_d, n_theta = self.grid
         return {"episode": episode, "title": f"{title} in {episode} episodes, seed {self.cfg['maps']['seed']}",
-                "labels": [MAP_ALGOS[a] for a in self.map_algos], "n_d": n_d, "n_theta": n_theta}
+                "labels": [registry.labels()[a] for a in self.map_algos], "n_d": n_d, "n_theta": n_theta}
 
     @property
     def figures(self) -> list[str]:
@@ -190,7 +174,7 @@ class Plan:
         paper_algos = self.paper_run["algos"]
         reference = spec.get("reference")
         if reference is None:
-            reference = dict.fromkeys(a if a in paper_algos else family(a) for a in run["algos"])
+            reference = dict.fromkeys(a if a in paper_algos else registry.family(a) for a in run["algos"])
         reference = [a for a in reference if a in paper_algos]
         curves = [(PAPER, a) for a in reference] + [(n, a) for n in fam.variants for a in run["algos"]]
         regimes = [r for r in run["regimes"] if r in self.paper_run["regimes"]]
@@ -328,50 +312,6 @@ def variant_list(names, most=6) -> str:
     return f"{len(names)} variants, {', '.join(names[:2])} ... {names[-1]}"
 
 
-def run_spec(variant: dict, run: Run) -> dict:
-    """Everything one learning run depends on: the learn rule's params, stored
-    in the run's .npz, and what `pqrep audit` compares with the config."""
-    fam = family(run.algo)
-    return {
-        "variant": run.variant,
-        "regime": run.regime,
-        "algo": run.algo,
-        "seed": int(run.seed),
-        "task": variant["task"],
-        "gamma": variant["gamma"],
-        "learners": {fam: variant["learners"][fam]},
-        "epsilon": variant["regimes"][run.regime]["epsilon"],
-        "explore": variant["regimes"][run.regime]["explore"],
-        "episodes": variant["run"]["episodes"],
-        "checkpoints": variant["run"]["checkpoints"],
-    }
-
-
-def declared_runs(variants: dict[str, dict]) -> list[Run]:
-    return [Run(name, regime, algo, seed) for name, v in variants.items()
-            for regime in v["run"]["regimes"] for algo in v["run"]["algos"] for seed in v["run"]["seeds"]]
-
-
-def shared_by_content(variants: dict[str, dict], runs: list[Run]) -> dict[Run, Run]:
-    """Each run -> the first run with the same setting (its variant's name aside)."""
-    first, source = {}, {}
-    for run in runs:
-        spec = run_spec(variants[run.variant], run)
-        key = json.dumps({k: v for k, v in spec.items() if k != "variant"}, sort_keys=True)
-        source[run] = first.setdefault(key, run)
-    return source
-
-
-def shared_truths(variants: dict[str, dict]) -> dict[str, str]:
-    """Each variant -> the first variant with the same ground truth (task,
-    gamma and the V* > 0 check: what the ground truth depends on)."""
-    first, out = {}, {}
-    for name, v in variants.items():
-        key = json.dumps([v["task"], v["gamma"], v["ground_truth"]["require_positive"]], sort_keys=True)
-        out[name] = first.setdefault(key, name)
-    return out
-
-
 def _swept(spec: dict) -> str | None:
     keys = {tuple(o) for o in spec["variants"].values()}
     return keys.pop()[0] if len(keys) == 1 and len(next(iter(keys))) == 1 else None
@@ -391,10 +331,13 @@ def build(cfg: dict) -> Plan:
     return Plan(cfg, variants, runs, shared_by_content(variants, runs), families, shared_truths(variants))
 
 
-WILDCARDS = {
-    "variant": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
-    "regime": "|".join(["self", "directed"]),
-    "algo": "|".join(ALGOS),
-    "seed": r"\d+",
-    "family": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
-}
+def wildcards() -> dict[str, str]:
+    """The rules' wildcard constraints (the learners known once the config has
+    added its learner_files)."""
+    return {
+        "variant": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+        "regime": "|".join(["self", "directed"]),
+        "algo": "|".join(registry.algos()),
+        "seed": r"\d+",
+        "family": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
+    }

@@ -1,9 +1,11 @@
 # The configuration of a replication (config/config.yaml).  Validated at the
 # start of every workflow run and by the `pqrep` console script; the defaults
-# below are filled in.  Every value is explained in docs/REPLICATION.md.
+# below are filled in.  Every value is explained in docs/method.md.
 $schema: "https://json-schema.org/draft/2020-12/schema"
 type: object
 additionalProperties: false
+$defs:
+  algo: {enum: []}  # every algo the learners declare (pqrep.learners.registry fills it in)
 properties:
   task:
     description: the task; the robot of docs/method.md, The task unless `name` says another
@@ -29,49 +31,18 @@ properties:
     properties:
       require_positive: {type: boolean, default: true, description: "refuse a noise-free task with a non-terminal state whose V* <= 0 (the paper's second assumption); finer grids than the paper's have such doomed states"}
   gamma: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "discount rate, ground truth and learners"}
+  learner_files:
+    description: "learners outside pqrep: files that declare a LEARNER as pqrep/learners/*.py do (docs/design.md, Adding a learner)"
+    type: array
+    uniqueItems: true
+    default: []
+    items: {type: string}
   learners:
+    description: "one block per learner family; its parameters, defaults and bounds are those its file declares (pqrep.learners.registry fills them in)"
     type: object
     additionalProperties: false
     default: {}
-    properties:
-      pq:
-        description: PQ-learning (docs/method.md, PQ-learning); also used by pq_sp and pq_tp
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
-          beta: {type: number, exclusiveMinimum: 0, default: 0.2, description: "distance factor of the reducing factor, per bin"}
-          threshold: {type: number, exclusiveMinimum: 0, default: 0.001}
-          spatial: {type: boolean, default: true}
-          temporal: {type: boolean, default: true}
-      qlambda:
-        description: Watkins's Q(lambda) (docs/method.md, Q(lambda))
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
-          lambda: {type: number, minimum: 0, maximum: 1, default: 0.9}
-          trace: {enum: [replacing, accumulating], default: replacing}
-          naive: {type: boolean, default: false}
-      dyna_q:
-        description: Dyna-Q, Sutton & Barto (2018) 8.2 (docs/method.md, Baselines beyond the paper)
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
-          n: {type: integer, minimum: 1, default: 10, description: "planning updates per real step"}
-      psweep:
-        description: prioritized sweeping, Sutton & Barto (2018) 8.4 (docs/method.md, Baselines beyond the paper)
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          alpha: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
-          n: {anyOf: [{type: integer, minimum: 1}, {const: .inf}], default: 10, description: "backups per real step; .inf: until the queue is empty"}
-          threshold: {type: number, exclusiveMinimum: 0, default: 0.001}
+    properties: {}
   regimes:
     type: object
     additionalProperties: false
@@ -100,7 +71,7 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+        items: {$ref: "#/$defs/algo"}
         default: [pq, qlambda]
       regimes:
         type: array
@@ -190,7 +161,7 @@ properties:
           type: array
           minItems: 1
           uniqueItems: true
-          items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+          items: {$ref: "#/$defs/algo"}
         regimes:
           type: array
           minItems: 1
@@ -206,7 +177,7 @@ properties:
           description: "the paper variant's learners drawn beside the family (default: those it varies)"
           type: array
           uniqueItems: true
-          items: {enum: [pq, pq_sp, pq_tp, qlambda, q, dyna_q, psweep]}
+          items: {$ref: "#/$defs/algo"}
         metrics:
           description: "the metrics of the family's figure against episodes (default: pct_learned, value_error, acc_semi)"
           type: array

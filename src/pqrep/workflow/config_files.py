@@ -1,0 +1,124 @@
+"""Reading config files: each read safely (nothing in it runs, no key given
+twice), merged in order, their studies united (a family, search or claim
+declared twice stops with one line naming both files), and `--config` values
+parsed.  pqrep.workflow.config validates what comes out."""
+import copy
+from pathlib import Path
+
+import yaml
+
+# the Snakefile's `configfile:`, which every other config file is merged over
+DEFAULT_FILE = Path(__file__).resolve().parents[3] / "config" / "config.yaml"
+
+
+class ConfigError(ValueError):
+    """One line that names the field or the file."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader (no tags that build objects or run code) that refuses a
+    key given twice in one mapping, which plain YAML would silently overwrite."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"the key {key!r} is given twice", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+def read(path):
+    """One YAML config file as a mapping, read safely (nothing in it is run)."""
+    try:
+        raw = yaml.load(Path(path).read_text(), Loader=_UniqueKeyLoader)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such config file") from None
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise ConfigError(f"{path}: not a valid config{where}: {getattr(e, 'problem', None) or e}") from None
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: config: must be a mapping of keys to values")
+    return raw
+
+
+STUDY_KEYS = ("ablations", "readings", "claims")  # what a study declares: families, a search, claims
+
+
+def merge(base, over):
+    """`over` merged into a copy of `base` key by key, as Snakemake merges its
+    config files (the studies are united apart, by unite_studies)."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _declares_study(raw):
+    return any(raw.get(k) for k in STUDY_KEYS)
+
+
+def unite_studies(files):
+    """The studies of config files given together: (path, raw) each, the
+    default file first.  The families and reading search of the files after
+    the first are united (the default file's count only when no other file
+    declares a study); a name declared twice is refused with one line naming
+    both files.  Each family, and the reading search, is tagged with the
+    `study` of the file that declares it (its top-level `study:`, else the
+    file's name)."""
+    declaring = [(p, r) for p, r in files[1:] if _declares_study(r)] or files[:1]
+    ablations, owner, readings, claims = {}, {}, None, {}
+    for path, raw in declaring:
+        for cid, names in (raw.get("claims") or {}).items():
+            if f"claims.{cid}" in owner:
+                raise ConfigError(f"claims.{cid}: declared in {owner[f'claims.{cid}']} and in {path}")
+            owner[f"claims.{cid}"] = path
+            claims[cid] = names
+        study = str(raw.get("study", Path(path).stem))
+        for name, spec in (raw.get("ablations") or {}).items():
+            if name in owner:
+                raise ConfigError(f"ablations.{name}: declared in {owner[name]} and in {path}")
+            owner[name] = path
+            ablations[name] = {**spec, "study": study} if isinstance(spec, dict) else spec
+        if raw.get("readings") is not None:
+            if readings is not None:
+                raise ConfigError(f"readings: declared in {owner['readings']} and in {path}")
+            owner["readings"] = path
+            readings = {**raw["readings"], "study": study} if isinstance(raw["readings"], dict) else raw["readings"]
+    return ablations, readings, claims
+
+
+def _yaml_leaves(value):
+    """--config values: Snakemake reads nested ones as strings (its YAML
+    BaseLoader); each string is read again as a YAML scalar."""
+    if isinstance(value, dict):
+        return {k: _yaml_leaves(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_yaml_leaves(v) for v in value]
+    if isinstance(value, str):
+        try:
+            return yaml.safe_load(value) if value else value
+        except yaml.YAMLError:
+            return value
+    return value
+
+
+def overrides(values):
+    """`--config KEY=VALUE ...` as Snakemake parsed them, checked and typed."""
+    values = {str(k): _yaml_leaves(v) for k, v in dict(values or {}).items()}
+    if "file" in values:
+        raise ConfigError("--config file=...: not read any more; select a config with --configfile FILE")
+    return values
+
+
+def workflow_files(paths):
+    """The files a workflow given `--configfile PATHS` reads: the default, then those."""
+    return [DEFAULT_FILE, *paths]

@@ -1,0 +1,64 @@
+"""A toy learner that lives outside pqrep: SARSA(0), Sutton & Barto (2018)
+section 6.4.  It shows what adding a learner takes: this file (its LEARNER
+declaration and its kernel), its twin (sarsa_twin.py), and a config that
+names the file in `learner_files` and the algo in a family's `algos`
+(tests/test_toy_learner.py runs it through the workflow)."""
+import numpy as np  # noqa: F401  (the kernel's arrays)
+
+from pqrep.learners.common import STEPS, env_step, episode_start, kernel, next_action, value, write
+
+LEARNER = {
+    "family": "sarsa",
+    "description": "SARSA(0), Sutton & Barto (2018) 6.4: the toy learner of the tests",
+    "params": {
+        "alpha": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5},
+    },
+    "algos": {"sarsa": {"label": "SARSA", "colour": "tab:olive"}},
+}
+
+
+@kernel
+def run_episodes(n_episodes, nxt, reward, outcomes, terminal, starts, max_steps, world,
+                 regime, epsilon, teacher, alpha, gamma, Q, positive, counters, rng,
+                 script_starts, script_actions, script_offsets):
+    """Q(s, a) <- Q(s, a) + alpha (r + gamma Q(s', a') - Q(s, a)), a' the
+    action then taken in s'; 0 after a terminal state, V(s') where the
+    episode is cut."""
+    for ep in range(n_episodes):
+        s, length, d, theta = episode_start(ep, starts, terminal, world, rng, script_starts,
+                                            script_offsets, max_steps)
+        a = next_action(Q, s, ep, 0, regime, epsilon, teacher, rng, script_actions, script_offsets)
+        for t in range(length):
+            s2, r, d, theta = env_step(s, a, d, theta, nxt, reward, outcomes, world, rng)
+            counters[STEPS] += 1
+            end = s2 < 0 or terminal[s2]
+            cut = not end and t + 1 == length
+            a2 = 0
+            if end:
+                v2 = 0.0
+            elif cut:
+                v2 = value(Q, s2)
+            else:
+                a2 = next_action(Q, s2, ep, t + 1, regime, epsilon, teacher, rng,
+                                 script_actions, script_offsets)
+                v2 = Q[s2, a2]
+            write(Q, s, a, Q[s, a] + alpha * (r + gamma * v2 - Q[s, a]), positive, counters)
+            if end or cut:
+                break
+            s, a = s2, a2
+
+
+class Learner:
+    """SARSA keeps nothing beside Q."""
+
+    def __init__(self, task, params):
+        self.task, self.p = task, params
+
+    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+        t, p = self.task, self.p
+        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
+                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"], Q, positive,
+                     counters, rng, *script)
+
+    def memory_bytes(self):
+        return 0
