@@ -32,7 +32,7 @@ properties:
       require_positive: {type: boolean, default: true, description: "refuse a noise-free task with a non-terminal state whose V* <= 0 (the paper's second assumption); finer grids than the paper's have such doomed states"}
   gamma: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "discount rate, ground truth and learners"}
   learner_files:
-    description: "learners outside pqrep: files that declare a LEARNER as pqrep/learners/*.py do (docs/design.md, Adding a learner)"
+    description: "learners outside pqrep: files that declare a LEARNER as pqrep/learners/*.py do, absolute or relative to the working directory (docs/design.md, A learner)"
     type: array
     uniqueItems: true
     default: []
