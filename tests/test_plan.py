@@ -8,7 +8,7 @@ import subprocess
 import pytest
 
 from pqrep.workflow import code, config, plan
-from pqrep.workflow.plan import Run
+from pqrep.workflow.runs import Run
 
 from workflow_helpers import ENV, ROOT, SNAKEMAKE, TEST_CONFIG
 

@@ -58,7 +58,7 @@ def test_a_bad_learner_file_stops_the_config_with_one_line(tmp_path):
         configuration.load([TEST_CONFIG], {"learner_files": [str(tmp_path / "nowhere.py")]})
 
 
-def test_the_toy_learner_runs_through_the_workflow(done, tmp_path):
+def test_the_toy_learner_runs_through_the_workflow(toy, done, tmp_path):
     """The finished test-config folder, and a study that adds the toy: only
     its runs and what reads them are computed; its rows, figure and label are there."""
     work = tmp_path / "work"
@@ -84,9 +84,5 @@ def test_the_toy_learner_runs_through_the_workflow(done, tmp_path):
     toy = summary[(summary.algo == "sarsa") & (summary.metric == "pct_learned")]
     assert len(toy) == 4 and toy["mean"].between(0, 1).all()
     assert (work / "results/figures/ablation_toy.png").stat().st_size > 10_000
-    registry.add([TOY])
-    try:
-        from pqrep.plots.style import learner_colour, learner_label
-        assert (learner_label("sarsa"), learner_colour("sarsa")) == ("SARSA", "tab:olive")
-    finally:
-        registry._FAMILIES.pop("sarsa", None)
+    from pqrep.plots.style import learner_colour, learner_label
+    assert (learner_label("sarsa"), learner_colour("sarsa")) == ("SARSA", "tab:olive")

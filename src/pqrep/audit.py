@@ -17,7 +17,7 @@ from pathlib import Path
 from pqrep import artefacts, layout
 from pqrep.provenance import fingerprint, sha256
 from pqrep.workflow import config, plan
-from pqrep.workflow.plan import Run
+from pqrep.workflow.runs import Run
 from pqrep.workflow.stages.jobs import read_params
 
 TOL = 1e-12

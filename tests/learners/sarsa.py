@@ -3,8 +3,6 @@ section 6.4.  It shows what adding a learner takes: this file (its LEARNER
 declaration and its kernel), its twin (sarsa_twin.py), and a config that
 names the file in `learner_files` and the algo in a family's `algos`
 (tests/test_toy_learner.py runs it through the workflow)."""
-import numpy as np  # noqa: F401  (the kernel's arrays)
-
 from pqrep.learners.common import STEPS, env_step, episode_start, kernel, next_action, value, write
 
 LEARNER = {

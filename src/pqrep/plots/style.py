@@ -16,7 +16,6 @@ from pqrep.learners import registry
 DRAWING = threading.Lock()
 
 
-
 def learner_label(algo: str) -> str:
     """The learner's name in the figures, as its file declares it (pqrep.learners.registry)."""
     return registry.labels().get(algo, algo)

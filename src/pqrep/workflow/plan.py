@@ -17,7 +17,7 @@ from pqrep.learners import registry
 from pqrep.learners.params import snapshot_episodes
 from pqrep.tasks.task import make_grid, n_states
 from pqrep.workflow import code, config
-from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths  # noqa: F401
+from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths
 
 # The paper's figures (docs/method.md, "Figures"): the curves from the tables ...
 CURVES = {
