@@ -42,6 +42,14 @@ except configuration.ConfigError as e:
     sys.exit(f"pqrep: config error: {e}")
 config.clear()
 config.update(PLAN.cfg)
+if workflow.is_main_process:  # a local run: its stages in as many worker processes as cores
+    from pqrep.learners import registry  # noqa: E402
+    from pqrep.workflow.stages import workers  # noqa: E402
+
+    try:  # each worker knows the learners this config adds (learner_files)
+        workers.configure(workflow.resource_settings.cores or 1, setup=(registry.add, (registry.added_files(),)))
+    except ValueError as e:
+        sys.exit(f"pqrep: {e}")
 ABOUT = {"repo": str(BASE), "config_files": [str(Path(f).resolve()) for f in CONFIG_FILES],
          "config_overrides": CONFIG_OVERRIDES, "config": PLAN.cfg}
 

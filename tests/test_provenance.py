@@ -1,6 +1,7 @@
 """The fingerprint of an .npz: without its CPU times, and the same whether taken
 from the arrays as they are saved or from the file read back."""
 import numpy as np
+import pytest
 
 from pqrep import provenance
 
@@ -17,6 +18,23 @@ def test_fingerprint_at_save_equals_the_file_read_back(tmp_path):
     provenance._FINGERPRINTS.clear()
     assert provenance.fingerprint(path) == remembered
     assert provenance.sha256(path) != remembered
+
+
+def test_fingerprint_taken_at_save_outlives_a_touch_not_a_change(tmp_path, monkeypatch):
+    """Snakemake touches every output after its job: the fingerprint taken at
+    save is still used (nothing is decompressed again); new bytes are read."""
+    import os
+    path = tmp_path / "run.npz"
+    provenance.save_npz(path, arrays([0.5, 1.5]))
+    remembered = provenance.fingerprint(path)
+    os.utime(path, (1e9, 1e9))
+    monkeypatch.setattr(provenance, "_fingerprint", lambda p: pytest.fail("read again"))
+    assert provenance.fingerprint(path) == remembered
+    monkeypatch.undo()
+    changed = arrays([0.5, 1.5])
+    changed["steps"][0] = 6
+    np.savez(path, **changed)  # other bytes under the same name
+    assert provenance.fingerprint(path) != remembered
 
 
 def test_fingerprint_ignores_cpu_seconds_only(tmp_path):

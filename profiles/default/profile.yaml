@@ -4,8 +4,10 @@ rerun-incomplete: true
 printshellcmds: true
 show-failed-logs: true
 keep-going: false
-# the computing rules (run: blocks) run in threads of Snakemake's own process:
-# numba and the kernels load once, and the nogil kernels run in parallel
+# the rules (run: blocks) run in threads of Snakemake's own process, which
+# hand the computing and drawing stages to as many worker processes as cores
+# (pqrep.workflow.stages.workers): numba and the kernels load once a worker,
+# and no job's Python waits on another's or on Snakemake's
 force-use-threads: true
 # the ILP scheduler solves a PuLP/CBC problem at every round: seconds lost per
 # hundred jobs here; on a 2-core machine the greedy choice is as good

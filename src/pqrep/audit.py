@@ -9,6 +9,7 @@ It only reads results/: recomputed runs go to a temporary folder.
 """
 import json
 import math
+import os
 import random
 import tempfile
 from pathlib import Path
@@ -192,7 +193,7 @@ def check_reruns(root, the_plan, expected, n_random, named, seed, audit):
                 failures.append(f"{rel}: not a run of the config")
                 continue
             out = Path(tmp) / "run.npz"
-            learn(root / the_plan.truth_path(run.variant), out, the_plan.run_spec(run), log=open("/dev/null", "w"))
+            learn(root / the_plan.truth_path(run.variant), out, the_plan.run_spec(run), log=os.devnull)
             if fingerprint(out) != fingerprint(root / rel):
                 failures.append(f"{rel}: rerun from scratch differs from the cached run")
     audit.add("runs recomputed from scratch", len(chosen), failures)

@@ -15,7 +15,6 @@ fingerprint only names them.
 """
 import hashlib
 import json
-import os
 import platform
 import subprocess
 from pathlib import Path
@@ -38,27 +37,37 @@ def sha256(path):
     return h.hexdigest()
 
 
-_FINGERPRINTS = {}  # (file, its stat) -> fingerprint: the jobs of one process read the same tables
+# sha256 of a file's bytes -> its fingerprint: the jobs of one process read the
+# same tables, and the manifest takes every file's sha256 anyway.  Keyed by the
+# bytes, not the file's stat: Snakemake touches every output after its job.
+_FINGERPRINTS = {}
 
 
-def _stat_key(path):
-    st = os.stat(path)
-    return (os.path.abspath(path), st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
-
-
-def fingerprint(path):
-    """sha256 of the content without CPU-time measurements (see the module doc)."""
-    key = _stat_key(path)
+def fingerprint(path, digest=None):
+    """sha256 of the content without CPU-time measurements (see the module
+    doc); `digest`, the file's sha256 when the caller has it."""
+    key = digest or sha256(path)
     if key not in _FINGERPRINTS:
         _FINGERPRINTS[key] = _fingerprint(Path(path))
     return _FINGERPRINTS[key]
 
 
+def cached_fingerprints():
+    """The fingerprints this process has taken, by the sha256 of the files' bytes."""
+    return dict(_FINGERPRINTS)
+
+
+def remember_fingerprints(taken):
+    """Fingerprints another process took (see cached_fingerprints)."""
+    _FINGERPRINTS.update(taken)
+
+
 def save_npz(path, arrays):
     """artefacts.save_npz, and the file's fingerprint taken from the arrays in memory:
-    the next job of this process that reads it need not read it twice."""
+    the next job of this process that reads it, and the manifest, need not
+    decompress it again."""
     artefacts.save_npz(path, arrays)
-    _FINGERPRINTS[_stat_key(path)] = _npz_fingerprint(arrays)
+    _FINGERPRINTS[sha256(path)] = _npz_fingerprint(arrays)
 
 
 def _npz_fingerprint(arrays):
@@ -166,8 +175,9 @@ def build_manifest(record_paths, truth_paths, repo, src):
             if path.startswith("results/") and fingerprint(path) != fp:
                 raise artefacts.ArtefactError(f"{path}: changed after {rp} recorded it")
         for path in rec["outputs"] + [rp]:
-            entries[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
-                               "fingerprint": fingerprint(path), "rule": rec["rule"],
+            digest = sha256(path)
+            entries[path] = {"sha256": digest, "size": Path(path).stat().st_size,
+                               "fingerprint": fingerprint(path, digest), "rule": rec["rule"],
                                "wildcards": rec["wildcards"], "params": rec["params"],
                                "inputs": rec["inputs"], "provenance": rp}
     return {"versions": versions(), "git": git_state(repo), "source_sha256": source_hash(src),

@@ -6,7 +6,7 @@
 import re
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import run_stage
 
 figures_stage = lazy("figures")
 
@@ -47,8 +47,8 @@ for family in PLAN.drawn:
         log:
             f"logs/figures/ablation_{family}.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                figures_stage.ablation(input.summary, input.metrics, params.spec, output)
+            run_stage(rule, input, output, params, wildcards, log, figures_stage.ablation,
+                      input.summary, input.metrics, params.spec, output)
 
 
 for family in PLAN.sweeps:
@@ -73,8 +73,8 @@ for family in PLAN.sweeps:
         log:
             f"logs/figures/sweep_{family}.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                figures_stage.sweep(input.summary, params.spec, output.png, output.pdf)
+            run_stage(rule, input, output, params, wildcards, log, figures_stage.sweep, input.summary,
+                      params.spec, output.png, output.pdf)
 
 
 for family in PLAN.scales:
@@ -102,5 +102,5 @@ for family in PLAN.scales:
         log:
             f"logs/figures/scale_{family}.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                figures_stage.scale(input.summary, params.spec, output)
+            run_stage(rule, input, output, params, wildcards, log, figures_stage.scale, input.summary,
+                      params.spec, output)

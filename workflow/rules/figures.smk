@@ -4,7 +4,7 @@
 from pqrep.layout import PAPER, truth_path
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import run_stage
 
 figures_stage = lazy("figures")
 
@@ -35,8 +35,8 @@ for fig, (regime, metrics, title) in PLAN.curves.items():
         log:
             f"logs/figures/{fig}.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                figures_stage.curves(input.summary, input.metrics, params.spec, output.png, output.pdf)
+            run_stage(rule, input, output, params, wildcards, log, figures_stage.curves, input.summary,
+                      input.metrics, params.spec, output.png, output.pdf)
 
 
 for fig, (regime, episode, title) in PLAN.maps.items():
@@ -59,5 +59,5 @@ for fig, (regime, episode, title) in PLAN.maps.items():
         log:
             f"logs/figures/{fig}.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                figures_stage.maps(input.truth, input.runs, params.spec, output.png, output.pdf)
+            run_stage(rule, input, output, params, wildcards, log, figures_stage.maps, input.truth,
+                      input.runs, params.spec, output.png, output.pdf)

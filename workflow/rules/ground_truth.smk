@@ -4,7 +4,7 @@
 # not the variant's name.  Its .npz carries its own parameters, so it needs no
 # separate provenance record.
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import run_stage
 
 truth_stage = lazy("truth")
 
@@ -23,5 +23,5 @@ rule ground_truth:
     log:
         "logs/ground_truth/{variant}.log",
     run:
-        with job(rule, input, output, params, wildcards, log):
-            truth_stage.ground_truth(output[0], params.task, params.gamma, params.require_positive, params.code)
+        run_stage(rule, input, output, params, wildcards, log, truth_stage.ground_truth, output[0],
+                  params.task, params.gamma, params.require_positive, params.code)

@@ -4,7 +4,7 @@
 from pqrep.provenance import provenance_path
 from pqrep.workflow.runs import Run
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import run_stage
 
 learn_stage = lazy("learn")
 
@@ -26,5 +26,5 @@ rule learn:
     log:
         "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log",
     run:
-        with job(rule, input, output, params, wildcards, log) as progress:
-            learn_stage.learn(input.truth, output.run, params.spec, log=progress, threads=threads, table=output.table)
+        run_stage(rule, input, output, params, wildcards, log, learn_stage.learn, input.truth,
+                  output.run, params.spec, log=log[0], threads=threads, table=output.table)

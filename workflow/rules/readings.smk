@@ -5,7 +5,7 @@
 from pqrep.provenance import provenance_path
 from pqrep.workflow.plan import BEST
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import job, run_stage
 
 reading_figures_stage = lazy("reading_figures")
 readings_stage = lazy("readings")
@@ -52,8 +52,8 @@ if PLAN.reading_plan:
         log:
             "logs/figures/readings.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                reading_figures_stage.readings(input.table, params.plan, output.png, output.pdf)
+            run_stage(rule, input, output, params, wildcards, log, reading_figures_stage.readings,
+                      input.table, params.plan, output.png, output.pdf)
 
     rule best_reading:
         # the paper's figures from the runs of the reading holding the most claims
@@ -76,6 +76,5 @@ if PLAN.reading_plan:
         log:
             "logs/best_reading.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                reading_figures_stage.best_reading(input.summary, input.metrics, input.table, params.plan,
-                                             "results/figures/best")
+            run_stage(rule, input, output, params, wildcards, log, reading_figures_stage.best_reading,
+                      input.summary, input.metrics, input.table, params.plan, "results/figures/best")

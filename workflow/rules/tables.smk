@@ -3,7 +3,7 @@
 # once for each, under each one's name.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import run_stage
 
 tables_stage = lazy("tables")
 
@@ -26,5 +26,5 @@ rule aggregate:
     log:
         "logs/aggregate.log",
     run:
-        with job(rule, input, output, params, wildcards, log):
-            tables_stage.aggregate_tables(params.runs, input, output.metrics, output.summary, params.spec)
+        run_stage(rule, input, output, params, wildcards, log, tables_stage.aggregate_tables,
+                  params.runs, input, output.metrics, output.summary, params.spec)

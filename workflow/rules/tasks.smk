@@ -3,7 +3,7 @@
 # the claims table and two figures.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import job, run_stage
 
 task_figures_stage = lazy("task_figures")
 tasks_stage = lazy("tasks")
@@ -52,5 +52,5 @@ if PLAN.task_variants:
         log:
             "logs/figures/tasks.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                task_figures_stage.tasks(input.summary, input.table, input.claims, output)
+            run_stage(rule, input, output, params, wildcards, log, task_figures_stage.tasks,
+                      input.summary, input.table, input.claims, output)

@@ -91,6 +91,12 @@ def add(paths: list) -> None:
         _FAMILIES[path.stem] = decl
 
 
+def added_files() -> list[str]:
+    """The files `add` took, in order: another process (a workflow's worker)
+    adds them again to know the same learners."""
+    return [str(d["path"]) for d in _FAMILIES.values() if d["path"].parent != HERE]
+
+
 def families() -> dict[str, dict]:
     """family -> its declaration (and `path`, its file)."""
     return dict(_FAMILIES)

@@ -7,6 +7,7 @@ import time
 import numpy as np
 
 from pqrep import artefacts, provenance
+from pqrep.workflow.stages import workers
 
 
 def params_array(params):
@@ -30,7 +31,8 @@ class job_context:
     """`with job_context(smk) as log:` around a stage in a rule's `run:` block.
     Snakemake runs these jobs in threads of its own process (the default
     profile's `force-use-threads`), so nothing global is swapped: progress goes
-    to `log`, the rule's log file.  On success the job's provenance record is
+    to `log`, the rule's log file, opened for appending (a stage in a worker
+    process appends to the same file).  On success the job's provenance record is
     written (output `prov`); a bad artefact or parameter fails the job with a
     StageError of one line naming it (also in the log)."""
 
@@ -40,7 +42,12 @@ class job_context:
 
     def __enter__(self):
         self.t0 = time.perf_counter()
-        self.log = open(self.log_path, "w") if self.log_path else sys.stderr
+        self.log = sys.stderr
+        if self.log_path:
+            # a fresh log, appended to: by this thread and by the stage, which
+            # may run in a worker process (pqrep.workflow.stages.workers)
+            open(self.log_path, "w").close()
+            self.log = open(self.log_path, "a")
         return self.log
 
     def __exit__(self, kind, error, tb):
@@ -89,11 +96,19 @@ class script_context:
         return False
 
 
+def run_stage(rule, input, output, params, wildcards, log, stage, /, *args, **kwargs):
+    """A rule's whole run: block: stage(*args, **kwargs) inside the job's
+    context (see job_context), in a worker process when the workflow has them
+    (pqrep.workflow.stages.workers)."""
+    with job(rule, input, output, params, wildcards, log):
+        return workers.call(stage, *args, **kwargs)
+
+
 def job(rule, input, output, params, wildcards, log):
     """`with job(rule, input, output, params, wildcards, log) as progress:` in
     a rule's run: block (see job_context).  The rules run in Snakemake's own
-    process, in threads with the default profile: numba and the kernels load
-    once for the whole workflow, not once per job."""
+    process, in threads with the default profile; their stages may run in a
+    worker process (pqrep.workflow.stages.workers)."""
     from types import SimpleNamespace
     return job_context(SimpleNamespace(rule=rule, input=input, output=output, params=params,
                                        wildcards=wildcards, log=log))

@@ -1,5 +1,6 @@
 """The learn stage: one run of one learner, and its metrics from the
 snapshots in memory."""
+import contextlib
 import sys
 
 import numpy as np
@@ -24,6 +25,7 @@ def learn(truth_path, out, spec, log=None, threads=1, table=None):
     epsilon, episodes, checkpoints (as the workflow's learn rule passes them).
     With `table`, the run's metrics are written there too, from the snapshots
     in memory (the same rows as run_metrics reads back from the file).
+    Progress is appended to the file `log` (standard error without one).
     Numba's threads (of this thread) are capped to the job's `threads`."""
     import numba
 
@@ -35,12 +37,13 @@ def learn(truth_path, out, spec, log=None, threads=1, table=None):
     checkpoints = snapshot_episodes(spec)
     name = f"{spec['variant']}/{spec['regime']}/{algo}/seed{spec['seed']}"
 
-    def progress(done, total, counters):
-        print(f"{name}: episode {done}/{total}, {counters[0]} steps, {counters[1]} backups",
-              file=log or sys.stderr, flush=True)
+    with open(log, "a") if log else contextlib.nullcontext(sys.stderr) as log_file:
+        def progress(done, total, counters):
+            print(f"{name}: episode {done}/{total}, {counters[0]} steps, {counters[1]} backups",
+                  file=log_file, flush=True)
 
-    result = run(task, truth, algo, params, spec["regime"], spec["epsilon"], spec["seed"],
-                 checkpoints, progress=progress, explore=spec["explore"])
+        result = run(task, truth, algo, params, spec["regime"], spec["epsilon"], spec["seed"],
+                     checkpoints, progress=progress, explore=spec["explore"])
     provenance.save_npz(out, {**result, "params": params_array(spec)})
     if table is not None:
         artefacts.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
