@@ -2,7 +2,7 @@
 # of every study the config runs, beside what was measured.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job
+from pqrep.workflow.stages.jobs import run_stage
 
 claims_stage = lazy("claims")
 
@@ -29,6 +29,5 @@ rule claims:
     log:
         "logs/claims.log",
     run:
-        with job(rule, input, output, params, wildcards, log):
-            claims_stage.claims(input.summary, params.states, params.declared, output, input.tasks,
-                                input.readings)
+        run_stage(rule, input, output, params, wildcards, log, claims_stage.claims, input.summary,
+                  params.states, params.declared, output, input.tasks, input.readings)

@@ -5,7 +5,7 @@
 from pqrep.provenance import provenance_path
 from pqrep.workflow.plan import BEST
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job, run_stage
+from pqrep.workflow.stages.jobs import run_stage
 
 reading_figures_stage = lazy("reading_figures")
 readings_stage = lazy("readings")
@@ -33,8 +33,8 @@ if PLAN.reading_plan:
         log:
             "logs/readings.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                readings_stage.readings(input.summary, params.plan, output)
+            run_stage(rule, input, output, params, wildcards, log, readings_stage.readings, input.summary,
+                      params.plan, output)
 
     rule readings_figure:
         # light: on a cluster it runs on the submitting node

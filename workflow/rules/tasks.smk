@@ -3,7 +3,7 @@
 # the claims table and two figures.
 from pqrep.provenance import provenance_path
 from pqrep.workflow.stages import lazy
-from pqrep.workflow.stages.jobs import job, run_stage
+from pqrep.workflow.stages.jobs import run_stage
 
 task_figures_stage = lazy("task_figures")
 tasks_stage = lazy("tasks")
@@ -29,8 +29,8 @@ if PLAN.task_variants:
         log:
             "logs/tasks.log",
         run:
-            with job(rule, input, output, params, wildcards, log):
-                tasks_stage.tasks(input.summary, input.truths, params.spec, output)
+            run_stage(rule, input, output, params, wildcards, log, tasks_stage.tasks, input.summary,
+                      input.truths, params.spec, output)
 
     rule tasks_figures:
         # light: on a cluster it runs on the submitting node
