@@ -108,11 +108,6 @@ def _run(stage, args, kwargs):
     return result, {key: taken[key] for key in taken.keys() - known}
 
 
-def shutdown() -> None:
-    """Stop the worker processes (new ones start at the next call)."""
-    _discard_pool(wait=True)
-
-
 def _discard_pool(wait=False):
     global _pool
     with _lock:
