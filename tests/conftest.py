@@ -10,6 +10,14 @@ from pqrep.tasks.ground_truth import solve  # noqa: E402
 from pqrep.tasks.task import make_task  # noqa: E402
 
 
+def pytest_configure(config):
+    """Before any test, every kernel in numba's cache (tests/kernel_cache.py);
+    under pytest-xdist the controller does it before its workers start."""
+    if not hasattr(config, "workerinput"):
+        from kernel_cache import compile_kernels
+        compile_kernels()
+
+
 def pytest_collection_modifyitems(items):
     """The tests of the shared end-to-end run last: while one worker makes
     it, the other runs the unit tests instead of waiting on it."""

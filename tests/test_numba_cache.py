@@ -4,6 +4,7 @@ import os
 from pathlib import Path
 
 import numba
+import numpy as np
 
 from pqrep import numba_cache
 from pqrep.learners import common  # noqa: F401  (keys the cache on import)
@@ -31,3 +32,22 @@ def test_key_covers_the_inlined_helpers(tmp_path):
     k1 = numba_cache.key(files)
     files[0].write_text("def helper(): return 2\n")  # an edit of the helper alone
     assert numba_cache.key(files) != k1
+
+
+def test_every_caller_reaches_one_compiled_signature(paper_task, paper_truth):
+    """The task's tables, its outcomes and the teacher reach a kernel read-only
+    whoever calls (learners.common.task_inputs): a writable array where a
+    read-only one was seen compiles the kernel again (about 20 s for PQ)."""
+    from pqrep.learners import qlambda
+    from pqrep.learners.run import run, run_script
+    from pqrep.tasks.task import make_task
+
+    slippery = make_task(name="frozenlake", slippery=True)
+    frozen_policy = paper_truth["policy"].copy()
+    frozen_policy.flags.writeable = False
+    run(paper_task, {**paper_truth, "policy": frozen_policy}, "qlambda", {}, "directed", 0.4, 0, [1])
+    run(paper_task, paper_truth, "qlambda", {}, "directed", 0.4, 0, [1])  # a writable policy
+    run(slippery, {"Q": np.zeros((64, 4)), "policy": np.zeros(64, dtype=np.int64)}, "qlambda", {},
+        "self", 0.4, 0, [1])
+    run_script(paper_task, paper_truth, "qlambda", {}, [0], [[1]])
+    assert len(qlambda.run_episodes.signatures) == 1

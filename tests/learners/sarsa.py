@@ -3,7 +3,8 @@ section 6.4.  It shows what adding a learner takes: this file (its LEARNER
 declaration and its kernel), its twin (sarsa_twin.py), and a config that
 names the file in `learner_files` and the algo in a family's `algos`
 (tests/test_toy_learner.py runs it through the workflow)."""
-from pqrep.learners.common import STEPS, env_step, episode_start, kernel, next_action, value, write
+from pqrep.learners.common import (STEPS, env_step, episode_start, kernel, next_action,
+                                   task_inputs, value, write)
 
 LEARNER = {
     "family": "sarsa",
@@ -54,8 +55,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
-                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"], Q, positive,
+        run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], Q, positive,
                      counters, rng, *script)
 
     def memory_bytes(self):

@@ -13,7 +13,8 @@ from numba.extending import intrinsic
 
 from pqrep import numba_cache
 from pqrep.tasks import task
-from pqrep.tasks.task import FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX
+from pqrep.tasks.task import (FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX,
+                              read_only)
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
@@ -293,6 +294,14 @@ def env_step(s, a, d, theta, nxt, reward, outcomes, world, rng):
     if code == SUCCESS:
         return SUCCESS, REWARD_SUCCESS, d2, theta2
     return bin_of(d2, theta2, world), 0.0, d2, theta2
+
+
+def task_inputs(task, regime, epsilon, teacher):
+    """The arguments every learner's episode loop takes after n: the task's
+    tables and world, the regime and the teacher, every array read-only (one
+    compiled signature of the loop, whoever calls)."""
+    return (task.next, task.reward, task.kernel_outcomes(), task.terminal, task.starts, task.max_steps,
+            task.world(), regime, epsilon, read_only(np.asarray(teacher, dtype=np.int64)))
 
 
 def no_script():

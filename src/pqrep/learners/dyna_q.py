@@ -8,7 +8,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
-                                   kernel, next_action, randint, value)
+                                   kernel, next_action, randint, task_inputs, value)
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
 # without importing this file).
@@ -95,8 +95,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
-                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"], p["n"], self.model_r,
+        run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], p["n"], self.model_r,
                      self.model_next, self.taken, self.observed, self.n_observed, Q, positive,
                      counters, rng, *script)
 

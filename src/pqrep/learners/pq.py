@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (STEPS, env_step, episode_start, kernel, next_action, value,
-                                   write)
+                                   task_inputs, write)
 from pqrep.learners.pq_spatial import (SEGMENT, SHIFT, TILED_FROM, promotable_layout,  # noqa: F401
                                        promotable_table, reach, reducing_factor, set_promotable,
                                        spatial_propagation)
@@ -206,8 +206,7 @@ class Learner:
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
         self.promotable = self.promotable_table(Q)  # Q is the caller's: it may have been set
-        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
-                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"],
+        run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"],
                      p["threshold"], p["spatial"], p["temporal"], self.rho,
                      self.promotable, self.cell, self.state, self.width,
                      m["pred_head"], m["pred_tail"], m["pred_link"], m["pred_s"], m["pred_a"],

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
-                                   kernel, next_action, value)
+                                   kernel, next_action, task_inputs, value)
 from pqrep.learners.pq import model_bytes, new_model, remember
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
@@ -150,8 +150,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p, m = self.task, self.p, self.model
-        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps,
-                     t.world(), regime, epsilon, teacher, p["alpha"], p["gamma"], self.n, p["threshold"],
+        run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], self.n, p["threshold"],
                      self.model_r, self.model_next, m["pred_head"], m["pred_tail"],
                      m["pred_link"], m["pred_s"], m["pred_a"], m["pred_r"], m["n_experiences"],
                      self.keys, self.pri, self.pos, self.size, Q, positive, counters, rng, *script)

@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, at, env_step,
-                                   episode_start, flat, kernel, next_action, value)
+                                   episode_start, flat, kernel, next_action, task_inputs, value)
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
 # without importing this file).
@@ -121,8 +121,7 @@ class Learner:
 
     def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
         t, p = self.task, self.p
-        run_episodes(n, t.next, t.reward, t.kernel_outcomes(), t.terminal, t.starts, t.max_steps, t.world(),
-                     regime, epsilon, teacher, p["alpha"], p["gamma"], p["lambda"],
+        run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], p["lambda"],
                      self.trace, p["naive"], Q, flat(positive), counters, rng,
                      self.e, self.traced, self.in_trace, *script, flat(Q))
 

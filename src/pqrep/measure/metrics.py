@@ -1,6 +1,8 @@
 """The paper's measures of a learned Q table (docs/method.md, "Metrics")."""
 import numpy as np
 
+from pqrep.tasks.task import read_only
+
 METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
            "value_error_v", "value_error_greedy", "return_gap")
 OPTIMAL_TOL = 1e-9
@@ -56,8 +58,8 @@ def return_table(truth, slip, gamma, horizon):
     if truth["outcome_prob"].size:
         outcomes = (truth["outcome_next"], truth["outcome_reward"], truth["outcome_prob"])
     starts = truth["starts"]
-    return {"next": truth["next"], "reward": truth["reward"], "outcomes": outcomes, "slip": slip,
-            "starts": starts, "gamma": gamma, "horizon": int(horizon),
+    return {"next": read_only(truth["next"]), "reward": read_only(truth["reward"]), "outcomes": outcomes,
+            "slip": slip, "starts": read_only(starts), "gamma": gamma, "horizon": int(horizon),
             "optimum": float(np.mean(truth["V"][starts]))}
 
 
@@ -97,7 +99,8 @@ def _stochastic_return(policy, table):
     expected = (oprob * oreward).sum(axis=1)
     d = np.bincount(table["starts"], minlength=S) / len(table["starts"])
     J, scale = 0.0, 1.0
-    onext, oprob = np.ascontiguousarray(onext, dtype=np.int64), np.ascontiguousarray(oprob, dtype=np.float64)
+    onext, oprob = (read_only(np.ascontiguousarray(onext, dtype=np.int64)),
+                    read_only(np.ascontiguousarray(oprob, dtype=np.float64)))
     for _ in range(table["horizon"]):
         J += scale * float(d @ expected)
         d = carry(d, onext, oprob, S)

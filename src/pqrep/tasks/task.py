@@ -126,6 +126,15 @@ def transition_table(grid):
     return nxt, reward, terminal
 
 
+def read_only(a):
+    """A read-only view of `a`.  Every array a kernel only reads reaches it
+    read-only, whoever calls: numba compiles a kernel once per combination of
+    writable and read-only arguments (about 20 s for PQ)."""
+    view = np.asarray(a).view()
+    view.flags.writeable = False
+    return view
+
+
 @dataclass(frozen=True)
 class Task:
     """The task interface every learner, the ground truth, the regimes and the
@@ -156,6 +165,10 @@ class Task:
 
     def __post_init__(self):
         S = self.next.shape[0]
+        for name in ("next", "reward", "terminal"):
+            object.__setattr__(self, name, read_only(getattr(self, name)))
+        if self.outcomes is not None:
+            object.__setattr__(self, "outcomes", tuple(read_only(a) for a in self.outcomes))
         if self.coords is None:
             if self.name != "robot":
                 raise ValueError(f"task {self.name}: it has no grid coordinates (coords: layer, i, j "
@@ -165,12 +178,14 @@ class Task:
         if self.starts is None:
             object.__setattr__(self, "starts", self.nonterminal)
         check_coords(self)
+        object.__setattr__(self, "coords", read_only(self.coords))
+        object.__setattr__(self, "starts", read_only(self.starts))
 
     def world(self):
         """What the kernels need to step the robot (slots: learners.common.SLIP ...)."""
         g = self.grid
-        return np.array([self.slip, float(self.continuous), g.d_bin, g.theta_bin, g.n_d, g.n_theta,
-                         float(self.ground_start)])
+        return read_only([self.slip, float(self.continuous), g.d_bin, g.theta_bin, g.n_d, g.n_theta,
+                          float(self.ground_start)])
 
     @property
     def n_states(self):
@@ -192,7 +207,8 @@ class Task:
         """`outcomes` (next, reward, prob), or empty [0, 0, 0] arrays when the
         table is deterministic."""
         if self.outcomes is None:
-            return (np.zeros((0, 0, 0), dtype=np.int64), np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+            empty = (np.zeros((0, 0, 0), dtype=np.int64), np.zeros((0, 0, 0)), np.zeros((0, 0, 0)))
+            return tuple(read_only(a) for a in empty)
         return self.outcomes
 
     def kernel_outcomes(self):
@@ -206,7 +222,7 @@ class Task:
         cum = np.cumsum(oprob, axis=2)
         last = oprob.shape[2] - 1 - np.argmax(oprob[:, :, ::-1] > 0, axis=2)
         cum[np.arange(cum.shape[2]) >= last[:, :, None]] = 1.0
-        return onext, oreward, cum
+        return onext, oreward, read_only(cum)
 
 
 def check_coords(task):
