@@ -5,6 +5,7 @@ import re
 import subprocess
 
 import pandas as pd
+import yaml
 import pytest
 
 from pqrep import artefacts
@@ -69,3 +70,15 @@ def test_the_readme_is_a_guide_not_a_notebook():
     text = (ROOT / "README.md").read_text()
     assert len(text.splitlines()) <= 250
     assert not re.search(r"issue [0-9]+|last round|this round|previous commit|it was [0-9]", text, re.I)
+
+
+def test_the_conda_environment_pins_what_pyproject_pins():
+    """workflow/envs/pqrep.yaml (for `--sdm conda`) mirrors pyproject.toml's
+    pins: a version changed in one must change in the other."""
+    import tomllib
+    pins = dict(d.split("==") for d in tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"])
+    env = yaml.safe_load((ROOT / "workflow" / "envs" / "pqrep.yaml").read_text())["dependencies"]
+    conda = dict(d.split("=") for d in env if isinstance(d, str) and "=" in d)
+    conda["matplotlib"] = conda.pop("matplotlib-base")
+    assert conda.pop("python") == "3.11"
+    assert conda and all(pins[name] == version for name, version in conda.items()), (conda, pins)

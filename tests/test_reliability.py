@@ -33,6 +33,7 @@ BAD = [
     ("unknown top key", "gama: 0.9\n", "gama"),
     ("unknown algorithm", "run: {algos: [pq, td0]}\n", "run.algos"),
     ("unknown regime", "run: {regimes: [self, teacher]}\n", "run.regimes"),
+    ("unknown metric", "ablations: {x: {metrics: [value_eror], variants: {a: {}}}}\n", "ablations.x.metrics.0"),
     ("empty seeds", "run: {seeds: []}\n", "run.seeds"),
     ("duplicate seeds", "run: {seeds: [0, 0]}\n", "run.seeds"),
     ("ablation overrides unknown", "ablations: {x: {variants: {x1: {learners.pq.betta: 1}}}}\n",

@@ -1,7 +1,7 @@
 """The config's schema (schemas/config.schema.yaml), with what the learners
-declare filled in (pqrep.learners.registry): one `learners` block per family
-and the algos a list may name.  Validating fills the defaults in; an error
-names the field."""
+declare filled in (pqrep.learners.registry: one `learners` block per family
+and the algos a list may name) and the metrics (pqrep.measure.metrics).
+Validating fills the defaults in; an error names the field."""
 import copy
 import functools
 from pathlib import Path
@@ -10,6 +10,7 @@ import yaml
 from jsonschema import Draft202012Validator, validators
 
 from pqrep.learners import registry
+from pqrep.measure.metrics import METRICS
 
 SCHEMA_PATH = Path(__file__).parent / "schemas" / "config.schema.yaml"
 
@@ -46,11 +47,13 @@ def _validator(_families):
 
 
 def schema() -> dict:
-    """The schema file, with what the learners declare filled in: one
-    `learners` block per family, and the algos each list may name."""
+    """The schema file, with what the learners declare filled in (one
+    `learners` block per family, and the algos each list may name) and the
+    metrics a family may draw."""
     s = yaml.safe_load(SCHEMA_PATH.read_text())
     s["properties"]["learners"]["properties"] = registry.schema_blocks()
     s["$defs"]["algo"]["enum"] = list(registry.algos())
+    s["$defs"]["metric"]["enum"] = list(METRICS)
     return s
 
 

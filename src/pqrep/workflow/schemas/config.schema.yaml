@@ -6,6 +6,7 @@ type: object
 additionalProperties: false
 $defs:
   algo: {enum: []}  # every algo the learners declare (pqrep.learners.registry fills it in)
+  metric: {enum: []}  # every metric a run's table holds (pqrep.measure.metrics.METRICS fills it in)
 properties:
   task:
     description: the task; the robot of docs/method.md, The task unless `name` says another
@@ -183,10 +184,10 @@ properties:
           type: array
           minItems: 1
           uniqueItems: true
-          items: {enum: [pct_learned, value_error, value_error_all, acc_optimal, acc_semi, value_error_v, value_error_greedy, return_gap]}
+          items: {$ref: "#/$defs/metric"}
         compute_metric:
           description: "the metric of the family's figure against compute (default: value_error)"
-          enum: [pct_learned, value_error, value_error_all, acc_optimal, acc_semi, value_error_v, value_error_greedy, return_gap]
+          $ref: "#/$defs/metric"
         variants:
           type: object
           minProperties: 1
