@@ -1,4 +1,4 @@
-"""The plan (pqrep.workflow.plan) and the code versions (pqrep.workflow.code):
+"""The plan (pqrep.workflow.plan) and the code versions (pqrep.workflow.code_versions):
 what the rules are given, and which jobs an edit of the library reruns."""
 import os
 import re
@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from pqrep.workflow import code, config, plan
+from pqrep.workflow import code_versions, config, plan
 from pqrep.workflow.runs import Run
 
 from workflow_helpers import ENV, ROOT, SNAKEMAKE, TEST_CONFIG
@@ -81,7 +81,7 @@ def test_studies_given_together_unite(tmp_path):
 # --- code versions ---------------------------------------------------------
 
 def names(modules):
-    return {str(p.relative_to(code.ROOT)) for p in code.closure(modules)}
+    return {str(p.relative_to(code_versions.ROOT)) for p in code_versions.closure(modules)}
 
 
 def test_a_stage_s_closure_is_what_it_imports():
@@ -106,13 +106,13 @@ def test_imports_inside_functions_count(tmp_path):
     (pkg / "sub" / "b.py").write_text("import os\nimport pqrep.c\n")
     (pkg / "c.py").write_text("x = 1\n")
     (pkg / "d.py").write_text("x = 2\n")
-    got = {str(p.relative_to(pkg)) for p in code.closure(("pqrep.a",), pkg)}
+    got = {str(p.relative_to(pkg)) for p in code_versions.closure(("pqrep.a",), pkg)}
     assert got == {"__init__.py", "a.py", "sub/__init__.py", "sub/b.py", "c.py"}
-    before = code.version("pqrep.a", root=pkg)
+    before = code_versions.version("pqrep.a", root=pkg)
     (pkg / "d.py").write_text("x = 3\n")  # not imported: the same version
-    assert code.version.__wrapped__("pqrep.a", root=pkg) == before
+    assert code_versions.version.__wrapped__("pqrep.a", root=pkg) == before
     (pkg / "c.py").write_text("x = 4\n")
-    assert code.version.__wrapped__("pqrep.a", root=pkg) != before
+    assert code_versions.version.__wrapped__("pqrep.a", root=pkg) != before
 
 
 def planned_after_edit(done, tmp_path, edited):

@@ -1,13 +1,20 @@
 """Reading and writing artefacts: atomically (a temporary name, then rename),
 byte-stably (no time stamps inside .npz), and with errors that name the file."""
+from __future__ import annotations
+
 import io
 import json
 import os
 import tempfile
 import zipfile
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 _EPOCH = (1980, 1, 1, 0, 0, 0)  # fixed date of every member of an .npz
 _UMASK = os.umask(0o022)  # read once, at import (os.umask sets it too)
@@ -34,7 +41,7 @@ def _atomic(path, write):
         raise
 
 
-def save_npz(path, arrays):
+def save_npz(path: str | Path, arrays: dict[str, np.ndarray]) -> None:
     """Like np.savez_compressed, but atomic and byte-identical for identical
     arrays.  Deflate at level 1: the snapshots of a run shrink 3 to 20 times
     (zeros, values repeated from one checkpoint to the next) for 10 to 50 ms
@@ -49,7 +56,7 @@ def save_npz(path, arrays):
     _atomic(path, write)
 
 
-def load_npz(path, keys=()):
+def load_npz(path: str | Path, keys: Iterable[str] = ()) -> dict[str, np.ndarray]:
     """All arrays of an .npz; `keys` must be present.  No pickles are loaded."""
     try:
         with np.load(path, allow_pickle=False) as z:
@@ -64,19 +71,19 @@ def load_npz(path, keys=()):
     return arrays
 
 
-def save_bytes(path, data):
+def save_bytes(path: str | Path, data: bytes) -> None:
     _atomic(path, lambda f: f.write(data))
 
 
-def save_text(path, text):
+def save_text(path: str | Path, text: str) -> None:
     save_bytes(path, text.encode())
 
 
-def save_json(path, obj):
+def save_json(path: str | Path, obj: object) -> None:
     save_text(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
 
 
-def save_csv(path, frame):
+def save_csv(path: str | Path, frame: pd.DataFrame) -> None:
     save_text(path, frame.to_csv(index=False, lineterminator="\n"))
 
 
@@ -86,13 +93,13 @@ def _cell(x):
     return str(x)
 
 
-def save_rows(path, columns, rows):
+def save_rows(path: str | Path, columns: Sequence[str], rows: Iterable[Sequence]) -> None:
     """A CSV of plain rows, without pandas (whose import costs a job 0.5 s)."""
     lines = [",".join(columns)] + [",".join(_cell(x) for x in row) for row in rows]
     save_text(path, "\n".join(lines) + "\n")
 
 
-def load_csv(path, columns=()):
+def load_csv(path: str | Path, columns: Iterable[str] = ()) -> pd.DataFrame:
     import pandas as pd
     try:
         frame = pd.read_csv(path)

@@ -7,19 +7,25 @@
 5. (--rerun N, --run NAME) chosen runs, recomputed from scratch.
 It only reads results/: recomputed runs go to a temporary folder.
 """
+from __future__ import annotations
+
 import json
 import math
 import os
 import random
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
-
+from typing import TYPE_CHECKING
 
 from pqrep import artefacts, layout
 from pqrep.provenance import fingerprint, sha256
 from pqrep.workflow import config, plan
 from pqrep.workflow.runs import Run
 from pqrep.workflow.stages.jobs import read_params
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 TOL = 1e-12
 NOT_ARTEFACTS = ("results/manifest.json", "results/report.html")  # made outside the DAG's records
@@ -31,14 +37,14 @@ class Audit:
     def __init__(self):
         self.checks = []  # (name, n_checked, failures)
 
-    def add(self, name, n, failures):
+    def add(self, name: str, n: int, failures: list[str]) -> None:
         self.checks.append((name, n, failures))
 
     @property
-    def ok(self):
+    def ok(self) -> bool:
         return all(not f for _, _, f in self.checks)
 
-    def report(self, most=20):
+    def report(self, most: int = 20) -> str:
         lines = [f"{'check':34s} {'checked':>8s}  result"]
         for name, n, failures in self.checks:
             lines.append(f"{name:34s} {n:8d}  {'ok' if not failures else f'{len(failures)} FAILED'}")
@@ -51,7 +57,7 @@ class Audit:
         return "\n".join(lines)
 
 
-def check_files(root, manifest, audit):
+def check_files(root: Path, manifest: dict, audit: Audit) -> None:
     failures = []
     known = manifest["artefacts"]
     for rel, entry in known.items():
@@ -90,7 +96,7 @@ def _stale(root, path, wanted, keys=None):
         return [str(e).replace(f"{root}/", "")]
 
 
-def check_params(root, the_plan, audit):
+def check_params(root: Path, the_plan: plan.Plan, audit: Audit) -> list[Run]:
     """Every ground truth and computed run against the config; returns the
     computed runs."""
     failures, n = [], 0
@@ -122,10 +128,10 @@ def _close(a, b):
     return abs(float(a) - float(b)) <= TOL
 
 
-def check_metrics(root, the_plan, audit):
+def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit) -> pd.DataFrame:
+    from pqrep.layout import RUN_KEYS, TRUTH_KEYS
     from pqrep.measure.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
     from pqrep.measure.metrics import metrics
-    from pqrep.layout import RUN_KEYS, TRUTH_KEYS
     from pqrep.workflow.stages.learn import return_table
     long = artefacts.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
     failures, n = [], 0
@@ -160,7 +166,7 @@ def check_metrics(root, the_plan, audit):
     return long
 
 
-def check_summary(root, long, cfg, audit):
+def check_summary(root: Path, long: pd.DataFrame, cfg: dict, audit: Audit) -> None:
     from pqrep.measure.aggregate import SUMMARY_COLUMNS, summary
     b = cfg["bootstrap"]
     cached = artefacts.load_csv(root / "results/tables/summary.csv", SUMMARY_COLUMNS)
@@ -179,7 +185,8 @@ def check_summary(root, long, cfg, audit):
     audit.add("summary.csv vs metrics.csv", len(merged), failures)
 
 
-def check_reruns(root, the_plan, expected, n_random, named, seed, audit):
+def check_reruns(root: Path, the_plan: plan.Plan, expected: list[Run], n_random: int,
+                 named: Sequence[str], seed: int, audit: Audit) -> None:
     from pqrep.workflow.stages.learn import learn
     chosen = [tuple(x.split("/")) for x in named]
     chosen = [Run(v, r, a, int(s.removeprefix("seed"))) for v, r, a, s in chosen]
@@ -199,7 +206,8 @@ def check_reruns(root, the_plan, expected, n_random, named, seed, audit):
     audit.add("runs recomputed from scratch", len(chosen), failures)
 
 
-def run_audit(results, config_path=None, rerun=0, runs=(), seed=0):
+def run_audit(results: str | Path, config_path: str | Path | None = None, rerun: int = 0,
+              runs: Sequence[str] = (), seed: int = 0) -> Audit:
     """Audit a results/ folder; returns an Audit (its .ok and .report())."""
     results = Path(results).resolve()
     root = results.parent

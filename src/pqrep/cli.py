@@ -12,11 +12,11 @@ audit exits 1.
 import argparse
 import sys
 
-from pqrep.workflow import config
 from pqrep.artefacts import ArtefactError
+from pqrep.workflow import config
 
 
-def validate(args):
+def validate(args: argparse.Namespace) -> int:
     from pqrep.workflow import plan
     the_plan = plan.build(config.load(config.workflow_files(args.config)))
     variants = the_plan.variants
@@ -26,21 +26,21 @@ def validate(args):
     return 0
 
 
-def audit(args):
+def audit(args: argparse.Namespace) -> int:
     from pqrep.audit import run_audit
     result = run_audit(args.results, args.config, args.rerun, args.run, args.seed)
     print(result.report())
     return 0 if result.ok else 1
 
 
-def docs(args):
+def docs(args: argparse.Namespace) -> int:
     from pqrep.docs import make_docs
     written = make_docs(args.results, args.docs, args.readme)
     print(f"pqrep docs: {len(written)} files from {args.results}")
     return 0
 
 
-def parser():
+def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pqrep", description="PQ-learning replication tools")
     sub = p.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate", help="check a config file")
@@ -64,7 +64,7 @@ def parser():
     return p
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)

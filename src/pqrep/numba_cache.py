@@ -14,18 +14,18 @@ PACKAGE = Path(__file__).resolve().parent
 DEFAULT_BASE = Path.home() / ".cache" / "pqrep-numba"
 
 
-def compiled_sources():
+def compiled_sources() -> list[Path]:
     return sorted((PACKAGE / "learners").glob("*.py")) + [PACKAGE / "tasks" / "task.py", PACKAGE / "measure" / "returns.py"]
 
 
-def key(paths=None):
+def key(paths: list[Path] | None = None) -> str:
     h = hashlib.sha256()
     for p in paths if paths is not None else compiled_sources():
         h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
     return h.hexdigest()[:16]
 
 
-def use_keyed_cache():
+def use_keyed_cache() -> None:
     """Point NUMBA_CACHE_DIR (default ~/.cache/pqrep-numba) at its keyed
     subfolder, once; to be called before the first njit(cache=True)."""
     import numba

@@ -17,6 +17,7 @@ import hashlib
 import json
 import platform
 import subprocess
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +30,7 @@ TIMING_FIGURES = ("compute_", "scale_")  # figures drawn against CPU seconds: no
 PACKAGES = ("numpy", "numba", "pandas", "matplotlib", "scipy", "snakemake")
 
 
-def sha256(path):
+def sha256(path: str | Path) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -43,7 +44,7 @@ def sha256(path):
 _FINGERPRINTS = {}
 
 
-def fingerprint(path, digest=None):
+def fingerprint(path: str | Path, digest: str | None = None) -> str:
     """sha256 of the content without CPU-time measurements (see the module
     doc); `digest`, the file's sha256 when the caller has it."""
     key = digest or sha256(path)
@@ -52,17 +53,17 @@ def fingerprint(path, digest=None):
     return _FINGERPRINTS[key]
 
 
-def cached_fingerprints():
+def cached_fingerprints() -> dict[str, str]:
     """The fingerprints this process has taken, by the sha256 of the files' bytes."""
     return dict(_FINGERPRINTS)
 
 
-def remember_fingerprints(taken):
+def remember_fingerprints(taken: dict[str, str]) -> None:
     """Fingerprints another process took (see cached_fingerprints)."""
     _FINGERPRINTS.update(taken)
 
 
-def save_npz(path, arrays):
+def save_npz(path: str | Path, arrays: dict[str, np.ndarray]) -> None:
     """artefacts.save_npz, and the file's fingerprint taken from the arrays in memory:
     the next job of this process that reads it, and the manifest, need not
     decompress it again."""
@@ -106,7 +107,7 @@ def _csv_without_timing(lines, header):
     return "\n".join(kept)
 
 
-def provenance_path(artefact):
+def provenance_path(artefact: str | Path) -> str:
     """results/x/y.npz -> results/provenance/x/y.npz.json"""
     p = Path(artefact)
     return str(Path("results", "provenance", *p.parts[1:])) + ".json"
@@ -123,13 +124,13 @@ def _plain(x):
     return str(x)
 
 
-def record(rule, wildcards, params, inputs, outputs):
+def record(rule: str, wildcards: dict, params: dict, inputs: Iterable, outputs: Iterable) -> dict:
     """One job's provenance record."""
     return {"rule": rule, "wildcards": _plain(wildcards), "params": _plain(params),
             "inputs": {str(p): fingerprint(p) for p in inputs}, "outputs": [str(p) for p in outputs]}
 
 
-def write_record(smk):
+def write_record(smk: object) -> None:
     """Called by a workflow script after its stage succeeded."""
     outputs = [p for p in smk.output if p != smk.output.prov]
     rec = record(smk.rule, dict(smk.wildcards.items()), dict(smk.params.items()),
@@ -137,12 +138,12 @@ def write_record(smk):
     artefacts.save_json(smk.output.prov, rec)
 
 
-def versions():
+def versions() -> dict[str, str]:
     from importlib.metadata import version
     return {"python": platform.python_version(), **{p: version(p) for p in PACKAGES}}
 
 
-def git_state(repo):
+def git_state(repo: str | Path) -> dict:
     def git(*args):
         p = subprocess.run(["git", "-C", str(repo), *args], capture_output=True, text=True)
         return p.stdout.strip() if p.returncode == 0 else None
@@ -151,14 +152,15 @@ def git_state(repo):
     return {"revision": rev, "dirty": bool(status) if status is not None else None}
 
 
-def source_hash(src):
+def source_hash(src: str | Path) -> str:
     h = hashlib.sha256()
     for f in sorted(Path(src).rglob("*.py")) + sorted(Path(src).rglob("*.yaml")):
         h.update(str(f.relative_to(src)).encode() + b"\0" + f.read_bytes())
     return h.hexdigest()
 
 
-def build_manifest(record_paths, truth_paths, repo, src):
+def build_manifest(record_paths: Iterable[str | Path], truth_paths: Iterable[str | Path],
+                   repo: str | Path, src: str | Path) -> dict:
     """The manifest of every artefact named by the provenance records, and of
     the ground truths (whose .npz holds their parameters).  Refuses records whose
     input fingerprints no longer match the files (stale DAG)."""

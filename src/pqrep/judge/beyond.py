@@ -2,16 +2,22 @@
 variants of config/studies/beyond.yaml.  Each claim is told in the config
 (`claims:`) which variants it compares, so that renaming a variant keeps its
 row measured; the names below are the defaults of that file."""
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 from pqrep.judge.paper import checkpoints, pct, stat
 
 # what each claim is told in the config: one variant, or the variants of a scale
 NAMES = {7: "variant", 8: "variant", 9: "variant", 10: "variant", 11: "variants"}
-from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, count
+from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Judgement, count
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
-def claim_7(summary, states, names):
+def claim_7(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     v = names["variant"]
     rule = ("at the last checkpoint, in each regime: PQ's 95% CI of the value error lies below "
             f"prioritized sweeping's (variant {v}); holds in both regimes, partly in one")
@@ -29,7 +35,7 @@ def claim_7(summary, states, names):
     return e, "; ".join(parts), count(ok), rule
 
 
-def claim_8(summary, states, names):
+def claim_8(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     v = names["variant"]
     rule = ("directed, last checkpoint: holds if PQ has the lower mean value error with no more "
             f"backups than prioritized sweeping (variant {v}); partly if lower error but more backups; "
@@ -46,7 +52,7 @@ def claim_8(summary, states, names):
     return e, measured, HOLDS if lower and got[1][0] <= ps[1][0] else PARTLY if lower else FAILS, rule
 
 
-def claim_9(summary, states, names):
+def claim_9(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     v = names["variant"]
     rule = (f"directed, last checkpoint, variant {v}: holds if PQ's mean value error is at most twice "
             "its noise-free one; partly if it is still below Q(lambda)'s there; else does not hold")
@@ -63,7 +69,7 @@ def claim_9(summary, states, names):
     return e, measured, verdict, rule
 
 
-def claim_10(summary, states, names):
+def claim_10(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     v = names["variant"]
     rule = (f"continuous dynamics (variant {v}), last checkpoint: holds if PQ's 95% CI of the "
             "value error lies below Q(lambda)'s in both regimes; partly in one; else does not hold")
@@ -83,7 +89,7 @@ def claim_10(summary, states, names):
     return e, "; ".join(parts), count(ok), rule
 
 
-def claim_11(summary, states, names):
+def claim_11(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = (f"variants {', '.join(names['variants'])}, directed, last checkpoint: holds if PQ's backups and memory in use grow "
             "at most linearly with the number of states (fitted exponents k <= 1, to two decimals) "
             "and its mean share of learned states reaches 90% at every resolution; partly if only "

@@ -1,6 +1,7 @@
 """The claims table: the paper's claims (judge.paper) and those of every
 study the config runs (judge.beyond, judge.tasks) beside what was measured,
 as CSV, Markdown and HTML."""
+from collections.abc import Sequence
 from html import escape
 
 import pandas as pd
@@ -15,7 +16,8 @@ PAPER_IDS = {c[0] for c in paper.PAPER_CLAIMS}  # always judged: the paper varia
 TASK_IDS = {c[0] for c in task_judge.TASK_CLAIMS}  # judged from tasks_claims.csv, not summary.csv
 
 
-def table(summary, states, declared, tasks=None, readings=None):
+def table(summary: pd.DataFrame, states: int, declared: dict, tasks: pd.DataFrame | None = None,
+          readings: pd.DataFrame | None = None) -> pd.DataFrame:
     """The claims table: claims 1 to 6, then each claim the config's studies
     declare.  `declared`: claim id -> what it compares (the config's
     `claims:`, with the family of its variants; see plan.claims); `states`:
@@ -47,7 +49,7 @@ def table(summary, states, declared, tasks=None, readings=None):
 READING_CLOSEST = "the reading closest to the paper's figure"
 
 
-def markdown(claims):
+def markdown(claims: pd.DataFrame) -> str:
     extra = "readings" in claims.columns  # a reading search's counts
     lines = ["| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |"
              + (" readings | closest reading |" if extra else ""),
@@ -64,7 +66,7 @@ def _badge(verdict):
             f'color:#fff;border-radius:4px;padding:1px 6px;white-space:nowrap">{escape(verdict)}</span>')
 
 
-def html(claims, columns=COLUMNS):
+def html(claims: pd.DataFrame, columns: Sequence[str] = COLUMNS) -> str:
     """The claims as an HTML table (a fragment), each verdict a coloured badge."""
     names = {"id": "#", "figure": "figure", "claim": "the paper claims", "episode": "episode",
              "measured": "we measured (mean [95% CI])", "verdict": "verdict", "rule": "rule",
@@ -80,7 +82,7 @@ def html(claims, columns=COLUMNS):
             f"<thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>\n")
 
 
-def html_page(claims, title):
+def html_page(claims: pd.DataFrame, title: str) -> str:
     """A standalone page of the whole table, for the report's Claims category."""
     return (f'<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>{escape(title)}</title></head>'
             f'<body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'

@@ -2,14 +2,21 @@
 summary.csv (the paper variant) that returns the episode it is judged at, the
 measured figures and a verdict, decided by the rule written in its row.  The
 claims table and the reading search call these same definitions."""
+from __future__ import annotations
+
 import math
 import threading
 import weakref
+from typing import TYPE_CHECKING
 
-from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, count
+from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Judgement, count
 from pqrep.layout import PAPER
 
-def stat(summary, regime, algo, metric, episode, variant=PAPER):
+if TYPE_CHECKING:
+    import pandas as pd
+
+def stat(summary: pd.DataFrame, regime: str, algo: str, metric: str, episode: int,
+         variant: str = PAPER) -> tuple[float, float, float, int] | None:
     """(mean, ci_low, ci_high, n) of one summary row, or None."""
     r = _rows(summary).get((variant, regime, algo, metric, episode))
     if r is None or r.n == 0:
@@ -34,21 +41,21 @@ def _rows(summary):
     return rows
 
 
-def checkpoints(summary):
+def checkpoints(summary: pd.DataFrame) -> list[int]:
     return sorted(summary[summary.variant == PAPER].episode.unique())
 
 
-def first_at_least(summary, episode):
+def first_at_least(summary: pd.DataFrame, episode: int) -> int | None:
     later = [e for e in checkpoints(summary) if e >= episode]
     return later[0] if later else None
 
 
-def last_at_most(summary, episode):
+def last_at_most(summary: pd.DataFrame, episode: int) -> int | None:
     earlier = [e for e in checkpoints(summary) if e <= episode]
     return earlier[-1] if earlier else None
 
 
-def pct(s, label=""):
+def pct(s: tuple[float, float, float, int], label: str = "") -> str:
     mean, lo, hi, n = s
     ci = "" if math.isnan(lo) else f" [{100 * lo:.1f}, {100 * hi:.1f}]"
     return f"{label}{100 * mean:.1f}%{ci} (n={n})"
@@ -66,7 +73,7 @@ DECREASE_SHARE = 0.01  # claim 6: partly if lowering writes are fewer than 1% of
 THRESHOLDS = {1: [MOST], 2: list(HALF), 3: [PQ_ERROR], 4: [0.0], 5: [DIRECTED_ERROR], 6: [DECREASE_SHARE]}
 
 
-def claim_1(summary, states, names):
+def claim_1(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = ("holds if PQ's mean share of learned states is >= 50% at the first checkpoint "
             ">= 100 episodes; partly if it is by 4x that many episodes; else does not hold")
     e = first_at_least(summary, 100)
@@ -81,7 +88,7 @@ def claim_1(summary, states, names):
     return e, measured, PARTLY if reached else FAILS, rule
 
 
-def claim_2(summary, states, names):
+def claim_2(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = ("holds if Q(lambda)'s mean share of learned states at the first checkpoint >= 1000 "
             "episodes is within 35-65%; partly if within 20-80%; else does not hold")
     e = first_at_least(summary, 1000)
@@ -93,7 +100,7 @@ def claim_2(summary, states, names):
     return e, pct(s, "Q(lambda) "), verdict, rule
 
 
-def claim_3(summary, states, names):
+def claim_3(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = ("at the first checkpoint >= 5000 episodes: holds if PQ's mean value error is < 8% "
             "and Q(lambda)'s within 30-50%; partly if one of the two; else does not hold")
     e = first_at_least(summary, 5000)
@@ -105,7 +112,7 @@ def claim_3(summary, states, names):
     return e, pct(pq, "PQ ") + "; " + pct(ql, "Q(lambda) "), count(ok), rule
 
 
-def claim_4(summary, states, names):
+def claim_4(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = ("at the last checkpoint: holds if PQ's 95% CI lies above Q(lambda)'s for both the "
             "optimal and the semi-optimal accuracy; partly if for one; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
@@ -120,7 +127,7 @@ def claim_4(summary, states, names):
     return e, "; ".join(parts), count(ok), rule
 
 
-def claim_5(summary, states, names):
+def claim_5(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = ("directed, at the last checkpoint <= 100 episodes: holds if PQ's mean semi-optimal "
             "accuracy is >= 90% and its mean value error <= 20%; partly if one; else does not hold")
     e = last_at_most(summary, 100)
@@ -132,7 +139,7 @@ def claim_5(summary, states, names):
     return e, measured, count([acc[0] >= DIRECTED_ACCURACY, err[0] <= DIRECTED_ERROR]), rule
 
 
-def claim_6(summary, states, names):
+def claim_6(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = ("at the last checkpoint, both regimes: holds if no write ever lowered a value with "
             "Q* > 0; partly if such writes are < 1% of all backups; else does not hold")
     e = checkpoints(summary)[-1] if checkpoints(summary) else None

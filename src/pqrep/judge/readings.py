@@ -21,7 +21,7 @@ EXPERIENCE = {1: ("self", "pq"), 2: ("self", "qlambda"), 3: ("self", "pq"), 4: (
               5: ("directed", "pq"), 6: ("self", "pq")}
 
 
-def reading_summary(by_setting, chosen, error_metric):
+def reading_summary(by_setting: dict, chosen: dict, error_metric: str) -> pd.DataFrame:
     """The summary rows one reading's claims read: for each learner the rows of
     the variant `chosen[algo]`, relabelled as the paper's; `error_metric`'s rows
     stand in for value_error."""
@@ -39,7 +39,7 @@ def _mean(s):
     return (s[0], s[1], s[2]) if s else (math.nan, math.nan, math.nan)
 
 
-def statistic(cid, summary, episode):
+def statistic(cid: int, summary: pd.DataFrame, episode: int) -> tuple[float, float, float]:
     """(statistic, low, high): the number claim `cid`'s verdict turns on, with
     its 95% interval: claims 1, 2: the learner's share of learned states; 3, 5:
     PQ's value error; 4: PQ's optimal accuracy less Q(lambda)'s; 6: decreases
@@ -65,12 +65,12 @@ def statistic(cid, summary, episode):
 THRESHOLDS = paper.THRESHOLDS  # each claim's, from its own rule
 
 
-def by_setting(frame):
+def by_setting(frame: pd.DataFrame) -> dict[tuple[str, str], pd.DataFrame]:
     """(variant, algo) -> its rows: found once for every reading."""
     return {key: rows for key, rows in frame.groupby(["variant", "algo"], sort=False)}
 
 
-def error_metric(reading, measures):
+def error_metric(reading: dict, measures: dict) -> str:
     """The metric a reading takes for value_error: its measure decision's
     option, as the config declares it (readings.measures), else value_error."""
     for decision, options in measures.items():
@@ -79,7 +79,7 @@ def error_metric(reading, measures):
     return "value_error"
 
 
-def judge(summary, readings, assignment, measures):
+def judge(summary: pd.DataFrame, readings: list[dict], assignment: dict, measures: dict) -> pd.DataFrame:
     """One row per (reading, claim): TABLE_COLUMNS, plus the reading's options.
     `measures`: the search's readings.measures (decision -> option -> metric)."""
     by_setting_ = by_setting(summary)
@@ -97,7 +97,7 @@ def judge(summary, readings, assignment, measures):
     return pd.DataFrame(rows, columns=[*readings[0], *TABLE_COLUMNS])
 
 
-def shares(table, decisions):
+def shares(table: pd.DataFrame, decisions: dict) -> pd.DataFrame:
     """Per claim, decision and option: the share of readings under which the
     claim holds, and the decision's share of the statistic's variance (sum of
     squares of its options' means about the grand mean, over the total: a
@@ -119,7 +119,7 @@ def shares(table, decisions):
     return pd.DataFrame(rows)
 
 
-def why_none(cid, t, states):
+def why_none(cid: int, t: pd.DataFrame, states: int) -> str:
     """For a claim that holds under no reading: why, in one measured sentence
     (empty where the config measures no statistic for it)."""
     if t.statistic.isna().all():
@@ -135,7 +135,8 @@ def why_none(cid, t, states):
     return f"its statistic ranges from {float(t.statistic.min()):.3g} to {float(t.statistic.max()):.3g}"
 
 
-def summary_table(table, decisions, paper_words, states):
+def summary_table(table: pd.DataFrame, decisions: dict, paper_words: dict,
+                  states: int) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Per claim: readings that hold / partly / do not, the decision that
     matters most (its share of the statistic's variance), the first reading
     under which the claim holds, the reading whose statistic is closest to
@@ -167,7 +168,7 @@ def summary_table(table, decisions, paper_words, states):
     return pd.DataFrame(rows), sh
 
 
-def markdown(frame):
+def markdown(frame: pd.DataFrame) -> str:
     """A table as Markdown, every cell as text."""
     lines = ["| " + " | ".join(frame.columns) + " |", "|" + " --- |" * len(frame.columns)]
     lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in frame.itertuples(index=False)]

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
+from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Judgement
 
 WITHIN = 0.05  # the greedy policy's return within 5% of the optimum
 PQ = "pq"
@@ -22,7 +22,7 @@ CLAIM_COLUMNS = ("task", "regime", "pq_episode", "best_by_episode", "best_episod
                  "pq_backups", "best_by_backups", "best_backups", "per_backup", "why")
 
 
-def diagnostics(truth, coords, beta):
+def diagnostics(truth: dict[str, np.ndarray], coords: np.ndarray, beta: float) -> dict:
     """What the paper's assumptions need of a task, from its ground truth:
     the share of non-terminal states with V* > 0 (assumption 2: only those
     are ever promoted), whether the table is stochastic, and, over the pairs
@@ -69,7 +69,7 @@ def _row(summary, variant, regime, algo, metric, episode):
     return r.iloc[0] if len(r) else None
 
 
-def table(summary, tasks):
+def table(summary: pd.DataFrame, tasks: dict) -> pd.DataFrame:
     """`tasks`: variant -> (task label, states, actions, diagnostics dict)."""
     rows = []
     for variant, (label, states, actions, diag) in tasks.items():
@@ -101,7 +101,7 @@ def table(summary, tasks):
     return pd.DataFrame(rows, columns=list(COLUMNS))
 
 
-def why(r):
+def why(r: pd.Series) -> str:
     """What in the task stands against PQ (or "" when nothing does)."""
     reasons = []
     if r.positive_share == 0:
@@ -120,7 +120,7 @@ def _key(x):
     return math.inf if math.isnan(x) else x
 
 
-def claims(frame):
+def claims(frame: pd.DataFrame) -> pd.DataFrame:
     """Per task and regime: does PQ's greedy return come within 5% sooner
     than every baseline's, per episode and per backup?  A learner that never
     does counts as infinitely late; a tie is not a win."""
@@ -153,7 +153,7 @@ def _pct(x):
     return f"{round(100 * x, 1) + 0.0:.1f}"
 
 
-def markdown(frame, verdicts):
+def markdown(frame: pd.DataFrame, verdicts: pd.DataFrame) -> str:
     lines = ["| task | regime | learner | episodes to 5% | return gap there [95% CI] | backups there "
              "[95% CI] | final return gap [95% CI] |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in frame.itertuples():
@@ -199,11 +199,11 @@ def _task_claim(tasks, column, what):
     return None, f"PQ wins {int(wins.sum())} of {len(wins)}: " + "; ".join(parts), verdict, rule
 
 
-def claim_12(tasks):
+def claim_12(tasks: pd.DataFrame) -> Judgement:
     return _task_claim(tasks, "per_episode", "episodes")
 
 
-def claim_13(tasks):
+def claim_13(tasks: pd.DataFrame) -> Judgement:
     return _task_claim(tasks, "per_backup", "backups")
 
 

@@ -3,6 +3,8 @@ claims table's badges, the specification curves' points)."""
 
 HOLDS, PARTLY, FAILS, UNMEASURED = "holds", "partly", "does not hold", "not measured"
 VERDICTS = (HOLDS, PARTLY, FAILS, UNMEASURED)
+# what a claim's rule returns: (the episode it was read at, what was measured, the verdict, the rule)
+Judgement = tuple[int | float | None, str, str, str]
 COLOURS = {HOLDS: "#1a7f37", PARTLY: "#9a6700", FAILS: "#cf222e", UNMEASURED: "#57606a"}
 
 

@@ -13,8 +13,7 @@ from numba.extending import intrinsic
 
 from pqrep import numba_cache
 from pqrep.tasks import task
-from pqrep.tasks.task import (FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX,
-                              read_only)
+from pqrep.tasks.task import FAILURE, GROUND, REWARD_FAILURE, REWARD_SUCCESS, SUCCESS, THETA_MAX, read_only
 
 SELF, DIRECTED = 0, 1  # regimes
 STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
@@ -109,7 +108,7 @@ def prefetch(typingctx, a, i):
     return types.void(a, i), codegen
 
 
-def flat(a):
+def flat(a: np.ndarray) -> np.ndarray:
     """A 1-D view of the C-contiguous array a (never a copy: writes reach a)."""
     return np.reshape(a, -1, copy=False)
 
@@ -296,7 +295,7 @@ def env_step(s, a, d, theta, nxt, reward, outcomes, world, rng):
     return bin_of(d2, theta2, world), 0.0, d2, theta2
 
 
-def task_inputs(task, regime, epsilon, teacher):
+def task_inputs(task: task.Task, regime: int, epsilon: float, teacher: np.ndarray) -> tuple:
     """The arguments every learner's episode loop takes after n: the task's
     tables and world, the regime and the teacher, every array read-only (one
     compiled signature of the loop, whoever calls)."""
@@ -304,7 +303,7 @@ def task_inputs(task, regime, epsilon, teacher):
             task.world(), regime, epsilon, read_only(np.asarray(teacher, dtype=np.int64)))
 
 
-def no_script():
+def no_script() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Empty script arrays: the kernels then draw from the behaviour policy."""
     empty = np.zeros(0, dtype=np.int64)
     return empty, empty, empty

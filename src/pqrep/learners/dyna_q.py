@@ -7,8 +7,8 @@ uniformly and an action previously taken in it chosen uniformly.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
-                                   kernel, next_action, randint, task_inputs, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start, kernel, next_action,
+                                   randint, task_inputs, value)
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
 # without importing this file).
@@ -93,13 +93,14 @@ class Learner:
         self.observed = np.zeros(S, dtype=np.int64)
         self.n_observed = np.zeros(1, dtype=np.int64)
 
-    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+                 regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         t, p = self.task, self.p
         run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], p["n"], self.model_r,
                      self.model_next, self.taken, self.observed, self.n_observed, Q, positive,
                      counters, rng, *script)
 
-    def memory_bytes(self):
+    def memory_bytes(self) -> int:
         """Bytes in use besides Q: the model and the observed states."""
         return (self.model_r.nbytes + self.model_next.nbytes + self.taken.nbytes
                 + self.observed.nbytes)

@@ -46,7 +46,7 @@ def _problem(name, x, bounds):
     return f"{name} must lie in {left}{lo}, {hi}{right}, got {x!r}"
 
 
-def learner_params(algo, given):
+def learner_params(algo: str, given: dict) -> dict:
     """The full parameter dict of learner `algo`: defaults, then `given`, then
     what the algo fixes (pq_sp, pq_tp, q); unknown keys are refused, and each
     value is checked against the bounds its learner declares."""
@@ -73,7 +73,7 @@ def learner_params(algo, given):
 EXPLORES = ("others", "any")  # docs/method.md, "Readings": explore among the other three actions, or all four
 
 
-def regime_params(regime, epsilon, explore="others"):
+def regime_params(regime: str, epsilon: float, explore: str = "others") -> tuple[int, float]:
     """(regime code of learners.common, epsilon); explore "any" sets the
     code's EXPLORE_ANY flag (2)."""
     if regime not in REGIMES:
@@ -85,7 +85,7 @@ def regime_params(regime, epsilon, explore="others"):
     return REGIMES.index(regime) + 2 * (explore == "any"), float(epsilon)
 
 
-def checkpoints(episodes):
+def checkpoints(episodes: list[int]) -> list[int]:
     ck = list(episodes)
     if not ck or any(isinstance(e, bool) or not isinstance(e, int) or e < 1 for e in ck):
         raise ValueError(f"checkpoints must be positive integers, got {ck!r}")
@@ -94,12 +94,12 @@ def checkpoints(episodes):
     return ck
 
 
-def seed(k):
+def seed(k: int) -> int:
     if isinstance(k, bool) or not isinstance(k, int) or k < 0:
         raise ValueError(f"seed must be a non-negative integer, got {k!r}")
     return k
 
 
-def snapshot_episodes(run):
+def snapshot_episodes(run: dict) -> list[int]:
     """The episodes a run keeps a snapshot at: the checkpoints and its last."""
     return sorted(set(run["checkpoints"]) | {run["episodes"]})

@@ -8,11 +8,10 @@ and temporal propagation (fig. 2) and queueing what temporal propagation changed
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (STEPS, env_step, episode_start, kernel, next_action, value,
-                                   task_inputs, write)
-from pqrep.learners.pq_spatial import (SEGMENT, SHIFT, TILED_FROM, promotable_layout,  # noqa: F401
-                                       promotable_table, reach, reducing_factor, set_promotable,
-                                       spatial_propagation)
+from pqrep.learners.common import (STEPS, env_step, episode_start, kernel, next_action, task_inputs, value,
+                                   write)
+from pqrep.learners.pq_spatial import (SEGMENT, SHIFT, TILED_FROM, promotable_layout, promotable_table, reach,  # noqa: F401
+                                       reducing_factor, set_promotable, spatial_propagation)
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
 # without importing this file): the config block learners.pq, its parameters
@@ -39,7 +38,7 @@ LEARNER = {
 # --- the experience model: every distinct (s, a, r) -> s' ever seen ----------
 # One linked list of predecessors per state, in order of first sight.
 
-def new_model(n_states, capacity):
+def new_model(n_states: int, capacity: int) -> dict[str, np.ndarray]:
     return {
         "pred_head": np.full(n_states, -1, dtype=np.int64),
         "pred_tail": np.full(n_states, -1, dtype=np.int64),
@@ -51,7 +50,7 @@ def new_model(n_states, capacity):
     }
 
 
-def model_bytes(model):
+def model_bytes(model: dict[str, np.ndarray]) -> int:
     """The model's memory in use: its per-state heads and the experiences stored."""
     per_experience = sum(model[k].itemsize for k in ("pred_link", "pred_s", "pred_a", "pred_r"))
     return (model["pred_head"].nbytes + model["pred_tail"].nbytes
@@ -199,11 +198,12 @@ class Learner:
         self.peak_queue = np.zeros(1, dtype=np.int64)
         self.promotable = self.promotable_table(np.zeros((S, A)))
 
-    def promotable_table(self, Q):
+    def promotable_table(self, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return promotable_table(Q, self.task.terminal, self.cell, self.height, self.width,
                                 self.rho.shape[0] // 2)
 
-    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+                 regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         t, p, m = self.task, self.p, self.model
         self.promotable = self.promotable_table(Q)  # Q is the caller's: it may have been set
         run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"],
@@ -213,7 +213,7 @@ class Learner:
                      m["pred_r"], m["n_experiences"], Q, positive, counters, rng,
                      self.queue, self.rose, self.open_segments, self.peak_queue, *script)
 
-    def memory_bytes(self):
+    def memory_bytes(self) -> int:
         """Bytes in use besides Q: the model's per-state heads and the
         experiences stored, the queue's slots ever used, the neighbourhood and
         the promotable table beside Q with its minima."""

@@ -9,9 +9,10 @@ import numpy as np
 from numba import njit
 
 from pqrep.learners.common import BACKUPS, value
+from pqrep.tasks.task import Task
 
 
-def reach(beta, n_d, n_theta):
+def reach(beta: float, n_d: int, n_theta: int) -> np.ndarray:
     """Reducing factors of the neighbourhood, as a table rho[R + di, R + dj]
     over offsets in bins: 1 - min(1, beta * dist) where that is > 0, 0 at the
     centre and out of reach (fig. 1)."""
@@ -26,7 +27,7 @@ def reach(beta, n_d, n_theta):
     return np.ascontiguousarray(rho)
 
 
-def reducing_factor(beta, dist):
+def reducing_factor(beta: float, dist: float) -> float:
     return 1.0 - min(1.0, beta * dist)
 
 
@@ -46,17 +47,17 @@ SHIFT = 4
 TILED_FROM = 20  # bins of radius (beta <= 0.05); below, every row is scanned
 
 
-def padded(n):
+def padded(n: int) -> int:
     return -(-n // SEGMENT) * SEGMENT
 
 
-def promotable_width(n_theta, R):
+def promotable_width(n_theta: int, R: int) -> int:
     """Cells per row of one action's table: the grid's columns and a border of
     R on each side, padded to whole segments when minima are kept."""
     return padded(n_theta + 2 * R) if R >= TILED_FROM else n_theta + 2 * R
 
 
-def promotable_layout(task, R):
+def promotable_layout(task: Task, R: int) -> tuple[np.ndarray, np.ndarray, int, int]:
     """(cell, state, height, width): cell[s], where state s sits in one
     action's flattened table; state[c], the state at cell c (-1 on borders);
     the table's rows and columns.  Layer L of the task's grid takes rows
@@ -73,7 +74,8 @@ def promotable_layout(task, R):
     return cell, state, H, W
 
 
-def promotable_table(Q, terminal, cell, height, width, R):
+def promotable_table(Q: np.ndarray, terminal: np.ndarray, cell: np.ndarray, height: int, width: int,
+                     R: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(table, segment minima, tile minima) of Q, each flattened per action;
     the minima are empty below a radius of TILED_FROM bins."""
     A = Q.shape[1]

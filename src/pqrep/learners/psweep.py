@@ -12,8 +12,8 @@ pop in the order of the pair's id s * 4 + a.
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start,
-                                   kernel, next_action, task_inputs, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, env_step, episode_start, kernel, next_action,
+                                   task_inputs, value)
 from pqrep.learners.pq import model_bytes, new_model, remember
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
@@ -148,14 +148,15 @@ class Learner:
         self.pos = np.full(S * A, -1, dtype=np.int64)
         self.size = np.zeros(1, dtype=np.int64)
 
-    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+                 regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         t, p, m = self.task, self.p, self.model
         run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], self.n, p["threshold"],
                      self.model_r, self.model_next, m["pred_head"], m["pred_tail"],
                      m["pred_link"], m["pred_s"], m["pred_a"], m["pred_r"], m["n_experiences"],
                      self.keys, self.pri, self.pos, self.size, Q, positive, counters, rng, *script)
 
-    def memory_bytes(self):
+    def memory_bytes(self) -> int:
         """Bytes in use besides Q: the model, its predecessor heads and the
         experiences stored, and the priority queue (a heap over (s, a))."""
         return (self.model_r.nbytes + self.model_next.nbytes + model_bytes(self.model)

@@ -8,8 +8,8 @@ an exploratory action, Peng-style credit without the correction).
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, at, env_step,
-                                   episode_start, flat, kernel, next_action, task_inputs, value)
+from pqrep.learners.common import (BACKUPS, DECREASES, STEPS, at, env_step, episode_start, flat, kernel,
+                                   next_action, task_inputs, value)
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
 # without importing this file).
@@ -119,12 +119,13 @@ class Learner:
         self.traced = np.zeros(S * A, dtype=np.uint64)  # the pairs with a trace
         self.in_trace = np.zeros(S * A, dtype=bool)
 
-    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+                 regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         t, p = self.task, self.p
         run_episodes(n, *task_inputs(t, regime, epsilon, teacher), p["alpha"], p["gamma"], p["lambda"],
                      self.trace, p["naive"], Q, flat(positive), counters, rng,
                      self.e, self.traced, self.in_trace, *script, flat(Q))
 
-    def memory_bytes(self):
+    def memory_bytes(self) -> int:
         """Bytes in use besides Q: the traces and the list of traced pairs."""
         return self.e.nbytes + self.traced.nbytes + self.in_trace.nbytes

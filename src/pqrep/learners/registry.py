@@ -139,7 +139,7 @@ def schema_blocks() -> dict[str, dict]:
             for fam, d in _FAMILIES.items()}
 
 
-def learner_class(algo: str):
+def learner_class(algo: str) -> type:
     """The class `Learner` of the algo's file (imported on first use)."""
     fam = family(algo)
     if shipped(algo):

@@ -1,22 +1,24 @@
 """One learning run: a learner, a regime and a seed over the checkpoint
 schedule (docs/method.md, "Regimes"), returning the Q snapshots and cumulative counters."""
 import time
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from pqrep.learners import params
-from pqrep.learners import learner_class
+from pqrep.learners import learner_class, params
 from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS, STEPS, no_script
+from pqrep.tasks.task import Task
 
 PROGRESS_CHUNK = 256  # episodes between progress reports
 
 
-def make_learner(algo, task, learner_params):
+def make_learner(algo: str, task: Task, learner_params: dict) -> object:
     return learner_class(algo)(task, learner_params)
 
 
-def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
-        progress=None, explore="others"):
+def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dict, regime: str,
+        epsilon: float, seed: int, checkpoints: list[int], progress: Callable | None = None,
+        explore: str = "others") -> dict[str, np.ndarray]:
     """Run `algo` for max(checkpoints) episodes; snapshot Q at each checkpoint.
 
     `truth` supplies the teacher's pi* (directed regime) and the mask Q* > 0,
@@ -68,7 +70,7 @@ def run(task, truth, algo, learner_params, regime, epsilon, seed, checkpoints,
     return out
 
 
-def script_arrays(starts, actions):
+def script_arrays(starts: Sequence[int], actions: Sequence[Sequence[int]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The flat arrays the kernels read a script from (see common.episode_start)."""
     if any(len(acts) == 0 for acts in actions):
         raise ValueError("every scripted episode needs at least one action")
@@ -77,7 +79,8 @@ def script_arrays(starts, actions):
     return np.asarray(starts, dtype=np.int64), flat, offsets
 
 
-def run_script(task, truth, algo, learner_params, starts, actions):
+def run_script(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dict,
+               starts: Sequence[int], actions: Sequence[Sequence[int]]) -> tuple[np.ndarray, np.ndarray]:
     """Drive a learner by scripted experience: episode e starts at starts[e]
     and takes actions[e] (a list) until the list ends or the episode does.
     Returns the final Q and counters; used to test kernels against twins."""

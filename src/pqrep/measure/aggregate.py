@@ -18,13 +18,13 @@ SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 WIDE_COLUMNS = ["episode", *COUNTER_COLUMNS, *LONG_METRICS]  # of a run's table, in metrics.csv
 
 
-def long_table(tables):
+def long_table(tables: list[tuple]) -> pd.DataFrame:
     """`tables`: (variant, regime, algo, seed, run_table) -> metrics.csv."""
     wide = pd.concat([t[WIDE_COLUMNS] for *_, t in tables], ignore_index=True)
     return wide_to_long(wide, [run[:4] for run in tables], [len(t) for *_, t in tables])
 
 
-def wide_to_long(wide, runs, sizes):
+def wide_to_long(wide: pd.DataFrame, runs: list[tuple], sizes: list[int]) -> pd.DataFrame:
     """Every run's table one after another (`wide`, WIDE_COLUMNS), `runs` its
     (variant, regime, algo, seed) and `sizes` its rows -> metrics.csv."""
     # one melt of all runs (one per run costs milliseconds each in a sweep)
@@ -37,7 +37,8 @@ def wide_to_long(wide, runs, sizes):
                            kind="stable").reset_index(drop=True)
 
 
-def intervals(samples, confidence, resamples, method, seed):
+def intervals(samples: list[np.ndarray], confidence: float, resamples: int, method: str,
+              seed: int) -> list[tuple[float, float]]:
     """(low, high) of the bootstrap interval of the mean of each sample; NaN
     for fewer than 2 values.  Every sample is resampled from the same seed, so
     its interval does not depend on the others: samples of one size go through
@@ -85,7 +86,8 @@ def _groups(frame, keys):
     return out
 
 
-def summary(long, confidence=0.95, resamples=10_000, method="percentile", seed=0):
+def summary(long: pd.DataFrame, confidence: float = 0.95, resamples: int = 10_000,
+            method: str = "percentile", seed: int = 0) -> pd.DataFrame:
     """Over seeds, for every (variant, regime, algo, episode, metric): n (seeds
     with a defined value), mean, std (ddof 1) and the bootstrap interval."""
     run_keys = ["variant", "regime", "algo", "seed", "episode"]

@@ -18,7 +18,8 @@ def _shares(masks, counts):
     return [float(m.sum() / n) if n else float("nan") for m, n in zip(masks, counts)]
 
 
-def snapshot_metrics(Q, Q_true, V_true, terminal, table=None):
+def snapshot_metrics(Q: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, terminal: np.ndarray,
+                     table: dict | None = None) -> dict[str, list[float]]:
     """The measures of each snapshot Q[k] (Q: [K, S, A]), as lists over k.
     Relative errors are taken over the pairs with Q* > 0 of non-terminal
     states, in state-then-action order.  `table` (see return_table) gives
@@ -52,7 +53,7 @@ def snapshot_metrics(Q, Q_true, V_true, terminal, table=None):
 
 # --- the greedy policy's return ------------------------------------
 
-def return_table(truth, slip, gamma, horizon):
+def return_table(truth: dict[str, np.ndarray], slip: float, gamma: float, horizon: int) -> dict:
     """What return_gap needs, from a ground truth's arrays (stages.TRUTH_KEYS)."""
     outcomes = None
     if truth["outcome_prob"].size:
@@ -63,7 +64,7 @@ def return_table(truth, slip, gamma, horizon):
             "optimum": float(np.mean(truth["V"][starts]))}
 
 
-def return_gap(policy, table):
+def return_gap(policy: np.ndarray, table: dict) -> float:
     """(J* - J(policy)) / |J*|: J is the expected discounted return of an
     episode from a start drawn uniformly from the task's starts, cut after
     `horizon` steps as the learners' episodes are, and J* the mean V* of the
@@ -73,7 +74,7 @@ def return_gap(policy, table):
     return (optimum - J) / abs(optimum) if optimum != 0 else float("nan")
 
 
-def greedy_return(policy, table):
+def greedy_return(policy: np.ndarray, table: dict) -> float:
     """J(policy), computed on the task's table: exactly for a deterministic
     table (pqrep.measure.returns: returns over 2^k steps, doubled), by carrying the
     distribution over states step by step for a stochastic one."""
@@ -108,7 +109,8 @@ def _stochastic_return(policy, table):
     return J
 
 
-def metrics(Qh, Q_true, V_true, terminal, table=None):
+def metrics(Qh: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, terminal: np.ndarray,
+            table: dict | None = None) -> dict[str, float]:
     """pct_learned, value errors (figs. 5, 9), decision accuracies (figs. 7,
     10) and the greedy policy's return gap of one Q table."""
     return {name: values[0]
@@ -119,7 +121,8 @@ COUNTERS = ("steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
 RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
 
 
-def run_rows(run, Q_true, V_true, terminal, table=None):
+def run_rows(run: dict[str, np.ndarray], Q_true: np.ndarray, V_true: np.ndarray, terminal: np.ndarray,
+             table: dict | None = None) -> list[list]:
     """One row per checkpoint of a run's snapshots: its counters and metrics."""
     m = snapshot_metrics(run["Q"], Q_true, V_true, terminal, table)
     return [[int(episode), *(run[c][k].item() for c in COUNTERS), *(m[c][k] for c in METRICS)]

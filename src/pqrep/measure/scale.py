@@ -4,6 +4,7 @@ bytes of its arrays in use, `memory_bytes`), the first checkpoint at which
 the mean share of learned states reaches 90%, and the exponent k of
 cost ~ states**k fitted over the family's resolutions."""
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
@@ -18,14 +19,15 @@ def _rows(summary, variant, regime, algo, metric):
                    & (summary.metric == metric)].sort_values("episode")
 
 
-def episodes_to(summary, variant, regime, algo, share=LEARNED):
+def episodes_to(summary: pd.DataFrame, variant: str, regime: str, algo: str,
+                share: float = LEARNED) -> float:
     """The first checkpoint whose mean share of learned states is >= share (NaN: never)."""
     r = _rows(summary, variant, regime, algo, "pct_learned")
     hit = r[r["mean"] >= share]
     return float(hit.episode.iloc[0]) if len(hit) else math.nan
 
 
-def exponent(states, values):
+def exponent(states: Sequence[float], values: Sequence[float]) -> float:
     """k of values ~ states**k, least squares on the logs (NaN with fewer than two points)."""
     x, y = np.asarray(states, dtype=float), np.asarray(values, dtype=float)
     ok = np.isfinite(y) & (y > 0)
@@ -34,7 +36,7 @@ def exponent(states, values):
     return float(np.polyfit(np.log(x[ok]), np.log(y[ok]), 1)[0])
 
 
-def table(summary, points, regimes):
+def table(summary: pd.DataFrame, points: list[tuple], regimes: list[str]) -> pd.DataFrame:
     """`points`: (variant, algo, states) of the family.  One row per (regime,
     algo, variant), with the algo's exponents over its variants repeated."""
     rows = []

@@ -1,13 +1,24 @@
 """Curves against episodes (figures 4, 5, 7 to 10, ablation families) and
 final metrics against a swept parameter or against compute: the mean over
 seeds with its confidence band and faint per-seed lines."""
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
 import matplotlib
 import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
 from pqrep.plots.style import (MANY, METRIC_LABELS, METRIC_TITLES, REGIME_TITLES, learner_colour,
-                               learner_label, legend_below, log2_episodes, log_x, paper_targets, scale_of, span_episodes, subplots)
+                               learner_label, legend_below, log2_episodes, log_x, paper_targets, scale_of,
+                               span_episodes, subplots)
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 CURVE_KEYS = ["variant", "regime", "algo", "metric"]
 
@@ -16,7 +27,7 @@ def _rows_of(frame, variants, regimes):
     return frame[frame.variant.isin(list(variants)) & frame.regime.isin(list(regimes))]
 
 
-def by_curve(frame, variants, regimes):
+def by_curve(frame: pd.DataFrame, variants: Iterable[str], regimes: Iterable[str]) -> dict[tuple, pd.DataFrame]:
     """The rows of each curve of these variants and regimes (a table of
     seeds' values: the faint per-seed lines), found once."""
     return {key: r for key, r in _rows_of(frame, variants, regimes).groupby(CURVE_KEYS, sort=False)}
@@ -25,7 +36,7 @@ def by_curve(frame, variants, regimes):
 SUMMARY_ARRAYS = ("episode", "mean", "ci_low", "ci_high")
 
 
-def summary_curves(frame, variants, regimes):
+def summary_curves(frame: pd.DataFrame, variants: Iterable[str], regimes: Iterable[str]) -> dict[tuple, dict[str, np.ndarray]]:
     """Each curve of these variants and regimes in the summary table, as arrays
     in the order of its (distinct) episodes: one sort of the rows a figure
     draws, then slices.  A figure of a sweep draws hundreds of curves;
@@ -37,7 +48,7 @@ def summary_curves(frame, variants, regimes):
     return {keys[a]: {c: v[a:b] for c, v in columns.items()} for a, b in zip(starts, starts[1:] + [len(keys)])}
 
 
-def summary_of(summary, variant, regime, algo, metric):
+def summary_of(summary: dict[tuple, dict[str, np.ndarray]], variant: str, regime: str, algo: str, metric: str) -> dict[str, np.ndarray]:
     """One curve of summary_curves, or a one-line error naming it."""
     key = (variant, regime, algo, metric)
     if key not in summary:
@@ -45,7 +56,8 @@ def summary_of(summary, variant, regime, algo, metric):
     return summary[key]
 
 
-def curve(ax, summary, long, variant, regime, algo, metric, label, color, linestyle="-"):
+def curve(ax: Axes, summary: dict[tuple, dict[str, np.ndarray]], long: dict[tuple, pd.DataFrame], variant: str, regime: str, algo: str,
+          metric: str, label: str, color: str, linestyle: str = "-") -> None:
     """Mean over seeds, its confidence band, and each seed faintly; `summary`
     as summary_curves gives it, `long` as by_curve."""
     s = summary_of(summary, variant, regime, algo, metric)
@@ -60,7 +72,7 @@ def curve(ax, summary, long, variant, regime, algo, metric, label, color, linest
     span_episodes(ax, s["episode"])
 
 
-def many_curves(ax, lines, lw=1.0):
+def many_curves(ax: Axes, lines: list[tuple], lw: float = 1.0) -> None:
     """More than MANY curves in a panel: the lines alone (no markers, bands or
     seeds), as one LineCollection rather than a Line2D each: a sweep's family
     figure drew 6,322 lines, most of its time.  `lines`: (x, y, color,
@@ -77,13 +89,14 @@ def many_curves(ax, lines, lw=1.0):
     ax.add_collection(LineCollection(segments, colors=colors, linestyles=styles, linewidths=lw))
 
 
-def line_handles(lines, lw=1.0):
+def line_handles(lines: list[tuple], lw: float = 1.0) -> list[Line2D]:
     """The legend's handle of each of many_curves' `lines` (one panel's: every
     panel draws the same curves)."""
     return [Line2D([], [], color=color, linestyle=style, lw=lw, label=label) for _, _, color, style, label in lines]
 
 
-def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds, targets=None):
+def curves_figure(summary: pd.DataFrame, long: pd.DataFrame, variant: str, regime: str, metrics: list[str],
+                  algos: list[str], title: str, n_seeds: int, targets: dict | None = None) -> Figure:
     """One axes: a curve per (algo, metric); several metrics get line styles;
     the episode axis ticked at the checkpoints; `targets`: the paper's stated
     targets (see style.paper_targets), in percent."""
@@ -109,12 +122,13 @@ def curves_figure(summary, long, variant, regime, metrics, algos, title, n_seeds
     return fig
 
 
-def checkpoints(summary):
+def checkpoints(summary: dict[tuple, dict[str, np.ndarray]]) -> list[int]:
     """The episodes the curves of summary_curves are measured at."""
     return sorted({int(e) for s in summary.values() for e in s["episode"]})
 
 
-def ablation_figure(summary, long, curves, regimes, metrics, title):
+def ablation_figure(summary: pd.DataFrame, long: pd.DataFrame, curves: list[tuple[str, str]], regimes: list[str],
+                    metrics: list[str], title: str) -> Figure:
     """A family of variants side by side: rows metrics, columns regimes; one
     curve per (variant, algo) of `curves`, colour by variant, style by algo
     (a family of one variant beside the paper's: colour by algo, style by variant)."""
@@ -156,7 +170,8 @@ def ablation_figure(summary, long, curves, regimes, metrics, title):
     return fig
 
 
-def sweep_figure(summary, points, regimes, metrics, parameter, title):
+def sweep_figure(summary: pd.DataFrame, points: list[tuple], regimes: list[str], metrics: list[str],
+                 parameter: str, title: str) -> Figure:
     """Final-checkpoint metrics (rows) against a swept parameter, one line per
     learner, one column per regime.  `points`: (value, variant, algo)."""
     fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
@@ -191,7 +206,8 @@ COMPUTE = {"episode": "learning episodes", "steps": "environment steps",
            "backups": "backups (writes of a Q value)", "cpu_seconds": "CPU seconds"}
 
 
-def compute_figure(summary, curves, regimes, metric, title):
+def compute_figure(summary: pd.DataFrame, curves: list[tuple[str, str]], regimes: list[str], metric: str,
+                   title: str) -> Figure:
     """The metric against episodes, steps, backups and CPU seconds (rows),
     one column per regime: is a learner better per unit of compute?"""
     fig, axes = subplots(len(COMPUTE), len(regimes), figsize=(5 * len(regimes), 3.1 * len(COMPUTE)),

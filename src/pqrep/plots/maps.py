@@ -1,15 +1,22 @@
 """Figure 6: the value maps, ground truth and learners, one column per action."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from pqrep.plots.style import subplots
 from pqrep.tasks.task import ACTIONS
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 ACTION_TITLES = {"fwd30": "forward 30 cm", "fwd60": "forward 60 cm", "left": "turn left",
                  "right": "turn right"}
 
 
 
-def maps_figure(rows, n_d, n_theta, title):
+def maps_figure(rows: list[tuple[str, np.ndarray]], n_d: int, n_theta: int, title: str) -> Figure:
     """Figure 6: rows (label, Q table), columns the four actions; x the head
     angle -50..50 left to right, y the distance 0..500 top to bottom; values
     linearly scaled to gray 0..255 on one shared scale, negative values black."""

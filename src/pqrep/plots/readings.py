@@ -1,11 +1,17 @@
 """The reading search's specification curves: each claim's statistic under
 every reading, ranked, above the matrix of the options each reading takes."""
+from __future__ import annotations
+
 import textwrap
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from pqrep.judge.verdicts import COLOURS, FAILS, HOLDS, PARTLY, UNMEASURED
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 # what each claim's statistic is (judge.readings.statistic), for its y axis
 STATISTICS = {1: "PQ's states learned (%)", 2: "Q(λ)'s states learned (%)", 3: "PQ's value error (%)",
@@ -16,7 +22,8 @@ DRAW_ORDER = (UNMEASURED, FAILS, PARTLY, HOLDS)
 MATRIX_NOTE = "Below each curve: a dark cell marks the option that reading takes, one row per option."
 
 
-def specification_figure(table, decisions, thresholds, titles, per_row=3):
+def specification_figure(table: pd.DataFrame, decisions: dict, thresholds: dict, titles: dict,
+                         per_row: int = 3) -> Figure:
     """The specification curves, one pair of panels per claim: above, the
     readings ranked by the statistic the verdict turns on (in percent), with
     their 95% intervals, coloured by verdict (holds drawn on top of partly on

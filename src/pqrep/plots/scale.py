@@ -1,14 +1,22 @@
 """Cost against the number of states (a family that changes the resolution)."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import matplotlib
 from matplotlib import ticker
 
 from pqrep.plots.style import REGIME_TITLES, learner_colour, learner_label, log_x, subplots
 
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
+
 SCALE = {"cpu_seconds": "CPU seconds per run", "memory_mb": "memory in use (MB)",
          "episodes_to_90": "episodes to 90% learned states"}
 
 
-def scale_figure(table, title):
+def scale_figure(table: pd.DataFrame, title: str) -> Figure:
     """CPU seconds, memory and episodes to 90% learned states
     (columns) against the number of states, one row per regime, log-log; the
     legend gives each learner's fitted exponents (see pqrep.measure.scale)."""

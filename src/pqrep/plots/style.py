@@ -1,7 +1,12 @@
 """The figures' shared style: learners' labels and colours, metric labels,
 the legend below the panels, log axes with plain labels, byte-stable saving."""
+from __future__ import annotations
+
 import io
 import threading
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib import ticker
@@ -9,6 +14,9 @@ from matplotlib.figure import Figure
 
 from pqrep.artefacts import save_bytes
 from pqrep.learners import registry
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 # Figures are built without pyplot (no global figure registry) and the
 # workflow's figure jobs share one process, so one job draws at a time:
@@ -21,7 +29,7 @@ def learner_label(algo: str) -> str:
     return registry.labels().get(algo, algo)
 
 
-def learner_colour(algo: str, fallback=None):
+def learner_colour(algo: str, fallback: str | None = None) -> str | None:
     """The learner's colour, as its file declares it."""
     return registry.colours().get(algo, fallback)
 
@@ -45,7 +53,8 @@ REGIME_TITLES = {"self": "self-learning", "directed": "directed learning"}
 TARGET_STYLE = {"color": "0.35", "ls": "--", "lw": 0.9, "zorder": 1}  # the paper's stated targets
 
 
-def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
+def subplots(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] | None = None,
+             **kwargs: object) -> tuple[Figure, Axes | np.ndarray]:
     fig = Figure(figsize=figsize)
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
@@ -53,7 +62,7 @@ def subplots(nrows=1, ncols=1, figsize=None, **kwargs):
 MANY = 12  # curves in a panel beyond which seeds are not drawn and the legend is thinned
 
 
-def legend_below(fig, axes, title, handles=None):
+def legend_below(fig: Figure, axes: np.ndarray, title: str, handles: list | None = None) -> None:
     """One legend for all panels, below them, out of the data (every panel of
     these figures draws the same curves: the first panel's, or `handles`),
     then the layout around it.  Of many curves (a sweep's family), every k-th
@@ -74,17 +83,17 @@ def legend_below(fig, axes, title, handles=None):
     fig.tight_layout(rect=(0, bottom, 1, 1))
 
 
-def scale_of(metric):
+def scale_of(metric: str) -> float:
     return 100.0 if metric in PERCENT else 1.0
 
 
-def span_episodes(ax, episodes):
+def span_episodes(ax: Axes, episodes: np.ndarray) -> None:
     """The episodes span the x axis even where nothing was measured (all NaN):
     a log axis without data cannot place its ticks."""
     ax.update_datalim(np.column_stack([episodes, np.zeros(len(episodes))]), updatey=False)
 
 
-def log_x(ax, base):
+def log_x(ax: Axes, base: float) -> None:
     """A log x axis labelled with plain numbers: matplotlib's default labels
     are mathtext, which costs most of a figure's drawing time."""
     ax.set_xscale("log", base=base)
@@ -92,7 +101,7 @@ def log_x(ax, base):
     ax.xaxis.set_minor_locator(ticker.NullLocator())  # unlabelled minor ticks: drawing time
 
 
-def log2_episodes(ax, xlabel="learning episodes", ticks=None):
+def log2_episodes(ax: Axes, xlabel: str = "learning episodes", ticks: Sequence[int] | None = None) -> None:
     """A log2 episode axis; ticked at `ticks` (the checkpoints) when given."""
     log_x(ax, 2)
     if ticks is not None and len(ticks):
@@ -103,7 +112,7 @@ def log2_episodes(ax, xlabel="learning episodes", ticks=None):
     ax.grid(True, which="major", alpha=0.3)
 
 
-def paper_targets(ax, targets):
+def paper_targets(ax: Axes, targets: dict) -> None:
     """The paper's stated targets: dashed vertical lines at episodes and
     horizontal ones at levels (in the axis' units), each named beside it;
     the y range is widened to hold every level."""
@@ -122,7 +131,7 @@ def paper_targets(ax, targets):
 
 
 
-def save(fig, png, pdf=None):
+def save(fig: Figure, png: str | Path, pdf: str | Path | None = None) -> None:
     """PNG and PDF, byte-stable (no dates in the metadata), written atomically."""
     # tight_layout() leaves a placeholder layout engine behind, which makes each
     # savefig draw the whole figure once more; the layout is already done

@@ -1,13 +1,21 @@
 """The standard tasks: the greedy return's gap against episodes, and PQ
 against the best baseline in episodes and backups."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from pqrep.plots.curves import summary_curves
 from pqrep.plots.style import (REGIME_TITLES, learner_colour, learner_label, log2_episodes, scale_of,
                                span_episodes, subplots)
 
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
-def tasks_figure(summary, frame):
+
+def tasks_figure(summary: pd.DataFrame, frame: pd.DataFrame) -> Figure:
     """The greedy policy's return gap against episodes, one column per task,
     one row per regime, a curve per learner with its 95% interval over
     seeds, PQ drawn on top; the 5% line dashed.  The gap is never negative:
@@ -50,7 +58,7 @@ def tasks_figure(summary, frame):
     return fig
 
 
-def tasks_why_figure(frame, verdicts):
+def tasks_why_figure(frame: pd.DataFrame, verdicts: pd.DataFrame) -> Figure:
     """Episodes (left) and backups (right) until the greedy return
     is within 5% of the optimum, PQ against the best baseline, per task and
     regime; a bar that never got there is drawn hatched at the budget, and

@@ -9,12 +9,15 @@ worth less than 0.
 """
 import numpy as np
 
+from pqrep.tasks.task import Outcomes, Task
+
 EVAL_TOL = 1e-10  # policy evaluation stops when max |V_new - V| < EVAL_TOL
 TIE_TOL = 1e-9  # two action values within TIE_TOL count as a tie
 AGREE_TOL = 1e-8  # PI and VI must agree to this
 
 
-def backup(V, nxt, reward, gamma, slip=0.0, outcomes=None):
+def backup(V: np.ndarray, nxt: np.ndarray, reward: np.ndarray, gamma: float, slip: float = 0.0,
+           outcomes: Outcomes | None = None) -> np.ndarray:
     """Expected r + gamma V(s') for every (s, a); outcomes have value 0.  With
     slip p the chosen action is performed with probability 1 - p and each of
     the other three with p / 3.  A stochastic table's `outcomes` (next,
@@ -31,7 +34,8 @@ def backup(V, nxt, reward, gamma, slip=0.0, outcomes=None):
     return (1 - slip) * B + slip * others
 
 
-def policy_evaluation(policy, nxt, reward, gamma, V, slip=0.0, outcomes=None):
+def policy_evaluation(policy: np.ndarray, nxt: np.ndarray, reward: np.ndarray, gamma: float,
+                      V: np.ndarray, slip: float = 0.0, outcomes: Outcomes | None = None) -> np.ndarray:
     """Equation 2, top: V(s) <- r + gamma V(s') under the current policy."""
     rows = np.arange(len(policy))
     while True:
@@ -42,7 +46,7 @@ def policy_evaluation(policy, nxt, reward, gamma, V, slip=0.0, outcomes=None):
             return V
 
 
-def policy_improvement(policy, Q):
+def policy_improvement(policy: np.ndarray, Q: np.ndarray) -> np.ndarray:
     """Equation 2, bottom: greedy action, the lowest index among the best,
     but the current action is kept when it is among the best."""
     best = Q >= Q.max(axis=1, keepdims=True) - TIE_TOL
@@ -50,7 +54,8 @@ def policy_improvement(policy, Q):
     return np.where(keep, policy, np.argmax(best, axis=1)).astype(np.int64)
 
 
-def policy_iteration(nxt, reward, gamma, slip=0.0, outcomes=None):
+def policy_iteration(nxt: np.ndarray, reward: np.ndarray, gamma: float, slip: float = 0.0,
+                     outcomes: Outcomes | None = None) -> tuple[np.ndarray, np.ndarray]:
     S = nxt.shape[0]
     policy = np.zeros(S, dtype=np.int64)
     V = np.zeros(S)
@@ -62,7 +67,8 @@ def policy_iteration(nxt, reward, gamma, slip=0.0, outcomes=None):
         policy = new_policy
 
 
-def value_iteration(nxt, reward, gamma, tol=1e-12, slip=0.0, outcomes=None):
+def value_iteration(nxt: np.ndarray, reward: np.ndarray, gamma: float, tol: float = 1e-12,
+                    slip: float = 0.0, outcomes: Outcomes | None = None) -> np.ndarray:
     V = np.zeros(nxt.shape[0])
     while True:
         V_new = backup(V, nxt, reward, gamma, slip, outcomes).max(axis=1)
@@ -71,7 +77,7 @@ def value_iteration(nxt, reward, gamma, tol=1e-12, slip=0.0, outcomes=None):
         V = V_new
 
 
-def solve(task, gamma, require_positive=True):
+def solve(task: Task, gamma: float, require_positive: bool = True) -> dict[str, np.ndarray]:
     """V*, Q*, pi* of the task, checked against value iteration; unless told
     otherwise, refuses a noise-free task where a non-terminal state has V* <= 0."""
     if not 0 < gamma < 1:

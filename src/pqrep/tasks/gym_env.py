@@ -31,13 +31,13 @@ class RobotNavEnv(gymnasium.Env):
         self.action_space = spaces.Discrete(self.task.next.shape[1])
         self.state, self.steps = 0, 0
 
-    def reset(self, *, seed=None, options=None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[int, dict]:
         super().reset(seed=seed)
         self.state = int(self.np_random.choice(self.task.nonterminal))
         self.steps = 0
         return self.state, {}
 
-    def step(self, action):
+    def step(self, action: int) -> tuple[int, float, bool, bool, dict]:
         s2 = int(self.task.next[self.state, action])
         reward = float(self.task.reward[self.state, action])
         self.steps += 1

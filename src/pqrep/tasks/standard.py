@@ -32,7 +32,7 @@ SPEED = 0.07
 START_POSITION = (-0.6, -0.4)  # its start: position uniform in this range, velocity 0
 
 
-def check(name, params):
+def check(name: str, params: dict) -> dict:
     """The task's parameters with its defaults; ValueError naming the field."""
     if name not in TASKS:
         raise ValueError(f"name: unknown task {name!r} (one of robot, {', '.join(TASKS)})")
@@ -53,13 +53,13 @@ def check(name, params):
     return out
 
 
-def mountaincar_shape(position_bin, velocity_bin):
+def mountaincar_shape(position_bin: float, velocity_bin: float) -> tuple[int, int]:
     """(position bins, velocity bins); each width must divide its range."""
     return (whole_bins(POSITION[1] - POSITION[0], position_bin, "position_bin"),
             whole_bins(2 * SPEED, velocity_bin, "velocity_bin"))
 
 
-def n_states(params):
+def n_states(params: dict) -> int:
     p = check(params["name"], {k: v for k, v in params.items() if k != "name"})
     name = params["name"]
     if name == "mountaincar":
@@ -68,7 +68,7 @@ def n_states(params):
     return {"frozenlake": 64, "cliffwalking": 48, "taxi": 500}[name]
 
 
-def make(name, max_steps=1000, **params):
+def make(name: str, max_steps: int = 1000, **params: object) -> Task:
     p = check(name, params)
     return BUILDERS[name](max_steps=max_steps, **{k: v for k, v in p.items() if k != "max_steps"})
 
@@ -78,21 +78,21 @@ def _env(env_id, **kwargs):
     return gymnasium.make(env_id, **kwargs).unwrapped
 
 
-def frozenlake(max_steps, slippery):
+def frozenlake(max_steps: int, slippery: bool) -> Task:
     env = _env("FrozenLake-v1", map_name="8x8", is_slippery=slippery)
     coords = _one_layer(8, 8)
     return from_table(env.P, f"frozenlake{'_slippery' if slippery else ''}", Grid(1.0, 1.0, 8, 8), 1,
                       coords, np.flatnonzero(env.initial_state_distrib), max_steps)
 
 
-def cliffwalking(max_steps):
+def cliffwalking(max_steps: int) -> Task:
     env = _env("CliffWalking-v1")
     rows, cols = env.shape
     return from_table(env.P, "cliffwalking", Grid(1.0, 1.0, rows, cols), 1, _one_layer(rows, cols),
                       np.array([env.start_state_index]), max_steps)
 
 
-def taxi(max_steps):
+def taxi(max_steps: int) -> Task:
     env = _env("Taxi-v4")
     coords = []
     for s in range(env.observation_space.n):
@@ -102,7 +102,7 @@ def taxi(max_steps):
                       np.flatnonzero(env.initial_state_distrib), max_steps)
 
 
-def mountaincar(max_steps, position_bin, velocity_bin):
+def mountaincar(max_steps: int, position_bin: float, velocity_bin: float) -> Task:
     """Bin (i, j) acts from its centre (position, velocity) by the env's own
     step; the next state is the bin the env's next (position, velocity) falls in."""
     env = _env("MountainCar-v0")
@@ -138,7 +138,8 @@ def _one_layer(rows, cols):
     return np.stack([np.zeros_like(s), s // cols, s % cols], axis=1).astype(np.int64)
 
 
-def from_table(P, name, grid, layers, coords, starts, max_steps):
+def from_table(P: dict, name: str, grid: Grid, layers: int, coords: np.ndarray, starts: np.ndarray,
+               max_steps: int) -> Task:
     """A Task from a gymnasium table P[s][a] = [(prob, s', reward, done), ...]."""
     S, A = len(P), len(P[0])
     K = max(len(P[s][a]) for s in range(S) for a in range(A))

@@ -36,11 +36,11 @@ class Grid:
     n_theta: int
 
     @property
-    def n_states(self):
+    def n_states(self) -> int:
         return self.n_d * self.n_theta
 
 
-def whole_bins(extent, width, name):
+def whole_bins(extent: float, width: float, name: str) -> int:
     if not isinstance(width, (int, float)) or isinstance(width, bool) or not width > 0:
         raise ValueError(f"{name} must be a positive number, got {width!r}")
     n = extent / width
@@ -49,31 +49,31 @@ def whole_bins(extent, width, name):
     return int(round(n))
 
 
-def make_grid(d_bin=5.0, theta_bin=1.0):
+def make_grid(d_bin: float = 5.0, theta_bin: float = 1.0) -> Grid:
     """The state grid; `d_bin` must divide 500 cm and `theta_bin` 100 degrees."""
     n_d = whole_bins(D_MAX, d_bin, "d_bin")
     n_theta = whole_bins(2 * THETA_MAX, theta_bin, "theta_bin")
     return Grid(float(d_bin), float(theta_bin), n_d, n_theta)
 
 
-def state_id(grid, i, j):
+def state_id(grid: Grid, i: int, j: int) -> int:
     return i * grid.n_theta + j
 
 
-def bin_of(grid, d, theta):
+def bin_of(grid: Grid, d: float, theta: float) -> tuple[int, int]:
     """(i, j) of the bin that holds the continuous situation (d, theta)."""
     i = min(int(math.floor(d / grid.d_bin)), grid.n_d - 1)
     j = min(int(math.floor((theta + THETA_MAX) / grid.theta_bin)), grid.n_theta - 1)
     return i, j
 
 
-def centre(grid, s):
+def centre(grid: Grid, s: int) -> tuple[float, float]:
     """Bin centre (d_c, theta_c) of state s."""
     i, j = divmod(s, grid.n_theta)
     return grid.d_bin * (i + 0.5), -THETA_MAX + grid.theta_bin * (j + 0.5)
 
 
-def move(d, theta, a):
+def move(d: float, theta: float, a: int) -> tuple[float, float]:
     """The robot's next continuous situation after action a."""
     if a == 2:  # turn body left: the goal moves to the right of the head
         return d, theta - TURN_DEG
@@ -85,7 +85,7 @@ def move(d, theta, a):
     return math.hypot(x, y), math.atan2(y, x) * 180.0 / math.pi
 
 
-def outcome(d, theta):
+def outcome(d: float, theta: float) -> int:
     """FAILURE, SUCCESS or 0 for a continuous situation, tested in that order."""
     if abs(theta) >= THETA_MAX:
         return FAILURE
@@ -94,11 +94,11 @@ def outcome(d, theta):
     return 0
 
 
-def is_success_bin(grid, s):
+def is_success_bin(grid: Grid, s: int) -> bool:
     return outcome(*centre(grid, s)) == SUCCESS
 
 
-def transition_table(grid):
+def transition_table(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """next[s, a], reward[s, a], terminal[s] of the deterministic discrete MDP.
 
     Each state acts from its bin centre.  Terminal states (success bins) are
@@ -126,7 +126,11 @@ def transition_table(grid):
     return nxt, reward, terminal
 
 
-def read_only(a):
+# a stochastic table: (next, reward, prob), each [S, A, K]
+Outcomes = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def read_only(a: np.ndarray | list) -> np.ndarray:
     """A read-only view of `a`.  Every array a kernel only reads reaches it
     read-only, whoever calls: numba compiles a kernel once per combination of
     writable and read-only arguments (about 20 s for PQ)."""
@@ -161,7 +165,7 @@ class Task:
     layers: int = 1
     coords: np.ndarray = None  # int64 [S, 3]; the robot's: one layer, row-major
     starts: np.ndarray = None  # int64; the robot's: its non-terminal states
-    outcomes: tuple = None  # None: deterministic
+    outcomes: Outcomes | None = None  # None: deterministic
 
     def __post_init__(self):
         S = self.next.shape[0]
@@ -181,29 +185,29 @@ class Task:
         object.__setattr__(self, "coords", read_only(self.coords))
         object.__setattr__(self, "starts", read_only(self.starts))
 
-    def world(self):
+    def world(self) -> np.ndarray:
         """What the kernels need to step the robot (slots: learners.common.SLIP ...)."""
         g = self.grid
         return read_only([self.slip, float(self.continuous), g.d_bin, g.theta_bin, g.n_d, g.n_theta,
                           float(self.ground_start)])
 
     @property
-    def n_states(self):
+    def n_states(self) -> int:
         return self.next.shape[0]
 
     @property
-    def outcomes_per_pair(self):
+    def outcomes_per_pair(self) -> int:
         """The most distinct (r, s') one (s, a) can lead to."""
         if self.outcomes is not None:
             return self.outcomes[0].shape[2]
         return self.next.shape[1] if self.slip > 0 else 1
 
     @property
-    def nonterminal(self):
+    def nonterminal(self) -> np.ndarray:
         """Ids of the non-terminal states."""
         return np.flatnonzero(~self.terminal).astype(np.int64)
 
-    def outcome_arrays(self):
+    def outcome_arrays(self) -> Outcomes:
         """`outcomes` (next, reward, prob), or empty [0, 0, 0] arrays when the
         table is deterministic."""
         if self.outcomes is None:
@@ -211,7 +215,7 @@ class Task:
             return tuple(read_only(a) for a in empty)
         return self.outcomes
 
-    def kernel_outcomes(self):
+    def kernel_outcomes(self) -> Outcomes:
         """(next, reward, cumulative probability) of a stochastic table, the
         cumulative probability 1 from its last possible outcome on (so a draw
         u < 1 always finds one); empty arrays when it is deterministic (the
@@ -225,7 +229,7 @@ class Task:
         return onext, oreward, read_only(cum)
 
 
-def check_coords(task):
+def check_coords(task: Task) -> None:
     """Every state on a cell of its layer's grid, no two on one cell."""
     S, c, g = task.n_states, task.coords, task.grid
     name = f"task {task.name}"
@@ -247,7 +251,7 @@ STARTS = ("states", "ground")
 GROUND = 500.0  # cm: the side of the square playing ground (paper, section 3.1)
 
 
-def make_task(*robot_args, name="robot", **params):
+def make_task(*robot_args: object, name: str = "robot", **params: object) -> Task:
     """The task a config's `task` block names: the robot's (the default;
     positional arguments are robot_task's) or one of the standard tasks of
     pqrep.tasks.standard."""
@@ -267,7 +271,7 @@ def _standard_task(name, params):
     return task
 
 
-def n_states(params):
+def n_states(params: dict) -> int:
     """The number of states of the task `params` names, without building it."""
     if params.get("name", "robot") == "robot":
         return make_grid(params.get("d_bin", 5.0), params.get("theta_bin", 1.0)).n_states
@@ -275,7 +279,8 @@ def n_states(params):
     return standard.n_states(params)
 
 
-def robot_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="discrete", start="states"):
+def robot_task(d_bin: float = 5.0, theta_bin: float = 1.0, max_steps: int = 1000, slip: float = 0.0,
+               dynamics: str = "discrete", start: str = "states") -> Task:
     """The robot's task; with `slip` > 0 the robot performs, with that probability, one
     of the other three actions instead of the chosen one (the paper's named
     limit, section 4: noise in the state transitions).  With dynamics
@@ -299,7 +304,7 @@ def robot_task(d_bin=5.0, theta_bin=1.0, max_steps=1000, slip=0.0, dynamics="dis
 
 
 @functools.lru_cache(maxsize=8)
-def shared_transition_table(grid):
+def shared_transition_table(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """transition_table(grid), built once per process (a second at 160,000
     states; the workflow's jobs share a process) and read-only, since it is shared."""
     arrays = transition_table(grid)

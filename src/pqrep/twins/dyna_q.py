@@ -1,8 +1,18 @@
 """Dyna-Q, Sutton & Barto (2018) section 8.2 (tabular, deterministic model), in plain Python."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 from pqrep.twins.rng import SplitMix64, step
 
+if TYPE_CHECKING:
+    import numpy as np
 
-def dyna_q_twin(task, p, starts, actions, positive, seed=0):
+    from pqrep.tasks.task import Task
+
+
+def dyna_q_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
+                positive: np.ndarray, seed: int = 0) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
     model = {}  # (s, a) -> (r, s')

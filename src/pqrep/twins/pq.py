@@ -1,10 +1,19 @@
 """PQ-learning, figures 1-3 of the paper, in plain Python."""
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 from pqrep.twins.rng import SplitMix64, step
 
+if TYPE_CHECKING:
+    import numpy as np
 
-def pq_twin(task, p, starts, actions, positive):
+    from pqrep.tasks.task import Task
+
+
+def pq_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
+            positive: np.ndarray) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     layer, row, col = (task.coords[:, k].tolist() for k in range(3))
     # fig. 1 goes row by row: the states of a layer in grid order

@@ -1,10 +1,20 @@
 """Prioritized sweeping, Sutton & Barto (2018) section 8.4 (deterministic
 model), in plain Python: the queue is a dict, its first element found by a
 scan (highest priority, then lowest pair id s * A + a)."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 from pqrep.twins.rng import SplitMix64, step
 
+if TYPE_CHECKING:
+    import numpy as np
 
-def psweep_twin(task, p, starts, actions, positive):
+    from pqrep.tasks.task import Task
+
+
+def psweep_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
+                positive: np.ndarray) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
     model = {}  # (s, a) -> (r, s')

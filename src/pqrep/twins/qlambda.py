@@ -1,8 +1,18 @@
 """Watkins's Q(lambda), Sutton & Barto (1998) figure 7.14, in plain Python."""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 from pqrep.twins.rng import SplitMix64, step
 
+if TYPE_CHECKING:
+    import numpy as np
 
-def qlambda_twin(task, p, starts, actions, positive):
+    from pqrep.tasks.task import Task
+
+
+def qlambda_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
+                 positive: np.ndarray) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
     count = {"steps": 0, "backups": 0, "decreases": 0}

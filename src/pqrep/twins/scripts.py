@@ -1,8 +1,18 @@
 """Scripted experience for the kernel-vs-twin tests."""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
+if TYPE_CHECKING:
+    from pqrep.tasks.task import Task
 
-def scripted_experience(task, truth, n_episodes, length, seed, teacher_share=0.6, starts_from=None):
+
+def scripted_experience(task: Task, truth: dict[str, np.ndarray], n_episodes: int, length: int, seed: int,
+                        teacher_share: float = 0.6,
+                        starts_from: Sequence[int] | None = None) -> tuple[list[int], list[list[int]]]:
     """Episodes that follow pi* with probability teacher_share, otherwise a
     random action, cut to the steps they really take (so that the twins and the
     kernels consume exactly the same list).  Start states are drawn from

@@ -1,10 +1,17 @@
 """the readings of docs/method.md ground start in plain Python: the twin of learners.common.ground_start."""
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 from pqrep.tasks.task import GROUND, SUCCESS, THETA_MAX, outcome
 
+if TYPE_CHECKING:
+    from pqrep.tasks.task import Task
+    from pqrep.twins.rng import SplitMix64
 
-def ground_start_twin(task, stream):
+
+def ground_start_twin(task: Task, stream: SplitMix64) -> tuple[int, float, float]:
     """(state, d, theta), drawing from `stream` (twins.rng.SplitMix64) in the
     method.md's order: robot x, y, goal x, y, heading; again until the situation is
     inside the grid, not a success, and its bin not terminal."""

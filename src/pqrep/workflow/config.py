@@ -10,16 +10,15 @@ import json
 import re
 from pathlib import Path
 
-
-from pqrep.tasks import standard
+from pqrep.layout import PAPER  # noqa: F401  (the name the plan and the judges use)
 from pqrep.learners import params
 from pqrep.learners.registry import family
+from pqrep.tasks import standard
 from pqrep.tasks.task import make_grid
 from pqrep.workflow import schema
-from pqrep.workflow.config_files import (DEFAULT_FILE, STUDY_KEYS, ConfigError, merge,  # noqa: F401
-                                        overrides, read, unite_studies, workflow_files)
+from pqrep.workflow.config_files import (DEFAULT_FILE, STUDY_KEYS, ConfigError, merge, overrides, read,  # noqa: F401
+                                         unite_studies, workflow_files)
 
-from pqrep.layout import PAPER  # noqa: F401  (the name the plan and the judges use)
 SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path component
 VARIANT_KEYS = ("task", "ground_truth", "gamma", "learners", "regimes", "run")  # what ablations may override
 
@@ -38,7 +37,7 @@ def _add_learner_files(cfg):
         raise ConfigError(str(e)) from None
 
 
-def load(paths, overrides_=None):
+def load(paths: Path | str | list, overrides_: dict | None = None) -> dict:
     """The config of one or several YAML files, merged in order (see merge;
     their studies united, see unite_studies), then `overrides_` (from
     `--config`) on top; validated, defaults filled in."""
@@ -63,7 +62,7 @@ def load(paths, overrides_=None):
         raise
 
 
-def validate(raw):
+def validate(raw: dict) -> dict:
     """The config with defaults filled in; raises ConfigError naming the field."""
     if not isinstance(raw, dict):
         raise ConfigError("config: must be a mapping of keys to values")
@@ -131,7 +130,7 @@ def _run_setting(v, algo):
             **{k: v["run"][k] for k in ("seeds", "episodes", "checkpoints")}}
 
 
-def reading_plan(cfg):
+def reading_plan(cfg: dict) -> tuple[list[dict], list, dict]:
     """(readings, assignment, families): the readings of cfg's search
     (decision -> option each), for each the variant whose runs each learner
     reads, and the run settings as ablation families.  Made once per search
@@ -234,7 +233,7 @@ def _variant(base, sets, where, extra):
     return v
 
 
-def variants(cfg):
+def variants(cfg: dict) -> dict[str, dict]:
     """name -> variant: the paper's and one per ablation variant.  A variant holds
     task, gamma, learners, regimes, run (algos, regimes, seeds, episodes,
     checkpoints) and `family`, the ablation family it belongs to (None: paper)."""
@@ -257,6 +256,6 @@ def variants(cfg):
     return out
 
 
-def learner_params(variant, algo):
+def learner_params(variant: dict, algo: str) -> dict:
     """The parameters of `algo` in a variant: its family's block and gamma."""
     return {**variant["learners"][family(algo)], "gamma": variant["gamma"]}

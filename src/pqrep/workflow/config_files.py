@@ -19,7 +19,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     """yaml.SafeLoader (no tags that build objects or run code) that refuses a
     key given twice in one mapping, which plain YAML would silently overwrite."""
 
-    def construct_mapping(self, node, deep=False):
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
@@ -30,7 +30,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
-def read(path):
+def read(path: str | Path) -> dict:
     """One YAML config file as a mapping, read safely (nothing in it is run)."""
     try:
         raw = yaml.load(Path(path).read_text(), Loader=_UniqueKeyLoader)
@@ -50,7 +50,7 @@ def read(path):
 STUDY_KEYS = ("ablations", "readings", "claims")  # what a study declares: families, a search, claims
 
 
-def merge(base, over):
+def merge(base: dict, over: dict) -> dict:
     """`over` merged into a copy of `base` key by key, as Snakemake merges its
     config files (the studies are united apart, by unite_studies)."""
     out = copy.deepcopy(base)
@@ -66,7 +66,7 @@ def _declares_study(raw):
     return any(raw.get(k) for k in STUDY_KEYS)
 
 
-def unite_studies(files):
+def unite_studies(files: list[tuple[Path, dict]]) -> tuple[dict, dict, dict]:
     """The studies of config files given together: (path, raw) each, the
     default file first.  The families and reading search of the files after
     the first are united (the default file's count only when no other file
@@ -111,7 +111,7 @@ def _yaml_leaves(value):
     return value
 
 
-def overrides(values):
+def overrides(values: dict) -> dict:
     """`--config KEY=VALUE ...` as Snakemake parsed them, checked and typed."""
     values = {str(k): _yaml_leaves(v) for k, v in dict(values or {}).items()}
     if "file" in values:
@@ -119,6 +119,6 @@ def overrides(values):
     return values
 
 
-def workflow_files(paths):
+def workflow_files(paths: list[Path]) -> list[Path]:
     """The files a workflow given `--configfile PATHS` reads: the default, then those."""
     return [DEFAULT_FILE, *paths]

@@ -8,6 +8,7 @@ Runs are shared by content (pqrep.workflow.runs).  The paper's variant comes
 first, then the families in the order the config files declare them.
 """
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from pqrep import layout
@@ -16,7 +17,7 @@ from pqrep.layout import PAPER
 from pqrep.learners import registry
 from pqrep.learners.params import snapshot_episodes
 from pqrep.tasks.task import make_grid, n_states
-from pqrep.workflow import code, config
+from pqrep.workflow import code_versions, config
 from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths
 
 # The paper's figures (docs/method.md, "Figures"): the curves from the tables ...
@@ -91,12 +92,12 @@ class Plan:
     def learn_code(self, algo: str) -> str:
         """The learn rule's code version for `algo`: its stage and its learner's file."""
         if registry.shipped(algo):
-            return code.version(STAGES["learn"], f"pqrep.learners.{registry.family(algo)}",
+            return code_versions.version(STAGES["learn"], f"pqrep.learners.{registry.family(algo)}",
                                 declarations=False)
-        return code.version(STAGES["learn"], files=(registry.source(algo),), declarations=False)
+        return code_versions.version(STAGES["learn"], files=(registry.source(algo),), declarations=False)
 
     def code(self, rule: str) -> str:
-        return code.version(STAGES[rule])
+        return code_versions.version(STAGES[rule])
 
     @property
     def truths(self) -> list[str]:
@@ -305,7 +306,7 @@ class Plan:
         return out
 
 
-def variant_list(names, most=6) -> str:
+def variant_list(names: Sequence[str], most: int = 6) -> str:
     """A title's list of variants; a sweep's hundred would run off the figure."""
     if len(names) <= most:
         return ", ".join(names)

@@ -24,6 +24,7 @@ import copy
 import hashlib
 import itertools
 import json
+from collections.abc import Callable
 
 from pqrep.layout import PAPER
 
@@ -35,13 +36,13 @@ class ReadingsError(ValueError):
     pass
 
 
-def options(spec):
+def options(spec: dict) -> dict[str, list]:
     """decision -> its option names, run decisions first, then measures."""
     return {**{d: list(o) for d, o in spec["decisions"].items()},
             **{d: list(o) for d, o in spec.get("measures", {}).items()}}
 
 
-def check(spec, set_path):
+def check(spec: dict, set_path: Callable) -> None:
     """Refuse a declaration that cannot be read: one line naming it.
     `set_path(dotted, value, where)` applies an override, raising on an unknown path."""
     where = "readings"
@@ -72,7 +73,7 @@ def check(spec, set_path):
         raise ReadingsError(f"{where}: every reading is excluded")
 
 
-def expand(spec):
+def expand(spec: dict) -> list[dict]:
     """The readings: one dict decision -> option each, in declaration order
     (the first is `spec`), less those an exclusion names."""
     opts = options(spec)
@@ -85,7 +86,7 @@ def expand(spec):
     return out
 
 
-def overrides(spec, reading):
+def overrides(spec: dict, reading: dict) -> dict:
     """The config paths a reading sets (its run decisions' options)."""
     out = {}
     for decision, choices in spec["decisions"].items():
@@ -93,13 +94,14 @@ def overrides(spec, reading):
     return out
 
 
-def setting_name(algo, run_spec):
+def setting_name(algo: str, run_spec: dict) -> str:
     """A short stable name for a learner's run setting (a safe path component)."""
     digest = hashlib.sha256(json.dumps(run_spec, sort_keys=True).encode()).hexdigest()[:10]
     return f"r_{algo}_{digest}"
 
 
-def run_settings(spec, make_variant, run_spec_of, paper_spec):
+def run_settings(spec: dict, make_variant: Callable, run_spec_of: Callable,
+                 paper_spec: Callable) -> tuple[dict, list]:
     """(families, assignment): the ablation families holding every distinct run
     setting (name -> overrides, one family per learner), and for each reading
     (by index) and learner the variant whose runs it reads.

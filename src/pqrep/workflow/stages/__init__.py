@@ -1,5 +1,5 @@
 """The stages the rules call, one module per role: each imports only what its
-rules need, so that a rule's code version (pqrep.workflow.code) covers exactly
+rules need, so that a rule's code version (pqrep.workflow.code_versions) covers exactly
 the code it runs."""
 import importlib
 

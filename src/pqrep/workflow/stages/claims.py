@@ -1,11 +1,15 @@
 """The claims stage: the claims table beside the paper's words."""
+from collections.abc import Sequence
+from types import SimpleNamespace
+
 from pqrep import artefacts
 from pqrep.judge import claims as paper_claims
 from pqrep.judge import tasks as task_judge
 from pqrep.measure import aggregate
 
 
-def claims(summary_path, states, declared, out, tasks_paths=(), readings_paths=()):
+def claims(summary_path: str, states: dict[str, int], declared: dict, out: SimpleNamespace,
+           tasks_paths: Sequence[str] = (), readings_paths: Sequence[str] = ()) -> None:
     """The claims table as `out.csv`, `out.md`, `out.html` (a page of its own)
     and `out.landing` (the short table the report opens on).  `states`:
     variant -> its number of states; `declared`: the claims beyond the paper

@@ -1,5 +1,7 @@
 """The figure stages: drawn from the tables and snapshots only, never from
 learning, so that a plotting change reruns these alone."""
+from types import SimpleNamespace
+
 import numpy as np
 
 from pqrep import artefacts
@@ -13,7 +15,7 @@ from pqrep.plots.style import DRAWING, save
 from pqrep.workflow.stages.tables import load_tables
 
 
-def curves(summary_path, metrics_path, spec, png, pdf):
+def curves(summary_path: str, metrics_path: str, spec: dict, png: str, pdf: str) -> None:
     """Figures 4, 5, 7-10: `spec` names variant, regime, metrics, algos, title, n_seeds."""
     summary, long = load_tables(summary_path, metrics_path)
     with DRAWING:
@@ -22,7 +24,7 @@ def curves(summary_path, metrics_path, spec, png, pdf):
         save(fig, png, pdf)
 
 
-def snapshot(path, episode):
+def snapshot(path: str, episode: int) -> np.ndarray:
     """The Q table a run kept at `episode`, or a one-line error naming the file."""
     result = artefacts.load_npz(path, RUN_KEYS)
     k = np.flatnonzero(result["episodes"] == episode)
@@ -31,7 +33,7 @@ def snapshot(path, episode):
     return result["Q"][k[0]]
 
 
-def maps(truth_path, run_paths, spec, png, pdf):
+def maps(truth_path: str, run_paths: list[str], spec: dict, png: str, pdf: str) -> None:
     """Figure 6: the ground truth and the snapshot at spec["episode"] of each
     run, one row each, labelled by spec["labels"]."""
     truth = artefacts.load_npz(truth_path, TRUTH_KEYS)
@@ -42,7 +44,7 @@ def maps(truth_path, run_paths, spec, png, pdf):
         save(fig, png, pdf)
 
 
-def ablation(summary_path, metrics_path, spec, out):
+def ablation(summary_path: str, metrics_path: str, spec: dict, out: SimpleNamespace) -> None:
     """A family's comparison figure, the same against compute (steps, backups,
     CPU seconds), and its table at the last checkpoint: the paths `out.png`,
     `out.pdf`, `out.compute_png`, `out.compute_pdf`, `out.table`."""
@@ -61,7 +63,7 @@ def ablation(summary_path, metrics_path, spec, out):
     artefacts.save_csv(out.table, last.reset_index(drop=True))
 
 
-def sweep(summary_path, spec, png, pdf):
+def sweep(summary_path: str, spec: dict, png: str, pdf: str) -> None:
     """A family that sweeps one parameter: final metrics against its value."""
     summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
     points = [tuple(p) for p in spec["points"]]
@@ -72,7 +74,7 @@ def sweep(summary_path, spec, png, pdf):
         save(fig, png, pdf)
 
 
-def scale(summary_path, spec, out):
+def scale(summary_path: str, spec: dict, out: SimpleNamespace) -> None:
     """A family that changes the resolution: its scale table (`out.table`)
     and figure (`out.png`, `out.pdf`).  `spec`: family, points (variant, algo,
     states), regimes."""

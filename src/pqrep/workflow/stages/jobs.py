@@ -1,8 +1,11 @@
 """What every stage shares: a run's parameters as an array, the job context
 around a stage in a rule (its log, its provenance record, one-line errors)."""
+import contextlib
 import json
 import sys
 import time
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -10,12 +13,12 @@ from pqrep import artefacts, provenance
 from pqrep.workflow.stages import workers
 
 
-def params_array(params):
+def params_array(params: dict) -> np.ndarray:
     """A run's parameters as JSON in a 0-d string array: readable with allow_pickle=False."""
     return np.array(json.dumps(params, sort_keys=True))
 
 
-def read_params(path):
+def read_params(path: str | Path) -> dict:
     """The parameters an artefact (.npz) carries."""
     try:
         return json.loads(artefacts.load_npz(path, ("params",))["params"].item())
@@ -96,7 +99,8 @@ class script_context:
         return False
 
 
-def run_stage(rule, input, output, params, wildcards, log, stage, /, *args, **kwargs):
+def run_stage(rule: str, input: object, output: object, params: object, wildcards: object, log: object,
+              stage: Callable, /, *args: object, **kwargs: object) -> object:
     """A rule's whole run: block: stage(*args, **kwargs) inside the job's
     context (see job_context), in a worker process when the workflow has them
     (pqrep.workflow.stages.workers)."""
@@ -104,7 +108,8 @@ def run_stage(rule, input, output, params, wildcards, log, stage, /, *args, **kw
         return workers.call(stage, *args, **kwargs)
 
 
-def job(rule, input, output, params, wildcards, log):
+def job(rule: str, input: object, output: object, params: object, wildcards: object,
+        log: object) -> contextlib.AbstractContextManager:
     """`with job(rule, input, output, params, wildcards, log) as progress:` in
     a rule's run: block (see job_context).  The rules run in Snakemake's own
     process, in threads with the default profile; their stages may run in a

@@ -2,25 +2,28 @@
 snapshots in memory."""
 import contextlib
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 
 from pqrep import artefacts, provenance
-from pqrep.learners import family
 from pqrep.layout import RUN_KEYS, TRUTH_KEYS
+from pqrep.learners import family
 from pqrep.learners.params import snapshot_episodes
+from pqrep.measure.metrics import RUN_COLUMNS, run_rows
+from pqrep.measure.metrics import return_table as metric_table
 from pqrep.workflow.stages.jobs import params_array, read_params
-from pqrep.measure.metrics import RUN_COLUMNS, return_table as metric_table, run_rows
 from pqrep.workflow.stages.truth import load_truth
 
 
-def return_table(truth, task_params, gamma):
+def return_table(truth: dict[str, np.ndarray], task_params: dict, gamma: float) -> dict:
     """What the return_gap metric needs: the truth's arrays, the task's slip
     and episode cap, gamma."""
     return metric_table(truth, task_params.get("slip", 0.0), gamma, task_params.get("max_steps", 1000))
 
 
-def learn(truth_path, out, spec, log=None, threads=1, table=None):
+def learn(truth_path: str, out: SimpleNamespace, spec: dict, log: str | None = None, threads: int = 1,
+          table: dict | None = None) -> None:
     """One run.  `spec`: variant, regime, algo, seed, task, gamma, learners,
     epsilon, episodes, checkpoints (as the workflow's learn rule passes them).
     With `table`, the run's metrics are written there too, from the snapshots
@@ -50,7 +53,7 @@ def learn(truth_path, out, spec, log=None, threads=1, table=None):
                                                   return_table(truth, spec["task"], spec["gamma"])))
 
 
-def run_metrics(run_path, truth_path, out):
+def run_metrics(run_path: str, truth_path: str, out: str) -> None:
     """A run's metrics table from its .npz alone (the workflow's learn job
     writes it from memory; this reads a cached run back)."""
     truth = artefacts.load_npz(truth_path, TRUTH_KEYS)

@@ -4,7 +4,7 @@ from pathlib import Path
 from pqrep import artefacts, provenance
 
 
-def manifest(record_paths, truth_paths, out, about):
+def manifest(record_paths: list[str], truth_paths: list[str], out: str, about: dict) -> None:
     """`about`: repo (the checkout), config_files and config_overrides (what
     --configfile and --config gave), config (validated)."""
     repo = about["repo"]

@@ -15,7 +15,7 @@ from pqrep.workflow.stages.figures import snapshot
 from pqrep.workflow.stages.tables import load_tables
 
 
-def readings(table_path, plan, png, pdf):
+def readings(table_path: str, plan: dict, png: str, pdf: str) -> None:
     """The specification curves of a reading search, from readings.csv."""
     table = artefacts.load_csv(table_path)
     words = {cid: w for cid, _, w, _ in readings_judge.PAPER_CLAIMS}
@@ -25,7 +25,7 @@ def readings(table_path, plan, png, pdf):
         save(fig, png, pdf)
 
 
-def best_reading(summary_path, metrics_path, table_path, plan, out_dir):
+def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: dict, out_dir: str) -> None:
     """The paper's figures 4, 5 and 7 to 10 (and 6 from the seed-0 snapshots)
     drawn from the runs of the reading that holds the most claims, into
     `out_dir` (fig4.png ...), with reading.txt naming it.  `plan` as for

@@ -1,5 +1,7 @@
 """The reading search's stage: every reading judged on claims 1 to 6 (the
 specification curves: stages.figures.readings)."""
+from types import SimpleNamespace
+
 import pandas as pd
 
 from pqrep import artefacts
@@ -7,7 +9,7 @@ from pqrep.judge import readings as readings_judge
 from pqrep.measure import aggregate
 
 
-def reading_variants(plan):
+def reading_variants(plan: dict) -> pd.DataFrame:
     """variant, algo and, per run decision, the option its runs were made
     with (empty where the learner ignores the decision: readings with several
     of its options share the runs)."""
@@ -32,7 +34,7 @@ def reading_variants(plan):
     return pd.DataFrame(rows, columns=["variant", "algo", *decisions])
 
 
-def readings(summary_path, plan, out):
+def readings(summary_path: str, plan: dict, out: SimpleNamespace) -> None:
     """docs/method.md, "Readings": every reading judged on claims 1 to 6 (`out.table`), what
     decides them (`out.summary`, `out.md`, `out.shares`) and the run setting
     each learner's runs belong to (`out.variants`).  `plan`: readings, assignment (see

@@ -11,7 +11,7 @@ from pqrep.measure import aggregate
 from pqrep.measure.metrics import COUNTERS, RUN_COLUMNS
 
 
-def load_run_table(path, episodes):
+def load_run_table(path: str, episodes: list[int]) -> pd.DataFrame:
     """A run's metrics table; refuses one that is truncated or not of this config."""
     table = artefacts.load_csv(path, RUN_COLUMNS)
     if not (_complete_rows(table).all() and table.episode.tolist() == list(episodes)):
@@ -25,7 +25,7 @@ def _complete_rows(table):
     return table[["episode", *COUNTERS, "pct_learned"]].notna().to_numpy().all(axis=1)
 
 
-def joined_run_tables(paths, episodes):
+def joined_run_tables(paths: list[str], episodes: list[int]) -> tuple[pd.DataFrame, list[int]] | None:
     """Every run's metrics table, one after another, and each one's rows: one
     read_csv over the files' rows joined, when they share the header (a
     sweep's 808 small tables took 4 s read one by one; the same parser reads
@@ -56,7 +56,7 @@ def joined_run_tables(paths, episodes):
     return frame, sizes
 
 
-def aggregate_tables(runs, paths, out_metrics, out_summary, spec):
+def aggregate_tables(runs: list[tuple], paths: list[str], out_metrics: str, out_summary: str, spec: dict) -> None:
     """`runs`: (variant, regime, algo, seed) of every run, `paths` their csv;
     `spec`: bootstrap (its settings) and episodes (variant -> the checkpoints
     every run of it must have)."""
@@ -73,6 +73,6 @@ def aggregate_tables(runs, paths, out_metrics, out_summary, spec):
                                                bootstrap["method"], bootstrap["seed"]))
 
 
-def load_tables(summary_path, metrics_path):
+def load_tables(summary_path: str, metrics_path: str) -> tuple[pd.DataFrame, pd.DataFrame]:
     return (artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS),
             artefacts.load_csv(metrics_path, aggregate.LONG_COLUMNS))

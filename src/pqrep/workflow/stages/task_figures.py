@@ -1,4 +1,6 @@
 """The standard tasks' figures, from the tasks table (stages.tasks)."""
+from types import SimpleNamespace
+
 from pqrep import artefacts
 from pqrep.judge import tasks as task_judge
 from pqrep.measure import aggregate
@@ -6,7 +8,7 @@ from pqrep.plots import tasks as task_plots
 from pqrep.plots.style import DRAWING, save
 
 
-def tasks(summary_path, table_path, claims_path, out):
+def tasks(summary_path: str, table_path: str, claims_path: str, out: SimpleNamespace) -> None:
     """The standard tasks' figures from their table: `out.png`/`out.pdf`
     (return gap against episodes) and `out.why_png`/`out.why_pdf` (PQ
     against the best baseline, and what stands against it)."""

@@ -1,12 +1,14 @@
 """The standard tasks' stage: every task beside the robot in one table, and
 its rows of the claims table (the figures: stages.figures.tasks)."""
+from types import SimpleNamespace
+
 from pqrep import artefacts
 from pqrep.judge import tasks as task_judge
 from pqrep.layout import TRUTH_KEYS
 from pqrep.measure import aggregate
 
 
-def tasks(summary_path, truth_paths, spec, out):
+def tasks(summary_path: str, truth_paths: list[str], spec: list, out: SimpleNamespace) -> None:
     """Every task of the config beside the robot's: `out.table` (tasks.csv),
     `out.claims` and `out.md`.  `spec`: one (variant, label, beta) per ground
     truth of `truth_paths`."""

@@ -3,16 +3,17 @@ a ground truth back."""
 import functools
 import json
 import threading
+from types import SimpleNamespace
 
 import numpy as np
 
 from pqrep import artefacts, provenance
 from pqrep.layout import TRUTH_KEYS
-from pqrep.tasks.task import make_task
+from pqrep.tasks.task import Task, make_task
 from pqrep.workflow.stages.jobs import params_array
 
 
-def ground_truth(out, task_params, gamma, require_positive, code):
+def ground_truth(out: SimpleNamespace, task_params: dict, gamma: float, require_positive: bool, code: str) -> None:
     """The ground truth of a task; `code`, the hash of the code that made it,
     is kept with the task, gamma and the V* > 0 check in the .npz's params."""
     params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
@@ -23,7 +24,7 @@ def ground_truth(out, task_params, gamma, require_positive, code):
     provenance.save_npz(out, {**task_arrays(task), **truth, "params": params_array(params)})
 
 
-def task_arrays(task):
+def task_arrays(task: Task) -> dict[str, np.ndarray]:
     """The task's table as a ground truth file keeps it (a deterministic
     table's outcome arrays are empty)."""
     onext, oreward, oprob = task.outcome_arrays()
@@ -50,7 +51,7 @@ _TRUTHS_LOCK = threading.Lock()  # the learn jobs are threads
 KEEP_TRUTHS = 8
 
 
-def load_truth(path, task_params):
+def load_truth(path: str, task_params: dict) -> dict[str, np.ndarray]:
     """The ground truth and the task it belongs to; refuses a stale or foreign file.
     The learn jobs of a workflow share one process and a sweep's runs mostly
     one ground truth (its variants change the learners): a truth is read once

@@ -21,6 +21,7 @@ import os
 import threading
 import time
 import types
+from collections.abc import Callable
 
 from pqrep import provenance
 
@@ -30,7 +31,7 @@ _pool = None
 _lock = threading.Lock()
 
 
-def configure(processes: int, setup=None) -> None:
+def configure(processes: int, setup: tuple[Callable, tuple] | None = None) -> None:
     """Run the stages of `call` in up to `processes` worker processes (0: in
     the caller); each worker first calls `setup` = (function, args), if given
     (the Snakefile's: the learners a config adds).  The environment variable
@@ -48,7 +49,7 @@ def configure(processes: int, setup=None) -> None:
     _processes = max(0, n)
 
 
-def call(stage, *args, **kwargs):
+def call(stage: Callable, *args: object, **kwargs: object) -> object:
     """stage(*args, **kwargs), in a worker process when the pool is on (the
     arguments made plain Python first, see `plain`).  The fingerprints the stage took of the files it wrote come back with its
     result, so that the manifest need not read them again."""
@@ -69,7 +70,7 @@ class WorkerError(Exception):
     """A worker process ended without finishing its stage; the message is one line."""
 
 
-def plain(value):
+def plain(value: object) -> object:
     """A stage's argument as plain Python, to hand to a worker process:
     Snakemake's file names as str, its named input or output lists as an
     object of attributes (`plain(output).png`), its other lists as lists."""
