@@ -1,6 +1,7 @@
 """The package's shape (docs/design.md, "The layers"): modules of a readable
-size, public functions typed, no module named like the standard library's,
-and imports that never climb back up a layer."""
+size, public functions typed, no module named like the standard library's
+nor imported under a one-letter alias, and imports that never climb back up
+a layer."""
 import ast
 import sys
 
@@ -69,3 +70,10 @@ def test_imports_never_climb_back_up_a_layer():
                 if here is not None and there is not None and there < here:
                     climbs.append(f"{p.relative_to(PACKAGE)} imports {node.module}")
     assert not climbs
+
+
+def test_no_module_is_imported_under_a_one_letter_alias():
+    short = [f"{p.relative_to(PACKAGE)}: {a.name} as {a.asname}" for p in MODULES
+             for node in ast.walk(ast.parse(p.read_text())) if isinstance(node, (ast.Import, ast.ImportFrom))
+             for a in node.names if a.asname and len(a.asname) == 1]
+    assert not short
