@@ -51,6 +51,19 @@ def test_the_study_example_plans_its_family(tmp_path):
     assert "results/figures/ablation_gamma.png" in built.targets()
 
 
+
+def test_the_study_example_adds_only_its_own_runs_to_a_finished_tree(done, tmp_path):
+    study = tmp_path / "discount.yaml"
+    study.write_text(example("A study", "yaml"))
+    p = subprocess.run([SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "--directory", str(done), "-n",
+                        "--configfile", str(TEST_CONFIG), str(study)],
+                       capture_output=True, text=True, timeout=300, env={**os.environ, **ENV})
+    assert p.returncode == 0, (p.stdout + p.stderr)[-3000:]
+    jobs = planned(p.stdout + p.stderr)
+    # its 16 runs and the ground truths of its two discounts; nothing of the test config again
+    assert jobs["learn"] == 16 and jobs["ground_truth"] == 2 and jobs["ablation_gamma"] == 1
+
+
 METRIC_CHECK = """
 import math, sys
 import numpy as np
