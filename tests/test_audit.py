@@ -32,7 +32,10 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
     assert checked["metrics.csv vs snapshots"] == 28 * 4 * 9  # runs x checkpoints x metrics (8 and decreases)
     assert checked["runs recomputed from scratch"] == 2
     assert main(["audit", str(done / "results")]) == 0
-    assert "audit: all checks hold" in capsys.readouterr().out
+    out = capsys.readouterr()
+    assert "audit: all checks hold" in out.out
+    # what it is doing, on stderr as it goes
+    assert "pqrep audit: metrics of 28 of 28 runs recomputed from their snapshots" in out.err.splitlines()
 
 
 def test_audit_never_writes(done):
@@ -63,6 +66,16 @@ def test_edited_row_of_metrics_csv(copy):
     assert any(f.startswith("results/tables/metrics.csv: sha256") for f in fs)
     assert any("paper/directed/pq/seed0 episode 40 pct_learned" in f for f in fs)
     assert any(f.startswith("summary.csv: paper/directed/pq episode 40 pct_learned") for f in fs)
+
+
+def test_rows_at_an_episode_without_a_snapshot(copy):
+    path = copy / "results/tables/metrics.csv"
+    lines = path.read_text().splitlines()
+    lines = [line.replace("paper,directed,pq,0,40,", "paper,directed,pq,0,41,") for line in lines]
+    path.write_text("\n".join(lines) + "\n")
+    fs = failures(run_audit(copy / "results"))
+    assert ("metrics.csv: results/runs/paper/directed/pq/seed0.npz: rows at episode 41, "
+            "which the run has no snapshot of") in fs
 
 
 def test_deleted_file(copy):

@@ -71,6 +71,26 @@ def load_npz(path: str | Path, keys: Iterable[str] = ()) -> dict[str, np.ndarray
     return arrays
 
 
+def read_params(path: str | Path) -> dict:
+    """The parameters an artefact (.npz) carries, read without decompressing
+    its other arrays (a run's snapshots)."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if "params" not in z.files:
+                raise ArtefactError(f"{path}: lacks array 'params'")
+            text = z["params"].item()
+    except ArtefactError:
+        raise
+    except FileNotFoundError:
+        raise ArtefactError(f"{path}: missing") from None
+    except Exception as e:
+        raise ArtefactError(f"{path}: corrupt or truncated ({type(e).__name__}: {e})") from None
+    try:
+        return json.loads(text)
+    except ValueError:
+        raise ArtefactError(f"{path}: its parameters are not JSON") from None
+
+
 def save_bytes(path: str | Path, data: bytes) -> None:
     _atomic(path, lambda f: f.write(data))
 

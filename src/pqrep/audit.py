@@ -14,20 +14,23 @@ import math
 import os
 import random
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from pqrep import artefacts, layout
 from pqrep.provenance import fingerprint, sha256
 from pqrep.workflow import config, plan
 from pqrep.workflow.runs import Run
-from pqrep.workflow.stages.jobs import read_params
 
 if TYPE_CHECKING:
     import pandas as pd
 
 TOL = 1e-12
+PROGRESS_EVERY = 250  # runs between progress lines
+Progress = Callable[[str], None] | None  # told what the audit is doing, a line at a time
 NOT_ARTEFACTS = ("results/manifest.json", "results/report.html")  # made outside the DAG's records
 
 
@@ -88,7 +91,7 @@ def _stale(root, path, wanted, keys=None):
     (only `keys` of them when given: a ground truth also records its code hash)."""
     rel = path.relative_to(root)
     try:
-        got = read_params(path)
+        got = artefacts.read_params(path)
         if keys:
             got = {k: got.get(k) for k in keys}
         return [f"{rel}: stale: {d}" for d in _diff(got, wanted)]
@@ -128,15 +131,18 @@ def _close(a, b):
     return abs(float(a) - float(b)) <= TOL
 
 
-def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit) -> pd.DataFrame:
+def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progress = None) -> pd.DataFrame:
     from pqrep.layout import RUN_KEYS, TRUTH_KEYS
     from pqrep.measure.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
-    from pqrep.measure.metrics import metrics
+    from pqrep.measure.metrics import snapshot_metrics
     from pqrep.workflow.stages.learn import return_table
     long = artefacts.load_csv(root / "results/tables/metrics.csv", LONG_COLUMNS)
     failures, n = [], 0
     truths = {}
-    for (variant, regime, algo, seed), rows in long.groupby(["variant", "regime", "algo", "seed"]):
+    groups = long.groupby(["variant", "regime", "algo", "seed"])
+    for done, ((variant, regime, algo, seed), rows) in enumerate(groups, 1):
+        if progress and (done % PROGRESS_EVERY == 0 or done == groups.ngroups):
+            progress(f"metrics of {done:,} of {groups.ngroups:,} runs recomputed from their snapshots")
         # a run shared by several variants lies under the first one's name
         source = the_plan.source.get(Run(variant, regime, algo, int(seed)), Run(variant, regime, algo, int(seed)))
         rel = source.path()
@@ -144,24 +150,32 @@ def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit) -> pd.DataFrame
             if source.variant not in truths:
                 truths[source.variant] = artefacts.load_npz(root / the_plan.truth_path(source.variant), TRUTH_KEYS)
             run = artefacts.load_npz(root / rel, RUN_KEYS)
-            spec = read_params(root / rel)
+            spec = artefacts.read_params(root / rel)
         except artefacts.ArtefactError as e:
             failures.append(str(e).replace(str(root) + "/", ""))
             continue
         t = truths[source.variant]
         table = return_table(t, spec["task"], spec["gamma"])
-        for k, episode in enumerate(run["episodes"]):
-            m = metrics(run["Q"][k], t["Q"], t["V"], t["terminal"], table)
-            m["decreases"] = run["decreases"][k]
-            at = rows[rows.episode == episode]
-            for column in COUNTER_COLUMNS:
-                if not at[column].eq(run[column][k]).all():
-                    failures.append(f"metrics.csv: {rel} episode {episode}: {column} differs from the run")
-            for r in at.itertuples():
-                n += 1
-                if r.metric not in m or not _close(r.value, m[r.metric]):
-                    failures.append(f"metrics.csv: {variant}/{regime}/{algo}/seed{seed} episode "
-                                    f"{episode} {r.metric} = {r.value!r}, recomputed {m.get(r.metric)!r}")
+        every = snapshot_metrics(run["Q"], t["Q"], t["V"], t["terminal"], table)
+        every["decreases"] = run["decreases"].tolist()
+        k_of = {int(e): k for k, e in enumerate(run["episodes"])}
+        ks = np.array([k_of.get(int(e), -1) for e in rows["episode"]])
+        if (ks < 0).any():
+            failures.append(f"metrics.csv: {rel}: rows at episode {int(rows['episode'].iloc[np.argmax(ks < 0)])}, "
+                            "which the run has no snapshot of")
+            continue
+        for column in COUNTER_COLUMNS:
+            differ = rows[column].to_numpy() != run[column][ks]
+            if differ.any():
+                episode = int(rows["episode"].iloc[np.argmax(differ)])
+                failures.append(f"metrics.csv: {rel} episode {episode}: {column} differs from the run")
+        for episode, metric, value, k in zip(rows["episode"].tolist(), rows["metric"].tolist(),
+                                             rows["value"].tolist(), ks.tolist()):
+            n += 1
+            got = every[metric][k] if metric in every else None
+            if got is None or not _close(value, got):
+                failures.append(f"metrics.csv: {variant}/{regime}/{algo}/seed{seed} episode "
+                                f"{episode} {metric} = {value!r}, recomputed {got!r}")
     audit.add("metrics.csv vs snapshots", n, failures)
     return long
 
@@ -207,8 +221,11 @@ def check_reruns(root: Path, the_plan: plan.Plan, expected: list[Run], n_random:
 
 
 def run_audit(results: str | Path, config_path: str | Path | None = None, rerun: int = 0,
-              runs: Sequence[str] = (), seed: int = 0) -> Audit:
-    """Audit a results/ folder; returns an Audit (its .ok and .report())."""
+              runs: Sequence[str] = (), seed: int = 0, progress: Progress = None) -> Audit:
+    """Audit a results/ folder; returns an Audit (its .ok and .report()).
+    `progress(line)` is told each check as it starts, and how far the
+    metrics have come."""
+    say = progress or (lambda line: None)
     results = Path(results).resolve()
     root = results.parent
     audit = Audit()
@@ -224,10 +241,14 @@ def run_audit(results: str | Path, config_path: str | Path | None = None, rerun:
     else:  # the files and --config values the run was given, read again
         cfg = config.load(manifest["config_files"], manifest["config_overrides"])
     the_plan = plan.build(cfg)
+    say(f"sha256 of {len(manifest['artefacts']):,} artefacts against the manifest")
     check_files(root, manifest, audit)
+    say(f"parameters of {len(the_plan.truths):,} ground truths and {len(the_plan.computed):,} runs against the config")
     expected = check_params(root, the_plan, audit)
-    long = check_metrics(root, the_plan, audit)
+    long = check_metrics(root, the_plan, audit, say)
+    say("summary.csv recomputed from metrics.csv")
     check_summary(root, long, cfg, audit)
     if rerun or runs:
+        say(f"{rerun + len(runs)} runs recomputed from scratch")
         check_reruns(root, the_plan, expected, rerun, runs, seed, audit)
     return audit

@@ -28,7 +28,8 @@ def validate(args: argparse.Namespace) -> int:
 
 def audit(args: argparse.Namespace) -> int:
     from pqrep.audit import run_audit
-    result = run_audit(args.results, args.config, args.rerun, args.run, args.seed)
+    result = run_audit(args.results, args.config, args.rerun, args.run, args.seed,
+                       progress=lambda line: print(f"pqrep audit: {line}", file=sys.stderr, flush=True))
     print(result.report())
     return 0 if result.ok else 1
 

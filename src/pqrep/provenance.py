@@ -166,7 +166,7 @@ def build_manifest(record_paths: Iterable[str | Path], truth_paths: Iterable[str
     input fingerprints no longer match the files (stale DAG)."""
     entries = {}
     for path in sorted(truth_paths):
-        params = json.loads(artefacts.load_npz(path, ("params",))["params"].item())
+        params = artefacts.read_params(path)
         entries[path] = {"sha256": sha256(path), "size": Path(path).stat().st_size,
                            "fingerprint": fingerprint(path), "rule": "ground_truth",
                            "wildcards": {"variant": Path(path).stem}, "params": params,

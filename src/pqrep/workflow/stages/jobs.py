@@ -5,7 +5,6 @@ import json
 import sys
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 
@@ -16,14 +15,6 @@ from pqrep.workflow.stages import workers
 def params_array(params: dict) -> np.ndarray:
     """A run's parameters as JSON in a 0-d string array: readable with allow_pickle=False."""
     return np.array(json.dumps(params, sort_keys=True))
-
-
-def read_params(path: str | Path) -> dict:
-    """The parameters an artefact (.npz) carries."""
-    try:
-        return json.loads(artefacts.load_npz(path, ("params",))["params"].item())
-    except ValueError:
-        raise artefacts.ArtefactError(f"{path}: its parameters are not JSON") from None
 
 
 class StageError(Exception):

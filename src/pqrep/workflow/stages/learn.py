@@ -12,7 +12,7 @@ from pqrep.learners import family
 from pqrep.learners.params import snapshot_episodes
 from pqrep.measure.metrics import RUN_COLUMNS, run_rows
 from pqrep.measure.metrics import return_table as metric_table
-from pqrep.workflow.stages.jobs import params_array, read_params
+from pqrep.workflow.stages.jobs import params_array
 from pqrep.workflow.stages.truth import load_truth
 
 
@@ -63,6 +63,6 @@ def run_metrics(run_path: str, truth_path: str, out: str) -> None:
                                f"the ground truth {truth['Q'].shape}")
     if not np.isfinite(result["Q"]).all():
         raise artefacts.ArtefactError(f"{run_path}: Q holds NaN or infinity")
-    spec = read_params(run_path)
+    spec = artefacts.read_params(run_path)
     artefacts.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
                                             return_table(truth, spec["task"], spec["gamma"])))
