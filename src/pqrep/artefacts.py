@@ -2,12 +2,13 @@
 byte-stably (no time stamps inside .npz), and with errors that name the file."""
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import os
 import tempfile
 import zipfile
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -56,15 +57,25 @@ def save_npz(path: str | Path, arrays: dict[str, np.ndarray]) -> None:
     _atomic(path, write)
 
 
-def load_npz(path: str | Path, keys: Iterable[str] = ()) -> dict[str, np.ndarray]:
-    """All arrays of an .npz; `keys` must be present.  No pickles are loaded."""
+@contextlib.contextmanager
+def _opened_npz(path: str | Path) -> Iterator[np.lib.npyio.NpzFile]:
+    """The .npz at `path`, without pickles; a missing file, or one whose zip
+    or .npy members do not parse while read, is one line naming it."""
     try:
         with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
+            yield z
+    except ArtefactError:
+        raise
     except FileNotFoundError:
         raise ArtefactError(f"{path}: missing") from None
-    except Exception as e:  # a zip or .npy that does not parse
+    except Exception as e:
         raise ArtefactError(f"{path}: corrupt or truncated ({type(e).__name__}: {e})") from None
+
+
+def load_npz(path: str | Path, keys: Iterable[str] = ()) -> dict[str, np.ndarray]:
+    """All arrays of an .npz; `keys` must be present."""
+    with _opened_npz(path) as z:
+        arrays = {k: z[k] for k in z.files}
     missing = [k for k in keys if k not in arrays]
     if missing:
         raise ArtefactError(f"{path}: lacks array {missing[0]!r}")
@@ -74,17 +85,10 @@ def load_npz(path: str | Path, keys: Iterable[str] = ()) -> dict[str, np.ndarray
 def read_params(path: str | Path) -> dict:
     """The parameters an artefact (.npz) carries, read without decompressing
     its other arrays (a run's snapshots)."""
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            if "params" not in z.files:
-                raise ArtefactError(f"{path}: lacks array 'params'")
-            text = z["params"].item()
-    except ArtefactError:
-        raise
-    except FileNotFoundError:
-        raise ArtefactError(f"{path}: missing") from None
-    except Exception as e:
-        raise ArtefactError(f"{path}: corrupt or truncated ({type(e).__name__}: {e})") from None
+    with _opened_npz(path) as z:
+        if "params" not in z.files:
+            raise ArtefactError(f"{path}: lacks array 'params'")
+        text = z["params"].item()
     try:
         return json.loads(text)
     except ValueError:

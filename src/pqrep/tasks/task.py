@@ -262,13 +262,10 @@ def make_task(*robot_args: object, name: str = "robot", **params: object) -> Tas
 
 @functools.lru_cache(maxsize=16)
 def _standard_task(name, params):
-    """Built once per process (MountainCar steps its env from every bin) and
-    read-only, since it is shared."""
+    """Built once per process (MountainCar steps its env from every bin);
+    shared safely, since a Task holds its arrays read-only."""
     from pqrep.tasks import standard
-    task = standard.make(name, **json.loads(params))
-    for a in (task.next, task.reward, task.terminal, task.coords, task.starts, *(task.outcomes or ())):
-        a.flags.writeable = False
-    return task
+    return standard.make(name, **json.loads(params))
 
 
 def n_states(params: dict) -> int:
