@@ -1,10 +1,12 @@
 """The whole workflow on config/test.yaml in a temporary folder; the artefacts
 of docs/method.md, "Artefacts" are checked, not just the exit code."""
 import json
+import re
 
 import numpy as np
 import pandas as pd
 import pytest
+from PIL import Image
 
 from pqrep import layout
 from pqrep.workflow import config, plan
@@ -109,11 +111,19 @@ def test_tables(done, cfg):
 def test_figures_are_valid_png_and_pdf(done):
     extra = [f"{kind}_{fam}" for kind in ("ablation", "compute")
              for fam in ("beta", "baselines", "noise", "continuous", "scale")]
-    for name in FIGURES + extra + ["sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale"]:
-        png = (done / f"results/figures/{name}.png").read_bytes()
+    drawn = sorted(p.stem for p in (done / "results/figures").glob("*.png"))
+    assert set(FIGURES + extra + ["sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale"]) <= set(drawn)
+    for name in drawn:
+        # the PNG decodes whole, and is the PDF's one page drawn at the 150 dpi
+        # the figures are saved at (a page's size in points, 72 to the inch)
+        with Image.open(done / f"results/figures/{name}.png") as png:
+            png.load()
+            width, height = png.size
         pdf = (done / f"results/figures/{name}.pdf").read_bytes()
-        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
         assert pdf[:5] == b"%PDF-" and pdf.rstrip().endswith(b"%%EOF")
+        assert len(re.findall(rb"/Type /Page\b", pdf)) == 1, name
+        box = re.search(rb"/MediaBox \[\s*0 0 ([\d.]+) ([\d.]+)\s*\]", pdf)
+        assert abs(width - float(box[1]) * 150 / 72) <= 1 and abs(height - float(box[2]) * 150 / 72) <= 1, name
     beta = pd.read_csv(done / "results/tables/ablation_beta.csv")
     # the paper's pq runs are the reference, beside the two beta variants
     assert sorted(set(beta.variant)) == ["beta_0.1", "beta_0.5", "paper"] and set(beta.algo) == {"pq"}
