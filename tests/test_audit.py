@@ -1,6 +1,8 @@
 """`pqrep audit` on a finished test run, and on copies of it with one fault each."""
 import json
+import platform
 import shutil
+import tomllib
 
 import pytest
 import yaml
@@ -10,7 +12,7 @@ from pqrep.cli import main
 from pqrep.measure.metrics import METRICS
 from pqrep.workflow import config, plan
 
-from workflow_helpers import TEST_CONFIG
+from workflow_helpers import ROOT, TEST_CONFIG
 
 
 @pytest.fixture
@@ -129,6 +131,8 @@ def test_manifest_entries(done):
     assert entry["wildcards"] == {"variant": "paper", "regime": "directed", "algo": "qlambda", "seed": "1"}
     assert entry["params"]["spec"]["learners"]["qlambda"]["lambda"] == 0.9
     assert list(entry["inputs"]) == ["results/ground_truth/paper.npz"]
-    assert set(m["versions"]) >= {"python", "numpy", "numba", "pandas", "matplotlib", "snakemake"}
+    # every pinned run-time dependency of pyproject.toml, at its pin, and Python
+    pins = dict(d.split("==") for d in tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"])
+    assert m["versions"] == {"python": platform.python_version(), **pins}
     assert len(m["git"]["revision"]) == 40 and isinstance(m["git"]["dirty"], bool)
     assert m["config"]["run"]["seeds"] == [0, 1]

@@ -17,6 +17,7 @@ fingerprint only names them.
 import hashlib
 import json
 import platform
+import re
 import subprocess
 from collections.abc import Iterable
 from pathlib import Path
@@ -28,7 +29,6 @@ from pqrep import artefacts, layout
 TIMING = "cpu_seconds"
 TIMING_PREFIX = "cpu_"  # the columns of CPU-time measurements (cpu_seconds, cpu_low, ...)
 TIMING_FIGURES = ("compute_", "scale_")  # figures drawn against CPU seconds: no time-free content
-PACKAGES = ("numpy", "numba", "pandas", "matplotlib", "scipy", "snakemake")
 
 
 def sha256(path: str | Path) -> str:
@@ -134,8 +134,13 @@ def write_record(smk: object) -> None:
 
 
 def versions() -> dict[str, str]:
-    from importlib.metadata import version
-    return {"python": platform.python_version(), **{p: version(p) for p in PACKAGES}}
+    """Python's version and that of every package pqrep depends on at run
+    time, as installed (pyproject.toml's pinned `dependencies`, read back
+    from pqrep's installed metadata: no second list to keep in step)."""
+    from importlib.metadata import requires, version
+    names = sorted({re.split(r"[\s;<>=!~\[]", req, maxsplit=1)[0]
+                    for req in requires("pqrep") or () if "extra ==" not in req})
+    return {"python": platform.python_version(), **{name: version(name) for name in names}}
 
 
 def git_state(repo: str | Path) -> dict:
