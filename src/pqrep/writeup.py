@@ -16,6 +16,7 @@ from pqrep import artefacts, formats
 from pqrep.judge import tasks as task_judge
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
 from pqrep.layout import PAPER
+from pqrep.measure.metrics import SEMI_OPTIMAL
 
 RENDERED = {"article.md": "docs/article.md", "replication.md": "docs/replication.md",
             "readme.md": "README.md"}
@@ -245,6 +246,7 @@ def context(tables: dict[str, pd.DataFrame], cfg: dict) -> dict:
         "assumptions": ASSUMPTIONS,
         "references": REFERENCES,
         "seeds": len(cfg["run"]["seeds"]),
+        "semi_optimal": SEMI_OPTIMAL,
         "HOLDS": HOLDS, "PARTLY": PARTLY, "FAILS": FAILS, "UNMEASURED": UNMEASURED,
     }
 
