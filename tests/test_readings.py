@@ -1,5 +1,7 @@
 """The reading search of docs/method.md, "Readings": its declaration, its expansion into shared
 run settings, and a tiny search run end to end on the test grid."""
+import re
+
 import pandas as pd
 import pytest
 import yaml
@@ -283,5 +285,7 @@ def test_a_claim_read_wrongly_stops_the_search(monkeypatch):
     assert (table[table.claim == 1].trace == "").all() and (table.claim == 1).sum() == 1
     wrong = dataclasses.replace(paper.CLAIMS[2], learners=("pq",))
     monkeypatch.setitem(judge_readings.CLAIMS, 2, wrong)
-    with pytest.raises(RuntimeError, match="claim 2 differs between readings 0 and 1"):
+    with pytest.raises(RuntimeError, match=re.escape(
+            "readings: claim 2 differs between readings 0 and 1, which differ only in decisions it is taken "
+            "not to depend on")):
         judge_readings.judge(*args)
