@@ -309,5 +309,4 @@ def wildcards() -> dict[str, str]:
         "regime": "|".join(REGIMES),
         "algo": "|".join(registry.algos()),
         "seed": r"\d+",
-        "family": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
     }
