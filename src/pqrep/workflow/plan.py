@@ -296,7 +296,7 @@ def build(cfg: dict) -> Plan:
     variants = config.variants(cfg)
     runs = declared_runs(variants)
     families = {name: Family(name, spec.get("study", name), tuple(spec["variants"]), _swept(spec),
-                             _changes_resolution(spec), spec.get("figures", True))
+                             _changes_resolution(spec), spec["figures"])  # the schema's default: true
                 for name, spec in cfg["ablations"].items()}
     return Plan(cfg, variants, runs, shared_by_content(variants, runs), families, shared_truths(variants))
 
