@@ -281,3 +281,30 @@ def test_the_wildcards_take_the_names_the_config_takes(toy):
     known = ["pq", "pq_sp", "pq_tp", "qlambda", "q", "dyna_q", "psweep", "sarsa"]  # the toy, once added
     assert [a for a in [*known, "pq_", "sarsa2"] if re.fullmatch(w["algo"], a)] == known
     assert re.fullmatch(w["seed"], "12") and not re.fullmatch(w["seed"], "1a")
+
+
+# --- the properties (mutmut 3 leaves decorated functions unmutated: tested all the same) ---
+
+def test_the_computed_runs_are_those_that_are_their_own_source(test_run, tiny):
+    for p in (test_run, tiny):
+        assert p.computed == [r for r in p.runs if p.source[r] == r]
+        assert set(p.source.values()) == set(p.computed)
+    # tiny: q1's runs differ from the paper's by theta_bin only; the paper's 3 learners x 2 seeds,
+    # gammas 7 x 2 algos x 2 regimes x 2 seeds, res 2 x 2 seeds, quiet 1 x 2 seeds: nothing shared
+    assert len(tiny.computed) == len(tiny.runs) == 6 + 56 + 4 + 2
+
+
+def test_every_variant_keeps_snapshots_at_its_checkpoints_and_last_episode(tiny, test_run):
+    assert tiny.episodes["paper"] == [10, 1280, 1500] and tiny.episodes["g7"] == [10, 1280, 1500]
+    # the test config's last episode, 80, is a checkpoint already
+    assert all(e == [10, 20, 40, 80] for e in test_run.episodes.values()) and len(test_run.episodes) == 8
+
+
+def test_the_tasks_study_adds_a_ground_truth_per_standard_task(tasks):
+    """Its robot variant reads the paper's truth; each standard task its own;
+    claims 12 and 13 name no variant: the tasks table's."""
+    assert tasks.truths == ["paper", "slip_0.1", "continuous", "scale_x2", "frozenlake", "frozenlake_slippery",
+                            "cliffwalking", "taxi", "mountaincar"]
+    assert tasks.task_variants == ["robot", "frozenlake", "frozenlake_slippery", "cliffwalking", "taxi",
+                                   "mountaincar"]
+    assert tasks.claims[12] == tasks.claims[13] == {"family": "tasks"}
