@@ -296,7 +296,7 @@ def build(cfg: dict) -> Plan:
     variants = config.variants(cfg)
     runs = declared_runs(variants)
     families = {name: Family(name, spec.get("study", name), tuple(spec["variants"]), _swept(spec),
-                             _changes_resolution(spec), spec.get("figures", True))
+                             _changes_resolution(spec), spec["figures"])  # the schema's default: true
                 for name, spec in cfg["ablations"].items()}
     return Plan(cfg, variants, runs, shared_by_content(variants, runs), families, shared_truths(variants))
 
@@ -309,5 +309,4 @@ def wildcards() -> dict[str, str]:
         "regime": "|".join(REGIMES),
         "algo": "|".join(registry.algos()),
         "seed": r"\d+",
-        "family": r"[A-Za-z0-9][A-Za-z0-9_.+-]*",
     }
