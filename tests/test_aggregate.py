@@ -50,6 +50,46 @@ def test_summary_by_hand():
     steps = s.loc[("pq", "steps")]
     assert steps.n == 5 and steps["mean"] == 102.0
 
+    # every (algo, metric) the table has, and the four counters per algo, once each
+    assert sorted(s.index) == sorted([*VALUES, *((a, c) for a in ("pq", "qlambda")
+                                                 for c in aggregate.COUNTER_COLUMNS)])
+    backups = s.loc[("qlambda", "backups")]  # 7 at every seed: a point interval
+    assert (backups.n, backups["mean"], backups["std"], backups.ci_low, backups.ci_high) == (5, 7, 0, 7, 7)
+
+
+def test_summary_s_defaults_are_the_schema_s():
+    """Called without settings, the interval is the config's default one (the
+    schema's bootstrap block: 95%, 10,000 resamples, percentile, seed 0)."""
+    from pqrep.workflow import schema
+    b = {k: v["default"] for k, v in schema.schema()["properties"]["bootstrap"]["properties"].items()}
+    long = long_table()
+    s = aggregate.summary(long[(long.algo == "pq") & (long.metric == "pct_learned")]).set_index(["algo", "metric"])
+    x = [0.2, 0.4, 0.9, 0.5, 0.3]
+    r = stats.bootstrap((np.asarray(x),), np.mean, n_resamples=b["resamples"], confidence_level=b["confidence"],
+                        method=b["method"], rng=np.random.default_rng(b["seed"]))
+    assert tuple(s.loc[("pq", "pct_learned"), ["ci_low", "ci_high"]]) == (r.confidence_interval.low,
+                                                                            r.confidence_interval.high)
+
+
+def test_two_seeds_have_a_std_and_one_has_none():
+    """std with ddof 1: two values a and b give |a - b| / sqrt(2)."""
+    long = long_table()
+    long = long[long.seed < 2]  # pq's pct_learned 0.2, 0.4; qlambda's value error 0.7 alone
+    s = aggregate.summary(long, resamples=200).set_index(["algo", "metric"])
+    assert s.loc[("pq", "pct_learned"), "std"] == pytest.approx(0.2 / np.sqrt(2))
+    assert s.loc[("qlambda", "value_error"), "n"] == 1 and np.isnan(s.loc[("qlambda", "value_error"), "std"])
+
+
+def test_a_constant_sample_s_interval_is_its_value_for_every_method():
+    """Every resample of a constant sample has the same mean, so its
+    interval is that value, also for BCa (which scipy leaves NaN on a
+    sample of two equal values)."""
+    samples = [np.array([0.1, 0.1]), np.array([2.0, 2.0, 2.0]), np.array([3.0]), np.array([1.0, 3.0])]
+    for method in ("percentile", "basic", "BCa"):
+        got = aggregate.intervals(samples, 0.9, 200, method, 0)
+        assert got[:2] == [(0.1, 0.1), (2.0, 2.0)]
+        assert np.isnan(got[2]).all() and got[3][0] < got[3][1]  # one value: none; two: a width
+
 
 def test_intervals_do_not_depend_on_batching(monkeypatch):
     samples = [np.array(v) for v in ([1.0, 2.0, 4.0], [3.0, 3.5], [0.0, 1.0, 5.0, 2.0], [2.0, 9.0, 1.0])]
@@ -95,3 +135,23 @@ def test_joined_run_tables_step_aside_for_a_bad_file(tmp_path):
         assert stages.joined_run_tables([good, bad], [[10, 20], episodes]) is None
     with pytest.raises(stages.artefacts.ArtefactError, match="b.csv: truncated or corrupt"):
         stages.load_run_table(cut, [10, 20])
+
+
+def test_the_long_table_has_a_row_per_run_metric_and_episode_in_sorted_order():
+    """Two hand-made run tables, the later run given first and one's rows out
+    of episode order: the long table written out by a plain loop."""
+    counters = aggregate.COUNTER_COLUMNS
+    runs = [(("w", "directed", "q", 1), [(20, 0.5), (10, 0.25)]), (("v", "self", "pq", 0), [(10, 0.125)])]
+    tables, expected = [], []
+    for run, rows in runs:
+        table = pd.DataFrame([{"episode": e, **{c: 10 * e + k for k, c in enumerate(counters)},
+                               **{m: x + j for j, m in enumerate(aggregate.LONG_METRICS)}} for e, x in rows],
+                             index=[7, 3][:len(rows)])  # an index the long table does not keep
+        tables.append((*run, table.assign(unused=1)))
+        for j, m in enumerate(aggregate.LONG_METRICS):
+            for e, x in sorted(rows):
+                expected.append((*run, e, *(10 * e + k for k in range(len(counters))), m, x + j))
+    expected.sort(key=lambda r: (r[0], r[1], r[2], r[3], r[-2], r[4]))
+    long = aggregate.long_table(tables)
+    assert list(long.columns) == list(aggregate.LONG_COLUMNS) and list(long.index) == list(range(len(expected)))
+    assert [tuple(r) for r in long.itertuples(index=False)] == expected
