@@ -59,16 +59,18 @@ def test_summary_by_hand():
 
 def test_summary_s_defaults_are_the_schema_s():
     """Called without settings, the interval is the config's default one (the
-    schema's bootstrap block: 95%, 10,000 resamples, percentile, seed 0)."""
+    schema's bootstrap block: 95%, 10,000 resamples, percentile, seed 0), on
+    20 seeds' values: so many distinct resample means that another seed or
+    count of resamples would move the interval."""
     from pqrep.workflow import schema
     b = {k: v["default"] for k, v in schema.schema()["properties"]["bootstrap"]["properties"].items()}
-    long = long_table()
-    s = aggregate.summary(long[(long.algo == "pq") & (long.metric == "pct_learned")]).set_index(["algo", "metric"])
-    x = [0.2, 0.4, 0.9, 0.5, 0.3]
-    r = stats.bootstrap((np.asarray(x),), np.mean, n_resamples=b["resamples"], confidence_level=b["confidence"],
+    x = np.random.default_rng(7).uniform(size=20)
+    long = pd.DataFrame([("paper", "self", "pq", seed, 10, 1, 1, 1.0, 1, "pct_learned", v) for seed, v in enumerate(x)],
+                        columns=list(aggregate.LONG_COLUMNS))
+    row = aggregate.summary(long).set_index("metric").loc["pct_learned"]
+    r = stats.bootstrap((x,), np.mean, n_resamples=b["resamples"], confidence_level=b["confidence"],
                         method=b["method"], rng=np.random.default_rng(b["seed"]))
-    assert tuple(s.loc[("pq", "pct_learned"), ["ci_low", "ci_high"]]) == (r.confidence_interval.low,
-                                                                            r.confidence_interval.high)
+    assert (row.ci_low, row.ci_high) == (r.confidence_interval.low, r.confidence_interval.high)
 
 
 def test_two_seeds_have_a_std_and_one_has_none():
@@ -89,6 +91,11 @@ def test_a_constant_sample_s_interval_is_its_value_for_every_method():
         got = aggregate.intervals(samples, 0.9, 200, method, 0)
         assert got[:2] == [(0.1, 0.1), (2.0, 2.0)]
         assert np.isnan(got[2]).all() and got[3][0] < got[3][1]  # one value: none; two: a width
+
+
+def test_a_table_without_rows_has_a_summary_without_rows():
+    empty = aggregate.summary(long_table().iloc[:0])
+    assert list(empty.columns) == list(aggregate.SUMMARY_COLUMNS) and len(empty) == 0
 
 
 def test_intervals_do_not_depend_on_batching(monkeypatch):

@@ -75,6 +75,8 @@ def _groups(frame, keys):
     """(key, its values without NaN) per group, keys in sorted order and values
     in the frame's order, as groupby(keys, sort=True) gives them; found with
     one sort instead of a filter per group (a sweep has tens of thousands)."""
+    if frame.empty:
+        return []
     frame = frame.sort_values(keys, kind="stable", ignore_index=True)
     columns = [frame[k].to_numpy() for k in keys]
     starts = np.flatnonzero(np.r_[True, np.any([c[1:] != c[:-1] for c in columns], axis=0)])
