@@ -98,6 +98,22 @@ def test_a_table_without_rows_has_a_summary_without_rows():
     assert list(empty.columns) == list(aggregate.SUMMARY_COLUMNS) and len(empty) == 0
 
 
+def test_each_interval_is_scipy_s_for_its_sample_alone():
+    """Continuous samples of two sizes, drawn through one call per size: each
+    interval is the one scipy's own call on that sample alone gives, to
+    rounding (the same resamples, but their means summed in another order:
+    the last bit may differ)."""
+    rng = np.random.default_rng(3)
+    samples = [rng.normal(size=n) for n in (20, 20, 20, 12)]
+    for method in ("percentile", "BCa"):
+        alone = []
+        for x in samples:
+            r = stats.bootstrap((x,), np.mean, n_resamples=2000, confidence_level=0.95, method=method,
+                                rng=np.random.default_rng(0))
+            alone.append(pytest.approx((r.confidence_interval.low, r.confidence_interval.high), rel=1e-12))
+        assert aggregate.intervals(samples, 0.95, 2000, method, 0) == alone
+
+
 def test_intervals_do_not_depend_on_batching(monkeypatch):
     samples = [np.array(v) for v in ([1.0, 2.0, 4.0], [3.0, 3.5], [0.0, 1.0, 5.0, 2.0], [2.0, 9.0, 1.0])]
     whole = aggregate.intervals(samples, 0.95, 500, "percentile", 0)
