@@ -77,3 +77,19 @@ def test_the_report_names_the_large_tables_instead_of_embedding_them(done):
     embedded = re.findall(r"filename=([^;]+);base64", report)
     assert "claims.csv" in embedded and not {"metrics.csv", "summary.csv"} & set(embedded)
     assert "results/tables/metrics.csv" in report and "results/tables/summary.csv" in report
+
+
+def test_each_family_s_captions_name_the_family(done):
+    """The captions of a family's figures and tables name it (their rules have
+    no wildcard: the name comes from the rule's spec)."""
+    from pqrep.workflow import config, plan
+    from workflow_helpers import TEST_CONFIG
+    built = plan.build(config.load([config.DEFAULT_FILE, TEST_CONFIG]))
+    report = (done / "results/report.html").read_text()
+    assert built.drawn and "family ." not in report and "Family :" not in report
+    for family in built.drawn:
+        assert f"Ablation family {family}." in report and f"Ablation family {family} per unit of compute." in report
+    for family in built.sweeps:
+        assert f"Ablation family {family}: final metrics" in report
+    for family in built.scales:
+        assert f"Family {family}: cost against the number of states." in report
