@@ -197,3 +197,79 @@ def test_claim_11_fits_the_exponents_over_the_states():
     assert t.loc[11, "measured"] == ("PQ at 10,000, 40,000 states: backups k = 0.50 (1,000, 2,000), "
                                      "memory k = 1.00 (1.0 MB, 4.0 MB); 90% learned at episode 5120, 5120")
     assert t.loc[11, "verdict"] == verdicts.HOLDS
+
+
+READINGS = pd.DataFrame([{"claim": 1, "readings": 8, "holds": 3, "partly": 1, claims.READING_CLOSEST: "rho 0.9"},
+                         {"claim": 3, "readings": 4, "holds": 0, "partly": 4, claims.READING_CLOSEST: "beta 0.5"}])
+
+
+def test_a_reading_search_adds_its_counts_to_the_paper_s_claims():
+    """readings_summary.csv names claims 1 and 3: their rows say how many
+    readings they hold under and the closest; every other row is empty."""
+    t = claims.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES, {9: DECLARED[9]}, None, READINGS)
+    assert t.columns.tolist() == [*claims.COLUMNS, "readings", "closest reading"]
+    assert t.readings.tolist() == ["holds under 3 of 8 (1 partly)", "", "holds under 0 of 4 (4 partly)", "", "", "", ""]
+    assert t["closest reading"].tolist() == ["rho 0.9", "", "beta 0.5", "", "", "", ""]
+    md = claims.markdown(t).splitlines()
+    assert md[0].endswith("| verdict | rule | readings | closest reading |")
+    assert md[1] == "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    assert md[2].startswith("| 1 | fig4 | ") and md[2].endswith("| holds under 3 of 8 (1 partly) | rho 0.9 |")
+    assert md[-1].endswith("**not measured** | " + t.rule.iloc[-1] + " |  |  |")
+
+
+def test_markdown_without_a_reading_search_and_an_episode_never_read():
+    """Claim 9 unmeasured (no rows of its variant): read at the last checkpoint,
+    160, with nothing measured; with no checkpoint at all, no episode."""
+    t = claims.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES, {9: DECLARED[9]})
+    assert t.columns.tolist() == list(claims.COLUMNS)
+    row = t.set_index("id").loc[9]
+    assert (row.claim, row.episode) == ("Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's "
+                                        "named limit", 160)
+    assert claims.table(summary({}), STATES, {9: DECLARED[9]}).set_index("id").loc[9, "episode"] == ""
+    md = claims.markdown(t)
+    lines = md.split("\n")
+    assert lines[0] == "| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |"
+    assert lines[1] == "| --- | --- | --- | --- | --- | --- | --- |"
+    assert lines[-2] == (f"| 9 | sweep_noise | {row.claim} | 160 |  | **not measured** | {row.rule} |")
+    assert md.endswith(" |\n") and len(lines) == 2 + 7 + 1
+
+
+CELL = 'style="border-bottom:1px solid #d0d7de;padding:4px 6px;vertical-align:top;text-align:left"'
+
+
+def test_html_escapes_each_cell_and_badges_each_verdict():
+    """Written out by hand: the head names, a verdict's colour (grey for one
+    not among the four), and &, < escaped."""
+    frame = pd.DataFrame([{"id": 3, "figure": "fig5", "claim": "PQ < Q(λ) & more", "episode": 5120,
+                           "measured": "PQ 5.0%", "verdict": verdicts.HOLDS, "rule": "r"},
+                          {"id": 9, "figure": "sweep", "claim": "c", "episode": "", "measured": "",
+                           "verdict": "<odd>", "rule": "s"}])
+
+    def badge(colour, text):
+        return (f'<span class="verdict" style="background:{colour};color:#fff;border-radius:4px;padding:1px 6px;'
+                f'white-space:nowrap">{text}</span>')
+
+    def cells(*texts):
+        return "".join(f"<td {CELL}>{t}</td>" for t in texts)
+
+    head = "".join(f"<th {CELL}>{h}</th>" for h in ("#", "figure", "the paper claims", "episode",
+                                                     "we measured (mean [95% CI])", "verdict", "rule"))
+    assert claims.html(frame) == (
+        f'<table class="claims" style="border-collapse:collapse;font-size:13px"><thead><tr>{head}</tr></thead><tbody>'
+        f'<tr class="claim" data-verdict="holds">'
+        + cells("3", "fig5", "PQ &lt; Q(λ) &amp; more", "5120", "PQ 5.0%", badge("#1a7f37", "holds"), "r")
+        + '</tr><tr class="claim" data-verdict="&lt;odd&gt;">'
+        + cells("9", "sweep", "c", "", "", badge("#57606a", "&lt;odd&gt;"), "s")
+        + "</tr></tbody></table>\n")
+    assert claims.html(frame, ("id", "verdict")).count("<td ") == 4
+
+
+def test_html_page_holds_every_column_under_its_title():
+    t = claims.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES, {}, None, READINGS)
+    page = claims.html_page(t, "Claims & more")
+    assert page.startswith('<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>Claims &amp; more</title>'
+                           '</head><body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'
+                           "<h1 style='font-size:18px'>Claims &amp; more</h1><table ")
+    assert page.endswith("</tbody></table>\n</body></html>\n")
+    assert f"<th {CELL}>rule</th><th {CELL}>readings</th><th {CELL}>the reading closest to the paper</th>" in page
+    assert page.count('<tr class="claim"') == 6 and "holds under 3 of 8 (1 partly)" in page

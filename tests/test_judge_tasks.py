@@ -1,0 +1,242 @@
+"""The standard tasks' table and claims 12, 13 (judge.tasks) on hand-made
+summaries and ground truths: the smoothness diagnostics against a plain loop
+over the definition, the table's every column, who wins, what stands against
+PQ, and the Markdown and claim texts written out by hand."""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pqrep.judge import tasks as task_judge
+from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
+from pqrep.measure.aggregate import SUMMARY_COLUMNS
+
+NAN = float("nan")
+
+
+# --- diagnostics ----------------------------------------------------------
+
+def diagnostics_by_loop(truth, coords, beta):
+    """The docstring's definition, one (u, n) pair at a time."""
+    Q, V, policy, live = truth["Q"], truth["V"], truth["policy"], ~truth["terminal"]
+    over = total = misled = pairs = 0
+    for u in range(len(coords)):
+        if not (live[u] and V[u] > 0):
+            continue
+        for n in range(len(coords)):
+            (lu, iu, ju), (ln, i_n, jn) = coords[u], coords[n]
+            rho = 1 - min(1.0, beta * math.hypot(i_n - iu, jn - ju))
+            if n == u or ln != lu or not live[n] or rho <= 0:
+                continue
+            pairs += 1
+            worse = False
+            for b in range(Q.shape[1]):
+                if Q[u, b] > 0:
+                    total += 1
+                    over += rho * Q[u, b] > Q[n, b] + 1e-12
+                    worse |= b != policy[n] and rho * Q[u, b] > V[n] + 1e-12
+            misled += worse
+    return {"positive_share": float(np.mean([V[s] > 0 for s in range(len(V)) if live[s]])),
+            "stochastic": truth["outcome_prob"].size > 0,
+            "overshoot_share": over / total if total else NAN, "misleading_share": misled / pairs if pairs else NAN}
+
+
+def truth_of(Q, terminal, stochastic=False):
+    return {"terminal": terminal, "Q": Q, "V": Q.max(axis=1), "policy": Q.argmax(axis=1),
+            "outcome_prob": np.full((len(Q), Q.shape[1], 2), 0.5) if stochastic else np.zeros((0, 0, 0))}
+
+
+@pytest.mark.parametrize("beta", [0.3, 0.5, 0.75])
+def test_diagnostics_equal_a_plain_loop_on_a_random_two_layer_grid(beta):
+    """Two layers of 4 x 5 cells with holes, terminal cells, values of either
+    sign and some exactly zero (never promoted, never a pair's source)."""
+    rng = np.random.default_rng(7)
+    cells = [(layer, i, j) for layer in range(2) for i in range(4) for j in range(5) if rng.random() < 0.8]
+    coords = np.array(cells)
+    Q = np.round(rng.normal(0.5, 1.0, (len(coords), 3)), 1)
+    Q[rng.random(len(coords)) < 0.2] = 0.0
+    terminal = rng.random(len(coords)) < 0.15
+    truth = truth_of(Q, terminal, stochastic=True)
+    got = task_judge.diagnostics(truth, coords, beta)
+    expected = diagnostics_by_loop(truth, coords, beta)
+    assert got == pytest.approx(expected) and got["stochastic"] is True
+    assert 0 < got["overshoot_share"] < 1 and 0 < got["misleading_share"] < 1  # neither count trivial
+
+
+def test_a_promotion_at_the_value_or_within_the_tolerance_leads_nowhere():
+    """beta 0.5, two cells side by side: rho 0.5.  Q(0) = (0, 2) promotes
+    Q(1, 1) to 1, above Q*(1, 1) = 0.5 (an overshoot) but only equal to
+    V*(1) = 1 (not misleading); Q(1) = (1, 0.5) promotes Q(0, 0) to 0.5 > 0:
+    2 overshoots of 3.  Then Q*(0, b) = 2t with t = 1 + 1e-12: every promotion
+    is exactly the tolerance above its target, so nothing counts."""
+    coords = np.array([[0, 0, 0], [0, 0, 1]])
+    none = np.zeros(2, dtype=bool)  # no terminal state
+    d = task_judge.diagnostics(truth_of(np.array([[0.0, 2.0], [1.0, 0.5]]), none), coords, 0.5)
+    assert (d["overshoot_share"], d["misleading_share"]) == (2 / 3, 0.0)
+    t = 1.0 + 1e-12
+    d = task_judge.diagnostics(truth_of(np.array([[2 * t, 2 * t], [1.0, 1.0]]), none), coords, 0.5)
+    assert (d["overshoot_share"], d["misleading_share"]) == (0.0, 0.0)
+
+
+def test_a_task_with_no_positive_value_has_no_shares():
+    """Every V* <= 0 (one exactly 0): nothing is promoted, so neither share is
+    defined, and none of the live states counts as positive."""
+    Q = np.array([[0.0, -1.0], [-2.0, -1.0], [-1.0, -3.0]])
+    d = task_judge.diagnostics(truth_of(Q, np.array([False, False, True])), np.array([[0, 0, 0], [0, 0, 1], [0, 0, 2]]), 0.5)
+    assert d["positive_share"] == 0.0 and d["stochastic"] is False
+    assert math.isnan(d["overshoot_share"]) and math.isnan(d["misleading_share"])
+
+
+# --- the table -----------------------------------------------------------
+
+def summary(gaps, backups=None, ci=0.01):
+    """gaps[(variant, regime, algo)] = {episode: mean return gap}; backups alike
+    (default: 100 per episode); CI = mean -/+ ci (backups: -/+ 10)."""
+    rows = []
+    for (variant, regime, algo), by_episode in gaps.items():
+        for e, g in by_episode.items():
+            b = (backups or {}).get((variant, regime, algo), {}).get(e, 100.0 * e)
+            for metric, mean, half in (("return_gap", g, ci), ("backups", b, 10.0)):
+                rows.append({"variant": variant, "regime": regime, "algo": algo, "episode": e, "metric": metric,
+                             "n": 5, "mean": mean, "std": 0.0, "ci_low": mean - half, "ci_high": mean + half})
+    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+
+
+DIAG = {"positive_share": 0.75, "stochastic": True, "overshoot_share": 0.25, "misleading_share": 0.125}
+
+
+def test_the_table_row_of_each_learner_by_hand():
+    """Variant a (episodes 10, 20, 40, 80): qlambda's gap first reaches 5%
+    (exactly) at 40, PQ's never (the last checkpoint, 80, reads 30%); variant b
+    runs to 30 only."""
+    s = summary({("a", "self", "qlambda"): {10: 0.5, 20: 0.2, 40: 0.05, 80: 0.0},
+                 ("a", "self", "pq"): {10: 0.9, 20: 0.8, 40: 0.6, 80: 0.3},
+                 ("b", "self", "pq"): {10: 0.5, 30: 0.04}})
+    frame = task_judge.table(s, {"a": ("task a", 12, 4, DIAG), "b": ("task b", 6, 2, DIAG)})
+    assert frame.columns.tolist() == list(task_judge.COLUMNS)
+    rows = frame.to_dict("records")
+    assert [(r["task"], r["algo"]) for r in rows] == [("task a", "qlambda"), ("task a", "pq"), ("task b", "pq")]
+    q, pq, b = rows
+    assert q == pytest.approx({
+        "task": "task a", "variant": "a", "states": 12, "actions": 4, **DIAG, "regime": "self", "algo": "qlambda",
+        "episodes_budget": 80, "episode_within": 40, "return_gap": 0.05, "return_gap_ci_low": 0.04,
+        "return_gap_ci_high": 0.06, "backups_within": 4000.0, "backups_ci_low": 3990.0, "backups_ci_high": 4010.0,
+        "final_return_gap": 0.0, "final_ci_low": -0.01, "final_ci_high": 0.01})
+    assert math.isnan(pq["episode_within"]) and math.isnan(pq["return_gap"]) and math.isnan(pq["backups_ci_high"])
+    assert (pq["final_return_gap"], pq["final_ci_low"]) == pytest.approx((0.3, 0.29))
+    assert (b["episodes_budget"], b["episode_within"], b["backups_within"]) == (30, 30, 3000.0)
+
+
+def test_the_table_skips_a_checkpoint_a_learner_lacks_and_keeps_nan_where_none_arrives():
+    """qlambda has no row at 20 (PQ's within-5% checkpoint); no learner arrives
+    in regime directed, whose columns are NaN, not empty."""
+    s = summary({("a", "self", "pq"): {10: 0.5, 20: 0.01, 40: 0.0}, ("a", "self", "qlambda"): {10: 0.5, 40: 0.02},
+                 ("a", "directed", "pq"): {10: 0.5, 40: 0.4}})
+    frame = task_judge.table(s, {"a": ("a", 1, 1, DIAG)})
+    assert frame.episode_within.tolist()[:2] == [20, 40]
+    never = frame[frame.regime == "directed"].iloc[0]
+    assert all(math.isnan(never[c]) for c in ("episode_within", "return_gap", "return_gap_ci_low",
+                                               "return_gap_ci_high", "backups_within", "backups_ci_low"))
+    assert task_judge.table(s, {}).columns.tolist() == list(task_judge.COLUMNS)
+
+
+# --- who wins, and why ----------------------------------------------------
+
+def row(task, algo, episode, backups, regime="self", **diag):
+    return {"task": task, "regime": regime, "algo": algo, "episode_within": episode, "backups_within": backups,
+            **{"positive_share": 1.0, "stochastic": False, "misleading_share": 0.0, **diag}}
+
+
+def test_claims_pick_the_best_baseline_and_count_a_tie_as_no_win():
+    frame = pd.DataFrame([
+        row("b", "pq", 20, 2000.0), row("b", "q", 20, 2000.0), row("b", "dyna_q", 40, 1000.0),  # ties
+        row("a", "pq", 40, 500.0), row("a", "q", NAN, NAN), row("a", "dyna_q", NAN, NAN),      # the others never
+        row("a", "pq", NAN, NAN, regime="directed"), row("a", "q", NAN, NAN, regime="directed"),  # nobody
+        row("c", "q", 10, 10.0), row("c", "dyna_q", 10, 10.0),                                 # no PQ
+        row("d", "pq", 10, 10.0)])                                                             # PQ alone
+    v = task_judge.claims(frame)
+    assert v.columns.tolist() == list(task_judge.CLAIM_COLUMNS)
+    assert [(r.task, r.regime) for r in v.itertuples()] == [("b", "self"), ("a", "self"), ("a", "directed")]
+    first = v.iloc[0].to_dict()
+    assert first == {"task": "b", "regime": "self", "pq_episode": 20, "best_by_episode": "q", "best_episode": 20,
+                     "per_episode": False, "pq_backups": 2000.0, "best_by_backups": "dyna_q",
+                     "best_backups": 1000.0, "per_backup": False, "why": ""}
+    assert v.per_episode.tolist() == [False, True, False] and v.per_backup.tolist() == [False, True, False]
+    assert task_judge.claims(frame[frame.task.isin(["c", "d"])]).columns.tolist() == list(task_judge.CLAIM_COLUMNS)
+
+
+@pytest.mark.parametrize("diag, expected", [
+    ({"positive_share": 0.5}, ""),                                     # half is not "only"
+    ({"positive_share": 0.25}, "only 25% of the states have V* > 0"),
+    ({"misleading_share": 0.01}, ""),                                  # at the threshold: not above it
+    ({"misleading_share": NAN}, ""),
+    ({"stochastic": True, "positive_share": 0.0, "misleading_share": 0.2},
+     "every value is negative: nothing is ever promoted (assumption 1 fails); slippery (stochastic) transitions; "
+     "little spatial smoothness: from 20% of the neighbours in reach a promotion makes a worse action look best"),
+])
+def test_what_stands_against_pq(diag, expected):
+    assert task_judge.why(pd.Series(row("t", "pq", 1, 1, **diag))) == expected
+
+
+def test_markdown_of_both_tables():
+    frame = pd.DataFrame([{"task": "cliff", "regime": "self", "algo": "pq", "episode_within": 1280.0,
+                           "return_gap": -1e-16, "return_gap_ci_low": -0.0123, "return_gap_ci_high": 0.0456,
+                           "backups_within": 12345.4, "backups_ci_low": 1000.0, "backups_ci_high": 23456.7,
+                           "final_return_gap": 0.5, "final_ci_low": 0.25, "final_ci_high": 0.75},
+                          {"task": "cliff", "regime": "self", "algo": "q", "episode_within": NAN,
+                           "return_gap": NAN, "return_gap_ci_low": NAN, "return_gap_ci_high": NAN,
+                           "backups_within": NAN, "backups_ci_low": NAN, "backups_ci_high": NAN,
+                           "final_return_gap": 0.1, "final_ci_low": 0.05, "final_ci_high": 0.15}])
+    verdicts = pd.DataFrame([{"task": "cliff", "regime": "self", "pq_episode": 1280.0, "best_by_episode": "q",
+                              "best_episode": NAN, "per_episode": True, "pq_backups": 12345.4,
+                              "best_by_backups": "q", "best_backups": NAN, "per_backup": False, "why": "slippery"}])
+    assert task_judge.markdown(frame, verdicts) == (
+        "| task | regime | learner | episodes to 5% | return gap there [95% CI] | backups there [95% CI] "
+        "| final return gap [95% CI] |\n"
+        "| --- | --- | --- | --- | --- | --- | --- |\n"
+        "| cliff | self | pq | 1,280 | 0.0% [-1.2, 4.6] | 12,345 [1,000, 23,457] | 50.0% [25.0, 75.0] |\n"
+        "| cliff | self | q | never |  |  | 10.0% [5.0, 15.0] |\n"
+        "\n"
+        "| task | regime | PQ, episodes | best baseline | its episodes | PQ wins per episode | PQ, backups "
+        "| best baseline | its backups | PQ wins per backup | what stands against PQ |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+        "| cliff | self | 1,280 | q | never | yes | 12,345 | q | never | no | slippery |\n")
+
+
+# --- claims 12 and 13 -----------------------------------------------------
+
+VERDICTS = pd.DataFrame([
+    {"task": "a", "regime": "self", "pq_episode": 20.0, "best_by_episode": "q", "best_episode": 40.0,
+     "per_episode": True, "pq_backups": 2000.0, "best_by_backups": "q", "best_backups": 1500.0,
+     "per_backup": False, "why": "slippery (stochastic) transitions"},
+    {"task": "b", "regime": "directed", "pq_episode": NAN, "best_by_episode": "dyna_q", "best_episode": 1280.0,
+     "per_episode": False, "pq_backups": NAN, "best_by_backups": "dyna_q", "best_backups": 25000.0,
+     "per_backup": False, "why": "only 3% of the states have V* > 0"},
+    {"task": "c", "regime": "self", "pq_episode": 80.0, "best_by_episode": "q", "best_episode": 40.0,
+     "per_episode": False, "pq_backups": 100.0, "best_by_backups": "q", "best_backups": 200.0,
+     "per_backup": True, "why": NAN}])  # nothing against PQ: "" reads back from the CSV as NaN
+
+
+def test_claims_12_and_13_by_hand():
+    """A win names no reason; a loss names the task's, when it has one."""
+    episode, measured, verdict, rule = task_judge.claim_12(VERDICTS)
+    assert (episode, verdict, rule) == (None, PARTLY, task_judge.CLAIMS[12].rule)
+    assert measured == ("PQ wins 1 of 3: a self: PQ 20 vs q 40; b directed: PQ never vs dyna_q 1,280 "
+                        "(only 3% of the states have V* > 0); c self: PQ 80 vs q 40")
+    episode, measured, verdict, rule = task_judge.claim_13(VERDICTS)
+    assert (episode, verdict, rule) == (None, PARTLY, task_judge.CLAIMS[13].rule)
+    assert measured == ("PQ wins 1 of 3: a self: PQ 2,000 vs q 1,500 (slippery (stochastic) transitions); "
+                        "b directed: PQ never vs dyna_q 25,000 (only 3% of the states have V* > 0); "
+                        "c self: PQ 100 vs q 200")
+    assert task_judge.claim_12(VERDICTS.iloc[:1])[2] == HOLDS and task_judge.claim_13(VERDICTS.iloc[:2])[2] == FAILS
+
+
+def test_claims_12_and_13_unmeasured_without_tasks_and_their_rules():
+    for judge, cid, what in ((task_judge.claim_12, 12, "episodes"), (task_judge.claim_13, 13, "backups")):
+        assert judge(None) == judge(VERDICTS.iloc[:0]) == (None, "", UNMEASURED, task_judge.CLAIMS[cid].rule)
+        assert task_judge._rule(what) == (
+            f"every standard task and regime: PQ wins if its greedy return comes within 5% of the optimum in "
+            f"fewer {what} than the best of the other learners (mean over seeds, first checkpoint); holds if it "
+            "wins everywhere, partly somewhere, else does not hold")
+    assert task_judge.CLAIMS[12].rule != task_judge.CLAIMS[13].rule
