@@ -139,6 +139,9 @@ def test_the_table_skips_a_checkpoint_a_learner_lacks_and_keeps_nan_where_none_a
     assert all(math.isnan(never[c]) for c in ("episode_within", "return_gap", "return_gap_ci_low",
                                                "return_gap_ci_high", "backups_within", "backups_ci_low"))
     assert task_judge.table(s, {}).columns.tolist() == list(task_judge.COLUMNS)
+    # a task no learner solves: NaN, not None (markdown and claims read it with isnan)
+    nobody = task_judge.table(s[s.regime == "directed"], {"a": ("a", 1, 1, DIAG)})
+    assert math.isnan(nobody.episode_within.iloc[0]) and math.isnan(nobody.return_gap.iloc[0])
 
 
 # --- who wins, and why ----------------------------------------------------
@@ -150,6 +153,7 @@ def row(task, algo, episode, backups, regime="self", **diag):
 
 def test_claims_pick_the_best_baseline_and_count_a_tie_as_no_win():
     frame = pd.DataFrame([
+        row("e", "pq", 10, 10.0, regime="directed"),                                          # PQ alone
         row("b", "pq", 20, 2000.0), row("b", "q", 20, 2000.0), row("b", "dyna_q", 40, 1000.0),  # ties
         row("a", "pq", 40, 500.0), row("a", "q", NAN, NAN), row("a", "dyna_q", NAN, NAN),      # the others never
         row("a", "pq", NAN, NAN, regime="directed"), row("a", "q", NAN, NAN, regime="directed"),  # nobody
@@ -163,15 +167,15 @@ def test_claims_pick_the_best_baseline_and_count_a_tie_as_no_win():
                      "per_episode": False, "pq_backups": 2000.0, "best_by_backups": "dyna_q",
                      "best_backups": 1000.0, "per_backup": False, "why": ""}
     assert v.per_episode.tolist() == [False, True, False] and v.per_backup.tolist() == [False, True, False]
-    assert task_judge.claims(frame[frame.task.isin(["c", "d"])]).columns.tolist() == list(task_judge.CLAIM_COLUMNS)
+    assert task_judge.claims(frame[frame.task.isin(["c", "d", "e"])]).columns.tolist() == list(task_judge.CLAIM_COLUMNS)
 
 
 @pytest.mark.parametrize("diag, expected", [
     ({"positive_share": 0.5}, ""),                                     # half is not "only"
-    ({"positive_share": 0.25}, "only 25% of the states have V* > 0"),
+    ({"positive_share": 0.304}, "only 30% of the states have V* > 0"),
     ({"misleading_share": 0.01}, ""),                                  # at the threshold: not above it
     ({"misleading_share": NAN}, ""),
-    ({"stochastic": True, "positive_share": 0.0, "misleading_share": 0.2},
+    ({"stochastic": True, "positive_share": 0.0, "misleading_share": 0.204},
      "every value is negative: nothing is ever promoted (assumption 1 fails); slippery (stochastic) transitions; "
      "little spatial smoothness: from 20% of the neighbours in reach a promotion makes a worse action look best"),
 ])
@@ -180,8 +184,11 @@ def test_what_stands_against_pq(diag, expected):
 
 
 def test_markdown_of_both_tables():
+    """Written out by hand: a gap of -1e-16 reads 0.0 (not -0.0), 1.3451%
+    reads 1.3 (rounded once, not 1.35 then 1.4), a learner never within 5%
+    leaves its cells empty, and a task with nothing against PQ an empty last cell."""
     frame = pd.DataFrame([{"task": "cliff", "regime": "self", "algo": "pq", "episode_within": 1280.0,
-                           "return_gap": -1e-16, "return_gap_ci_low": -0.0123, "return_gap_ci_high": 0.0456,
+                           "return_gap": -1e-16, "return_gap_ci_low": -0.0123, "return_gap_ci_high": 0.013451,
                            "backups_within": 12345.4, "backups_ci_low": 1000.0, "backups_ci_high": 23456.7,
                            "final_return_gap": 0.5, "final_ci_low": 0.25, "final_ci_high": 0.75},
                           {"task": "cliff", "regime": "self", "algo": "q", "episode_within": NAN,
@@ -190,18 +197,22 @@ def test_markdown_of_both_tables():
                            "final_return_gap": 0.1, "final_ci_low": 0.05, "final_ci_high": 0.15}])
     verdicts = pd.DataFrame([{"task": "cliff", "regime": "self", "pq_episode": 1280.0, "best_by_episode": "q",
                               "best_episode": NAN, "per_episode": True, "pq_backups": 12345.4,
-                              "best_by_backups": "q", "best_backups": NAN, "per_backup": False, "why": "slippery"}])
+                              "best_by_backups": "q", "best_backups": NAN, "per_backup": False, "why": "slippery"},
+                             {"task": "taxi", "regime": "directed", "pq_episode": NAN, "best_by_episode": "q",
+                              "best_episode": 40.0, "per_episode": False, "pq_backups": 10.0,
+                              "best_by_backups": "q", "best_backups": 20.0, "per_backup": True, "why": ""}])
     assert task_judge.markdown(frame, verdicts) == (
         "| task | regime | learner | episodes to 5% | return gap there [95% CI] | backups there [95% CI] "
         "| final return gap [95% CI] |\n"
         "| --- | --- | --- | --- | --- | --- | --- |\n"
-        "| cliff | self | pq | 1,280 | 0.0% [-1.2, 4.6] | 12,345 [1,000, 23,457] | 50.0% [25.0, 75.0] |\n"
+        "| cliff | self | pq | 1,280 | 0.0% [-1.2, 1.3] | 12,345 [1,000, 23,457] | 50.0% [25.0, 75.0] |\n"
         "| cliff | self | q | never |  |  | 10.0% [5.0, 15.0] |\n"
         "\n"
         "| task | regime | PQ, episodes | best baseline | its episodes | PQ wins per episode | PQ, backups "
         "| best baseline | its backups | PQ wins per backup | what stands against PQ |\n"
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
-        "| cliff | self | 1,280 | q | never | yes | 12,345 | q | never | no | slippery |\n")
+        "| cliff | self | 1,280 | q | never | yes | 12,345 | q | never | no | slippery |\n"
+        "| taxi | directed | never | q | 40 | no | 10 | q | 20 | yes |  |\n")
 
 
 # --- claims 12 and 13 -----------------------------------------------------
