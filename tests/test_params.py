@@ -114,3 +114,74 @@ def test_a_bad_parameter_is_the_schema_s_one_line(given, message):
         config.validate(raw)
     where = "gamma" if "gamma" in given else f"learners.pq.{next(iter(given))}"
     assert str(e.value).startswith(where + ":")
+
+
+def test_a_learner_s_parameters_are_its_defaults_then_the_given_then_what_its_algo_fixes():
+    """The defaults of pq.py's and qlambda.py's LEARNER literals, gamma the schema's."""
+    assert params.learner_params("pq", {}) == {"gamma": 0.9, "alpha": 0.5, "beta": 0.2, "threshold": 0.001,
+                                               "spatial": True, "temporal": True}
+    assert params.learner_params("q", {"alpha": 0.3, "lambda": 0.5, "gamma": 0.5}) == {
+        "gamma": 0.5, "alpha": 0.3, "lambda": 0.0, "trace": "replacing", "naive": False}
+
+
+def test_an_unknown_algorithm_names_the_known_ones():
+    with pytest.raises(params.ParamError) as e:
+        params.learner_params("td0", {})
+    assert str(e.value).startswith("unknown algorithm 'td0'; known: dyna_q, pq, pq_sp, pq_tp, psweep, qlambda, q")
+
+
+@pytest.mark.parametrize("given, message", [
+    ({"threshold": 0, "spatial": "yes"}, "spatial: 'yes' is not of type 'boolean'"),
+    ({"temporal": 1, "alpha": 0}, "alpha: 0 is less than or equal to the minimum of 0"),
+    ({"zeta": 1, "betta": 1}, "unknown parameter 'betta' for algorithm 'pq'"),
+])
+def test_of_several_bad_parameters_the_first_by_name_is_told(given, message):
+    with pytest.raises(params.ParamError) as e:
+        params.learner_params("pq", given)
+    assert str(e.value) == message
+
+
+@pytest.mark.parametrize("regime, explore, code", [
+    ("self", "others", 0), ("directed", "others", 1), ("self", "any", 2), ("directed", "any", 3),
+])
+def test_a_regime_s_code_is_its_index_plus_2_when_exploring_any_action(regime, explore, code):
+    """learners.common: SELF 0, DIRECTED 1, the EXPLORE_ANY flag 2."""
+    got = params.regime_params(regime, 1, explore)
+    assert got == (code, 1.0) and type(got[1]) is float
+    assert params.regime_params(regime, 0.4) == (code % 2, 0.4)
+
+
+@pytest.mark.parametrize("regime, eps, explore, message", [
+    ("teacher", 0.4, "others", "unknown regime 'teacher'; known: self, directed"),
+    ("directed", 1.5, "others", "epsilon: 1.5 is greater than the maximum of 1"),
+    ("self", 0.5, "all", "explore: 'all' is not one of ['others', 'any']"),
+])
+def test_a_bad_regime_is_one_line_naming_the_field(regime, eps, explore, message):
+    with pytest.raises(params.ParamError) as e:
+        params.regime_params(regime, eps, explore)
+    assert str(e.value) == message
+
+
+def test_checkpoints_must_increase_pair_by_pair():
+    assert params.checkpoints((10, 20, 40)) == [10, 20, 40]
+    with pytest.raises(params.ParamError) as e:
+        params.checkpoints([10, 30, 20])
+    assert str(e.value) == "checkpoints: must increase, got [10, 30, 20]"
+    with pytest.raises(params.ParamError) as e:
+        params.checkpoints([0, 10])
+    assert str(e.value) == "checkpoints.0: 0 is less than the minimum of 1"
+
+
+@pytest.mark.parametrize("k, message", [
+    (-1, "seed: -1 is less than the minimum of 0"), (1.5, "seed: 1.5 is not of type 'integer'"),
+])
+def test_a_seed_is_a_natural_number(k, message):
+    assert params.seed(7) == 7
+    with pytest.raises(params.ParamError) as e:
+        params.seed(k)
+    assert str(e.value) == message
+
+
+def test_a_run_keeps_snapshots_at_its_checkpoints_and_its_last_episode():
+    assert params.snapshot_episodes({"checkpoints": [10, 40], "episodes": 5}) == [5, 10, 40]
+    assert params.snapshot_episodes({"checkpoints": [10, 40], "episodes": 40}) == [10, 40]
