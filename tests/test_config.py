@@ -243,6 +243,7 @@ def test_limits_that_are_met_exactly_pass():
     ({"gamma.x": 1}, "unknown parameter 'gamma.x'"),
     ({"learners.pq.betta": 1}, "unknown parameter 'learners.pq.betta'"),
     ({"learners.pq.beta.x": 1}, "unknown parameter 'learners.pq.beta.x'"),
+    ({"task.slip": {"a": 1}, "task.slip.b": 2}, "unknown parameter 'task.slip.b'"),  # below a task's value
     ({"gamma": 2}, "gamma: 2 is greater than or equal to the maximum of 1"),
     ({"task.d_bin": 3}, "task.d_bin = 3 must divide 500 into whole bins"),
     ({"task.slipp": 0.1}, "task.slipp: unknown key"),
@@ -271,6 +272,10 @@ def test_variants_are_the_paper_s_and_each_family_s_with_their_overrides():
     assert out["frozen"]["run"] == {**RUN_DEFAULTS, "algos": ["pq_tp"], "regimes": ["self"], "seeds": [4]}
     assert out["frozen"]["task"] == {**paper["task"], "name": "frozenlake", "slippery": True}
     assert set(paper) == {"task", "ground_truth", "gamma", "learners", "regimes", "run", "family"}
+    # copies: a variant changed is not the config changed
+    paper["learners"]["pq"]["beta"] = 9
+    paper["run"]["seeds"].append(9)
+    assert cfg["learners"]["pq"]["beta"] == 0.2 and cfg["run"]["seeds"] == RUN_DEFAULTS["seeds"]
 
 
 @pytest.mark.parametrize("ablations, message", [

@@ -130,6 +130,11 @@ def test_an_unknown_algorithm_names_the_known_ones():
     assert str(e.value).startswith("unknown algorithm 'td0'; known: dyna_q, pq, pq_sp, pq_tp, psweep, qlambda, q")
 
 
+def test_parameters_given_as_no_mapping_are_refused_in_one_line():
+    with pytest.raises(params.ParamError, match="^: \\['beta'\\] is not of type 'object'$"):
+        params.learner_params("pq", ["beta"])
+
+
 @pytest.mark.parametrize("given, message", [
     ({"threshold": 0, "spatial": "yes"}, "spatial: 'yes' is not of type 'boolean'"),
     ({"temporal": 1, "alpha": 0}, "alpha: 0 is less than or equal to the minimum of 0"),
