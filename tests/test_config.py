@@ -213,6 +213,14 @@ def test_a_bad_option_of_the_search_stops_naming_the_search(option, message):
     assert problem(tiny_search(decisions=decisions, exclude=[], stated={})) == message
 
 
+@pytest.mark.parametrize("change, message", [
+    ({"decisions": {}, "measures": {}, "stated": {}}, "readings.decisions: no decision declared"),
+    ({"exclude": [{"gamma": "0.9"}, {"gamma": "0.95"}]}, "readings: every reading is excluded"),
+])
+def test_a_search_that_cannot_be_read_is_the_config_s_one_line(change, message):
+    assert problem(tiny_search(**change)) == message
+
+
 # the checks no schema makes, at the top and in a variant
 
 @pytest.mark.parametrize("raw, message", [
