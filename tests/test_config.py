@@ -189,7 +189,7 @@ def test_each_learner_s_run_settings_become_a_family_of_its_own():
 
 def test_a_learner_no_reading_changes_has_no_family():
     """A search over PQ's beta alone: Q(lambda) runs the paper's setting only;
-    declared outside a study file, the search is the study `readings`."""
+    the family is tagged with the search's own study when it names one."""
     raw = tiny_search(decisions={"beta": {"0.2": {"learners.pq.beta": 0.2}, "0.1": {"learners.pq.beta": 0.1}}},
                       measures={}, exclude=[], stated={})
     assert list(config.validate(raw)["ablations"]) == ["readings_pq"]
