@@ -57,8 +57,13 @@ def job_ids():
 
 
 def digests(work):
+    """sha256 of every artefact of the tree. Snakemake's benchmark files are
+    left out: they time one execution of a job (outside the manifest), and a
+    job cut short by the cancel leaves its execution's timing, which the
+    job's rerun replaces with its own."""
     return {str(p.relative_to(work)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in (work / "results").rglob("*") if p.is_file() and not p.name.startswith(".")}
+            for p in (work / "results").rglob("*") if p.is_file() and not p.name.startswith(".")
+            and "benchmarks" not in p.relative_to(work / "results").parts[:1]}
 
 
 def test_the_test_config_through_slurm_with_a_cancelled_learn_job(slurm, done, tmp_path):
@@ -93,7 +98,7 @@ def test_the_test_config_through_slurm_with_a_cancelled_learn_job(slurm, done, t
     wall = time.time() - t0
     assert second.returncode == 0, second.stdout[-3000:] + second.stderr[-3000:]
     after = digests(work)
-    assert all(after.get(p) == d for p, d in kept.items())
+    assert [p for p, d in kept.items() if after.get(p) != d] == []
 
     # every learn job went through sbatch, in group jobs of the profile's size
     log = second.stdout + second.stderr
