@@ -5,6 +5,7 @@
 #   .venv/bin/pip install mutmut==3.8.1
 #   dev/mutation.sh judge/readings.py            # -> /tmp/mut/judge_readings/results.txt
 #   REF=<commit> dev/mutation.sh judge/readings.py   # the tests of another commit
+#   CHILDREN=2 dev/mutation.sh judge/readings.py     # two mutants at a time (default 1)
 #
 # mutmut reads [tool.mutmut] from pyproject.toml, so each run is made in a
 # scratch copy of the committed tree (`git archive`) with the module's section
@@ -88,7 +89,7 @@ PY
 cd "$dst"
 export NUMBA_CACHE_DIR=$dst/.numba_cache
 echo "dev/mutation.sh: mutating src/pqrep/$module in $dst (log: $dst/mutmut.log)" >&2
-nice -n 10 "$mutmut" run --max-children 1 > mutmut.log 2>&1 || { echo "dev/mutation.sh: mutmut failed, see $dst/mutmut.log" >&2; exit 1; }
+nice -n 10 "$mutmut" run --max-children "${CHILDREN:-1}" > mutmut.log 2>&1 || { echo "dev/mutation.sh: mutmut failed, see $dst/mutmut.log" >&2; exit 1; }
 "$mutmut" results --all true > results.txt 2>&1
 total=$(grep -cE ': ' results.txt || true)
 killed=$(grep -cE ': (killed|timeout)' results.txt || true)
