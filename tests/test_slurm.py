@@ -13,6 +13,8 @@ import time
 import pytest
 import yaml
 
+from pqrep import layout
+
 from test_cluster import fingerprints
 from workflow_helpers import ENV, ROOT, SNAKEMAKE, TEST_CONFIG
 
@@ -63,7 +65,7 @@ def digests(work):
     job's rerun replaces with its own."""
     return {str(p.relative_to(work)): hashlib.sha256(p.read_bytes()).hexdigest()
             for p in (work / "results").rglob("*") if p.is_file() and not p.name.startswith(".")
-            and "benchmarks" not in p.relative_to(work / "results").parts[:1]}
+            and not p.is_relative_to(work / layout.BENCHMARKS)}
 
 
 def test_the_test_config_through_slurm_with_a_cancelled_learn_job(slurm, done, tmp_path):
