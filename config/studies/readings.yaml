@@ -1,11 +1,13 @@
-# The reading search (docs/method.md, Readings): the paper's open choices,
-# each a decision whose options set config paths; 3 x 2 x 4 x 2 x 2 x 2 x 2 x 3
-# = 1,152 readings over 96 PQ and 96 Q(lambda) run settings per regime and seed
-# (a decision a learner ignores shares its runs).  The first option of each
-# decision is the default reading (`spec`), config/config.yaml's: this
-# replication's choice, not the paper's where `stated` below says otherwise.
-# Each claim is counted over the decisions its verdict reads (claim 1, PQ's
-# learned share: 3 x 2 x 4 x 2 x 2 = 96 readings; claim 3: all 1,152).
+# The reading search (docs/method.md, Readings): the choices the paper's text
+# leaves open or states, each a decision whose options set config paths (or,
+# for a measure, name the metric read); 3 x 2 x 4 x 2 x 2 x 2 x 2 x 3 x 2
+# = 2,304 readings over 96 PQ and 96 Q(lambda) run settings per regime and
+# seed (a decision a learner ignores shares its runs).  The first option of
+# each decision is the default reading (`spec`), config/config.yaml's: the
+# paper's stated option wherever its text states one (`stated` below), this
+# replication's choice where the text is silent.  Each claim is counted over
+# the decisions its verdict reads (claim 1, PQ's learned share:
+# 3 x 2 x 4 x 2 x 2 = 96 readings; claim 3: 1,152; claim 4: 768).
 study: readings
 readings:
   decisions:
@@ -25,8 +27,8 @@ readings:
       others: {regimes.self.explore: others, regimes.directed.explore: others}
       any: {regimes.self.explore: any, regimes.directed.explore: any}
     start:
-      states: {task.start: states}
       ground: {task.start: ground}
+      states: {task.start: states}
     trace:
       watkins: {learners.qlambda.naive: false}
       naive: {learners.qlambda.naive: true}
@@ -35,16 +37,20 @@ readings:
       "1.0": {learners.qlambda.lambda: 1.0}
   measures:
     error: {q: value_error, v: value_error_v, greedy: value_error_greedy}
+    semi: {exceeds: acc_semi, at_least: acc_semi_at_least}
   exclude: []
   # The options the paper's text states (section 3): the value error's formula
   # |Q_learned - Q_truth| / Q_truth (q over every non-failed pair, greedy at the
   # greedy action; v is the error of V, not that formula); "other actions are
   # randomly selected" with probability epsilon (others); "started at a random
   # location in a 5m x 5m playing ground" (ground); Watkins's Q(lambda), which
-  # cuts its traces after an exploratory action (watkins).  gamma, alpha, beta
+  # cuts its traces after an exploratory action (watkins); semi-optimal actions
+  # "whose Q values exceeded 90% of that of the optimal actions" (exceeds, the
+  # strict test; at_least, >=, is not the text's words).  gamma, alpha, beta
   # and lambda the paper never gives: every option is a reading of it.
   stated:
     explore: [others]
     start: [ground]
     trace: [watkins]
     error: [q, greedy]
+    semi: [exceeds]

@@ -5,15 +5,16 @@ row measured; the names below are the defaults of that file."""
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+
+import numpy as np
+import pandas as pd
 
 from pqrep.judge.paper import checkpoints, pct, stat
+from pqrep.layout import PAPER
 from pqrep.measure import scale
 
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 
-if TYPE_CHECKING:
-    import pandas as pd
 
 
 def claim_7(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
@@ -26,24 +27,58 @@ def claim_7(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
         if pq is None or ps is None:
             continue
         ok.append(pq[2] < ps[1])
-        parts.append(f"{regime}: " + pct(pq, "PQ ") + " vs " + pct(ps, "psweep "))
+        inf = stat(summary, regime, "psweep", "value_error", e, UNCAPPED) if e else None
+        beside = "; " + pct(inf, "psweep without its cap ") if inf else ""
+        parts.append(f"{regime}: " + pct(pq, "PQ ") + " vs " + pct(ps, "psweep ") + beside)
     if not ok:
         return e, "", UNMEASURED, rule
     return e, "; ".join(parts), count(ok), rule
 
 
+UNCAPPED = "psweep_inf"  # prioritized sweeping to an empty queue, reported beside claim 7 when run
+
+
+def curve(summary: pd.DataFrame, regime: str, algo: str, variant: str) -> tuple[np.ndarray, np.ndarray]:
+    """(mean backups, mean value error) at every checkpoint of one learner, by backups."""
+    rows = {}
+    for metric in ("backups", "value_error"):
+        r = summary[(summary.variant == variant) & (summary.regime == regime) & (summary.algo == algo)
+                    & (summary.metric == metric)].sort_values("episode")
+        rows[metric] = r.set_index("episode")["mean"]
+    both = pd.concat(rows, axis=1).dropna()
+    both = both[both.backups > 0].sort_values("backups")
+    return both.backups.to_numpy(dtype=float), both.value_error.to_numpy(dtype=float)
+
+
+def at_backups(backups: np.ndarray, errors: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """The error curve read at other backup counts: linear in log backups
+    between its points, NaN outside them."""
+    return np.interp(np.log(at), np.log(backups), errors, left=np.nan, right=np.nan)
+
+
 def claim_8(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     v, rule = names["variant"], CLAIMS[8].rule.format(**names)
     e = checkpoints(summary)[-1] if checkpoints(summary) else None
-    got = [stat(summary, "directed", "pq", m, e) if e else None for m in ("value_error", "backups")]
-    ps = [stat(summary, "directed", "psweep", m, e, v) if e else None
-          for m in ("value_error", "backups")]
-    if None in got or None in ps:
-        return e, "", UNMEASURED, rule
-    measured = (f"PQ {100 * got[0][0]:.1f}% with {got[1][0]:,.0f} backups; psweep "
-                f"{100 * ps[0][0]:.1f}% with {ps[1][0]:,.0f} backups")
-    lower = got[0][0] < ps[0][0]
-    return e, measured, HOLDS if lower and got[1][0] <= ps[1][0] else PARTLY if lower else FAILS, rule
+    parts, wins = [], []
+    for regime in ("self", "directed"):
+        pq_b, pq_e = curve(summary, regime, "pq", PAPER)
+        ps_b, ps_e = curve(summary, regime, "psweep", v)
+        if len(pq_b) < 2 or len(ps_b) < 2:
+            continue
+        theirs = at_backups(ps_b, ps_e, pq_b)
+        matched = ~np.isnan(theirs)
+        if not matched.any():
+            parts.append(f"{regime}: the two curves share no backup count")
+            continue
+        ahead = int((pq_e[matched] < theirs[matched]).sum())
+        wins.append(ahead / int(matched.sum()))
+        k = np.flatnonzero(matched)[-1]
+        parts.append(f"{regime}: PQ lower at {ahead} of {int(matched.sum())} matched backup counts; at "
+                     f"{pq_b[k]:,.0f} backups PQ {100 * pq_e[k]:.1f}% vs psweep {100 * theirs[k]:.1f}%")
+    if not wins:
+        return e, "; ".join(parts), UNMEASURED, rule
+    verdict = HOLDS if all(w == 1 for w in wins) else PARTLY if any(w > 0 for w in wins) else FAILS
+    return e, "; ".join(parts), verdict, rule
 
 
 def claim_9(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
@@ -54,10 +89,11 @@ def claim_9(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     ql = stat(summary, "directed", "qlambda", "value_error", e, v) if e else None
     if clean is None or noisy is None:
         return e, "", UNMEASURED, rule
-    measured = pct(clean, "PQ noise-free ") + "; " + pct(noisy, f"PQ in {v} ")
+    times = f" ({noisy[0] / clean[0]:.1f} times)" if clean[0] > 0 else ""
+    measured = pct(clean, "PQ noise-free ") + "; " + pct(noisy, f"PQ in {v} ") + times
     if ql:
         measured += "; " + pct(ql, f"Q(λ) in {v} ")
-    verdict = HOLDS if noisy[0] <= NOISE_FACTOR * clean[0] else PARTLY if ql and noisy[0] < ql[0] else FAILS
+    verdict = HOLDS if noisy[0] > NOISE_FACTOR * clean[0] else PARTLY if noisy[0] > clean[0] else FAILS
     return e, measured, verdict, rule
 
 
@@ -81,20 +117,31 @@ def claim_10(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
 
 def claim_11(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = CLAIMS[11].rule.format(variants=", ".join(names["variants"]))
-    got = {v: [stat(summary, "directed", "pq", m, _last(summary, v), v) for m in ("backups", "memory_bytes")]
+    metrics = ("backups", "memory_bytes", "cpu_seconds")
+    got = {v: [stat(summary, "directed", "pq", m, _last(summary, v), v) for m in metrics]
            for v in names["variants"] if v in states and _last(summary, v) is not None}
-    if len(got) < 2 or any(None in s for s in got.values()):
+    if len(got) < 2 or any(None in s[:2] for s in got.values()):
         return None, "", UNMEASURED, rule
     n = [states[v] for v in got]
-    k_backups = scale.exponent(n, [s[0][0] for s in got.values()])
-    k_memory = scale.exponent(n, [s[1][0] for s in got.values()])
+    k_backups, k_memory, k_cpu = (scale.exponent(n, [s[i][0] if s[i] else math.nan for s in got.values()])
+                                  for i in range(3))
     reach = [scale.episodes_to(summary, v, "directed", "pq") for v in got]
+    cost = [_backups_at(summary, v, x) for v, x in zip(got, reach)]
     measured = (f"PQ at {', '.join(f'{x:,}' for x in n)} states: backups k = {k_backups:.2f} ("
                 + ", ".join(f"{s[0][0]:,.0f}" for s in got.values()) + f"), memory k = {k_memory:.2f} ("
-                + ", ".join(f"{s[1][0] / 2**20:.1f} MB" for s in got.values()) + "); 90% learned at episode "
-                + ", ".join("never" if math.isnan(x) else f"{x:.0f}" for x in reach))
+                + ", ".join(f"{s[1][0] / 2**20:.1f} MB" for s in got.values()) + f"), CPU k = {k_cpu:.2f} "
+                "(not judged); 90% learned at episode "
+                + ", ".join("never" if math.isnan(x) else f"{x:,.0f}" for x in reach)
+                + " (backups by then: " + ", ".join("-" if math.isnan(c) else f"{c:,.0f}" for c in cost) + ")")
     ok = [round(k_backups, 2) <= GROWTH and round(k_memory, 2) <= GROWTH, not any(math.isnan(x) for x in reach)]
     return _last(summary, next(iter(got))), measured, count(ok), rule
+
+
+def _backups_at(summary, variant, episode):
+    if math.isnan(episode):
+        return math.nan
+    got = stat(summary, "directed", "pq", "backups", int(episode), variant)
+    return got[0] if got else math.nan
 
 
 def _last(summary, variant):
@@ -105,27 +152,50 @@ def _last(summary, variant):
 NOISE_FACTOR = 2  # claim 9: PQ's value error under slip at most twice its noise-free one
 GROWTH = 1  # claim 11: fitted growth exponents k at most 1 (linear in the number of states)
 
+REPLAY = ("\"The 'replay' process, which is similar to the 'experience replay' technique used by Thrun [1] and "
+          "Lin [14], does not affect the learning convergence in general.\" (section 2.2)")
 CLAIMS = {c.id: c for c in [
     Claim(7, "ablation_{family}", "Beyond the paper: PQ learns values better than prioritized sweeping, per episode",
-          ("pq", "psweep"), ("self", "directed"), ("value_error",), (), told="variant",
+          ("pq", "psweep"), ("self", "directed"), ("value_error",), (), told="variant", sentence=REPLAY,
+          fair="not a claim of the paper's: its temporal propagation replays every remembered experience, as "
+          "prioritized sweeping (Moore & Atkeson 1993) does, which the paper does not compare; intervals apart "
+          "is the plainest 'better'; prioritized sweeping without its backup cap is reported beside",
           rule="at the last checkpoint, in each regime: PQ's 95% CI of the value error lies below "
           "prioritized sweeping's (variant {variant}); holds in both regimes, partly in one", judge=claim_7),
     Claim(8, "compute_{family}", "Beyond the paper: PQ is better than prioritized sweeping per backup too",
-          ("pq", "psweep"), ("directed",), ("value_error", "backups"), (), told="variant",
-          rule="directed, last checkpoint: holds if PQ has the lower mean value error with no more "
-          "backups than prioritized sweeping (variant {variant}); partly if lower error but more backups; "
-          "else does not hold", judge=claim_8),
-    Claim(9, "sweep_{family}", "Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's named limit",
+          ("pq", "psweep"), ("self", "directed"), ("value_error", "backups"), (), told="variant", sentence=REPLAY,
+          fair="not a claim of the paper's: 'per backup' is read on the error-against-backups curves, each "
+          "learner's mean error at the same backup counts (PQ's checkpoints, prioritized sweeping's curve "
+          "read between its points, linear in log backups), where the two curves overlap",
+          rule="in each regime, at every backup count of PQ's checkpoints that prioritized sweeping's curve "
+          "(variant {variant}) also covers: holds if PQ's mean value error is the lower at all of them in both "
+          "regimes; partly if at some; else does not hold", judge=claim_8),
+    Claim(9, "sweep_{family}", "The paper's named limit: PQ's learning might be noise sensitive",
           ("pq", "qlambda"), ("directed",), ("value_error",), (NOISE_FACTOR,), told="variant",
-          rule=f"directed, last checkpoint, variant {{variant}}: holds if PQ's mean value error is at most "
-          f"{NOISE_FACTOR} times its noise-free one; partly if it is still below Q(λ)'s there; else does not hold",
-          judge=claim_9),
+          sentence="\"Secondly, this method does not consider uncertainties in state transitions and rewarding. "
+          "Consequently, the learning might be noise sensitive since the influence of the noise would also be "
+          "recursively propagated to all related states.\" (section 4)",
+          fair=f"a limitation the paper states: it holds when the noise hurts PQ, here when slipping transitions "
+          f"(variant {{variant}}) raise its value error more than {NOISE_FACTOR} times (ours); Q(λ) under the same "
+          "noise is reported beside",
+          rule=f"directed, last checkpoint, variant {{variant}}: the limitation holds if PQ's mean value error is "
+          f"more than {NOISE_FACTOR} times its noise-free one; partly if it rises less; does not hold if it "
+          "does not rise", judge=claim_9),
     Claim(10, "ablation_{family}", "Beyond the paper: PQ's advantage survives continuous dynamics seen through the grid",
           ("pq", "qlambda"), ("self", "directed"), ("value_error",), (), told="variant",
+          sentence="\"Learning states were obtained by uniformly partitioning the feature space with a resolution "
+          "of 5cm and 1°\" (section 3.1)",
+          fair="not a claim of the paper's: its robot moves continuously and sees the grid, while the paper's "
+          "ground truth is a table; the same comparison as claim 3's, on intervals",
           rule="continuous dynamics (variant {variant}), last checkpoint: holds if PQ's 95% CI of the "
           "value error lies below Q(λ)'s in both regimes; partly in one; else does not hold", judge=claim_10),
     Claim(11, "scale_{family}", "Beyond the paper: PQ's cost grows no faster than the state space, and it still learns",
           ("pq",), ("directed",), ("backups", "memory_bytes", "pct_learned"), (GROWTH, scale.LEARNED), told="variants",
+          sentence="\"This method uses a special action value propagation technique ... to achieve fast learning "
+          "convergence in large state spaces.\" (abstract)",
+          fair=f"not a claim of the paper's: 'large state spaces' read as finer grids of the same task; linear "
+          f"growth (k <= {GROWTH}) is ours; CPU seconds vary between machines and runs, so their exponent is "
+          "reported, not judged",
           rule=f"variants {{variants}}, directed, last checkpoint: holds if PQ's backups and memory in use grow "
           f"at most linearly with the number of states (fitted exponents k <= {GROWTH}, to two decimals) "
           f"and its mean share of learned states reaches {100 * scale.LEARNED:g}% at every resolution; partly if only "

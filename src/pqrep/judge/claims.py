@@ -6,15 +6,19 @@ from html import escape
 
 import pandas as pd
 
-from pqrep.judge import beyond, paper
+from pqrep.judge import beyond, paper, statements
 from pqrep.judge import tasks as task_judge
 from pqrep.judge.verdicts import COLOURS
 
-COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule")
-# every claim's record, by id: the paper's (1-6), beyond it (7-11), the standard tasks' (12, 13)
-RECORDS = {**paper.CLAIMS, **beyond.CLAIMS, **task_judge.CLAIMS}
+COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule", "sentence", "fair")
+# every claim's record, by id: the paper's (1-6), beyond it (7-11), the standard tasks' (12, 13),
+# the paper's other statements (14-19)
+RECORDS = dict(sorted({**paper.CLAIMS, **beyond.CLAIMS, **task_judge.CLAIMS, **statements.CLAIMS}.items()))
 CLAIMS = [(c.id, c.figure, c.words, c.judge) for c in RECORDS.values()]
-PAPER_IDS = set(paper.CLAIMS)  # always judged: the paper variant is always run
+# always judged: they read the paper variant alone, which every config runs
+PAPER_IDS = set(paper.CLAIMS) | set(statements.ALWAYS)
+# claim id -> what the config tells it to compare ("variant" or "variants")
+TOLD = {c.id: c.told for c in RECORDS.values() if c.told}
 TASK_IDS = set(task_judge.CLAIMS)  # judged from tasks_claims.csv, not summary.csv
 
 
@@ -34,9 +38,11 @@ def table(summary: pd.DataFrame, states: int, declared: dict, tasks: pd.DataFram
             continue
         names = declared.get(cid, {})
         episode, measured, verdict, rule = judge(tasks) if cid in TASK_IDS else judge(summary, states, names)
+        record = RECORDS[cid]
         rows.append({"id": cid, "figure": figure.format(**names), "claim": words,
                      "episode": "" if episode is None else int(episode),
-                     "measured": measured, "verdict": verdict, "rule": rule})
+                     "measured": measured, "verdict": verdict, "rule": rule,
+                     "sentence": _told(record.sentence, names), "fair": _told(record.fair, names)})
     frame = pd.DataFrame(rows, columns=list(COLUMNS))
     if readings is not None:
         by_claim = readings.set_index("claim")
@@ -46,6 +52,12 @@ def table(summary: pd.DataFrame, states: int, declared: dict, tasks: pd.DataFram
         frame["closest reading"] = [by_claim.loc[cid, READING_CLOSEST] if cid in by_claim.index else ""
                                     for cid in frame.id]
     return frame
+
+
+def _told(text: str, names: dict) -> str:
+    """A record's text with the variants the config tells it (as its rule)."""
+    told = {k: ", ".join(v) if isinstance(v, list) else v for k, v in names.items()}
+    return text.format(**told) if "{" in text and names else text
 
 
 READING_CLOSEST = "the reading closest to the paper's figure"

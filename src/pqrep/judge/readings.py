@@ -4,8 +4,10 @@ over its own readings: the distinct options of the decisions that change
 what it reads (its record's learners and metrics), found from the plan.
 
 A reading's summary is the rows of the variants its learners read, labelled as
-the paper variant's (and its `error` measure put in value_error's place), so
-judge.paper judges it exactly as it judges the paper's runs: one code path.
+the paper variant's (and each measure decision's metric put in the place of
+the metric it stands in for: `error` in value_error's, `semi` in
+acc_semi's), so judge.paper judges it exactly as it judges the paper's runs:
+one code path.
 """
 import math
 
@@ -20,22 +22,21 @@ PAPER_CLAIMS = paper.PAPER_CLAIMS
 CLAIMS = paper.CLAIMS
 TABLE_COLUMNS = ("reading", "claim", "episode", "statistic", "low", "high", "steps", "measured", "verdict",
                  "consistent", "default")
-# the metric a measure decision's options stand in for (reading_summary)
-MEASURED = "value_error"
 ANY = ""  # a decision a claim does not depend on: its cell in the claim's rows
 
 
-def reading_summary(by_setting: dict, chosen: dict, error_metric: str) -> pd.DataFrame:
+def reading_summary(by_setting: dict, chosen: dict, metrics: dict[str, str]) -> pd.DataFrame:
     """The summary rows one reading's claims read: for each learner the rows of
-    the variant `chosen[algo]`, relabelled as the paper's; `error_metric`'s rows
-    stand in for value_error."""
+    the variant `chosen[algo]`, relabelled as the paper's; `metrics`: the
+    metric each measure decision stands in for -> the one the reading takes
+    (its rows put in that metric's place)."""
     parts = []
     for algo, variant in chosen.items():
         rows = by_setting.get((variant, algo))
         if rows is None:
             continue
-        error = rows[rows.metric == error_metric].assign(metric=MEASURED)
-        parts += [rows[rows.metric != MEASURED], error]
+        parts.append(rows[~rows.metric.isin(metrics)])
+        parts += [rows[rows.metric == taken].assign(metric=stand_in) for stand_in, taken in metrics.items()]
     return pd.concat(parts, ignore_index=True).assign(variant=PAPER)
 
 
@@ -55,13 +56,16 @@ def by_setting(frame: pd.DataFrame) -> dict[tuple[str, str], pd.DataFrame]:
     return {key: rows for key, rows in frame.groupby(["variant", "algo"], sort=False)}
 
 
-def error_metric(reading: dict, measures: dict) -> str:
-    """The metric a reading takes for value_error: its measure decision's
-    option, as the config declares it (readings.measures), else value_error."""
-    for decision, options in measures.items():
-        if decision in reading:
-            return options[reading[decision]]
-    return MEASURED
+def stand_in(options: dict) -> str:
+    """The metric a measure decision stands in for: its first option's (the
+    default reading's), e.g. value_error for `error`."""
+    return next(iter(options.values()))
+
+
+def measured_metrics(reading: dict, measures: dict) -> dict[str, str]:
+    """Each measure decision's stand-in metric -> the metric this reading's
+    option names (readings.measures)."""
+    return {stand_in(options): options[reading[d]] for d, options in measures.items() if d in reading}
 
 
 def ignored(readings: list[dict], assignment: list[dict], run_decisions: list[str]) -> dict[str, set[str]]:
@@ -86,7 +90,7 @@ def depends_on(cid: int, ignores: dict[str, set[str]], run_decisions: list[str],
     it reads the metric they stand in for."""
     claim = CLAIMS[cid]
     out = [d for d in run_decisions if any(d not in ignores.get(a, set(run_decisions)) for a in claim.learners)]
-    return out + (list(measures) if MEASURED in claim.metrics else [])
+    return out + [d for d, options in measures.items() if stand_in(options) in claim.metrics]
 
 
 def consistent(reading: dict, stated: dict) -> bool:
@@ -110,7 +114,7 @@ def judge(summary: pd.DataFrame, readings: list[dict], assignment: list[dict], m
     keep = {cid: depends_on(cid, ignores, run_decisions, measures) for cid in CLAIMS}
     rows, seen = [], {}
     for k, (reading, chosen) in enumerate(zip(readings, assignment)):
-        s = reading_summary(by_setting_, chosen, error_metric(reading, measures))
+        s = reading_summary(by_setting_, chosen, measured_metrics(reading, measures))
         for cid, claim in CLAIMS.items():
             episode, measured, verdict, _ = claim.judge(s, {}, {})
             stat, low, high = statistic(cid, s, episode)

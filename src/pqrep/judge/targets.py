@@ -36,11 +36,14 @@ class Target:
 # states were learned with Q(λ)-learning in 1000 episodes" (figure 4) and "In
 # 5000 episodes, the value functions had almost (less than 8% in error)
 # converged to the ground truth while the error of Q(λ)-learning was around
-# 40%" (figure 5); "most" is more than half.  These are the paper's numbers,
-# kept apart from the rules' thresholds (judge.paper) even where they agree.
+# 40%" (figure 5).  These are the paper's numbers, kept apart from the rules'
+# thresholds (judge.paper) even where they agree.  "Most" has no number in
+# the paper: its band, more than half, is this replication's reading, and
+# is labelled so.
 TARGETS = (
-    Target(1, "fig4", "self", "pq", "pct_learned", 100, (0.5, 1.0),
-           "the paper: PQ, most states after 100 episodes", "most states were learned after 100 episodes"),
+    Target(1, "fig4", "self", "pq", "pct_learned", 100, (paper.MOST, 1.0),
+           f"the paper: PQ, 'most states' after 100 episodes (more than {paper.percent(paper.MOST)}: "
+           "this replication's reading of 'most')", "most states were learned after 100 episodes"),
     Target(2, "fig4", "self", "qlambda", "pct_learned", 1000, (0.5, 0.5),
            "the paper: Q(λ), half the states in 1,000 episodes",
            "only half states were learned with Q(λ)-learning in 1000 episodes"),
@@ -81,7 +84,7 @@ class RuleMark:
 # compares two intervals and claim 6 counts writes: no level on a figure)
 RULES = (
     RuleMark(1, "fig4", "self", "pq", "pct_learned", ("first", paper.MOST_EPISODE), (paper.MOST, 1.0),
-             f"PQ ≥ {paper.percent(paper.MOST)}"),
+             f"PQ > {paper.percent(paper.MOST)}"),
     RuleMark(2, "fig4", "self", "qlambda", "pct_learned", ("first", paper.HALF_EPISODE), paper.HALF,
              f"Q(λ) within {paper.percent(paper.HALF[0])} to {paper.percent(paper.HALF[1])}"),
     RuleMark(3, "fig5", "self", "pq", "value_error", ("first", paper.ERROR_EPISODE), (0.0, paper.PQ_ERROR),

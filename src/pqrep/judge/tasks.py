@@ -14,12 +14,13 @@ WITHIN = 0.05  # the greedy policy's return within 5% of the optimum
 PQ = "pq"
 MISLEADING = 0.01  # a share of promotions leading astray above this: little smoothness (the robot: 0.07%)
 COLUMNS = ("task", "variant", "states", "actions", "stochastic", "positive_share", "overshoot_share",
-           "misleading_share",
+           "misleading_share", "assumptions",
            "regime", "algo", "episodes_budget", "episode_within", "return_gap", "return_gap_ci_low",
            "return_gap_ci_high", "backups_within", "backups_ci_low", "backups_ci_high",
            "final_return_gap", "final_ci_low", "final_ci_high")
 CLAIM_COLUMNS = ("task", "regime", "pq_episode", "best_by_episode", "best_episode", "per_episode",
-                 "pq_backups", "best_by_backups", "best_backups", "per_backup", "why")
+                 "pq_backups", "best_by_backups", "best_backups", "per_backup", "why", "assumptions")
+ROBOT = "robot (paper)"  # the paper's own task's label in the tables: reported beside the standard tasks
 
 
 def diagnostics(truth: dict[str, np.ndarray], coords: np.ndarray, beta: float) -> dict:
@@ -58,9 +59,30 @@ def diagnostics(truth: dict[str, np.ndarray], coords: np.ndarray, beta: float) -
             pairs += len(nn)
             misled += int((uup & others & (promoted > V[nn][:, None] + 1e-12)).any(axis=1).sum())
     nan = float("nan")
-    return {"positive_share": float((V[live] > 0).mean()), "stochastic": bool(truth["outcome_prob"].size),
+    stochastic = bool(truth["outcome_prob"].size)
+    positive_share = float((V[live] > 0).mean())
+    return {"positive_share": positive_share, "stochastic": stochastic,
             "overshoot_share": over / total if total else nan,
-            "misleading_share": misled / pairs if pairs else nan}
+            "misleading_share": misled / pairs if pairs else nan,
+            "assumptions": bool(negative_only_at_failure(truth) and positive_share == 1 and not stochastic)}
+
+
+def negative_only_at_failure(truth: dict[str, np.ndarray]) -> bool:
+    """The paper's first assumption, "Negative rewards are received only at
+    the end of the failed learning episodes": every negative reward of a
+    non-terminal state's action ends the episode (an outcome code, or a
+    terminal state).  With the second (every V* > 0: positive_share 1) and
+    the third, read as deterministic transitions (the paper's conclusion: the
+    method "does not consider uncertainties in state transitions"), they
+    make the tasks on which the paper's analysis applies."""
+    live = ~truth["terminal"]
+    if truth["outcome_prob"].size:
+        nxt, reward = truth["outcome_next"][live], truth["outcome_reward"][live]
+        reward = np.where(truth["outcome_prob"][live] > 0, reward, 0.0)
+    else:
+        nxt, reward = truth["next"][live], truth["reward"][live]
+    ends = (nxt < 0) | truth["terminal"][np.maximum(nxt, 0)]
+    return bool(np.all((reward >= 0) | ends))
 
 
 def _row(summary, variant, regime, algo, metric, episode):
@@ -140,7 +162,7 @@ def claims(frame: pd.DataFrame) -> pd.DataFrame:
             "pq_backups": pq.backups_within, "best_by_backups": by_backup.algo,
             "best_backups": by_backup.backups_within,
             "per_backup": _key(pq.backups_within) < _key(by_backup.backups_within),
-            "why": why(pq)})
+            "why": why(pq), "assumptions": bool(pq.assumptions)})
     return pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
 
 
@@ -178,23 +200,38 @@ def markdown(frame: pd.DataFrame, verdicts: pd.DataFrame) -> str:
 # to most reinforcement learning tasks", from tasks_claims.csv
 
 def _task_claim(tasks, column, cid):
-    """Claims 12, 13 from tasks_claims.csv (see claims above)."""
+    """Claims 12, 13 from tasks_claims.csv (see claims above): judged over the
+    standard tasks alone; the wins on those that satisfy the paper's three
+    assumptions, and on the paper's own robot, are reported beside."""
     rule = CLAIMS[cid].rule
     if tasks is None or tasks.empty:
         return None, "", UNMEASURED, rule
-    wins = tasks[column].astype(bool)
     column_of = {"per_episode": ("pq_episode", "best_by_episode", "best_episode"),
                  "per_backup": ("pq_backups", "best_by_backups", "best_backups")}[column]
 
     def when(x):
         return "never" if math.isnan(x) else f"{x:,.0f}"
 
-    parts = [f"{r.task} {r.regime}: PQ {when(getattr(r, column_of[0]))} vs "
-             f"{getattr(r, column_of[1])} {when(getattr(r, column_of[2]))}"
-             + ("" if w or not isinstance(r.why, str) or not r.why else f" ({r.why})")
-             for r, w in zip(tasks.itertuples(), wins)]
+    def case(r):
+        won = bool(getattr(r, column))
+        return (f"{r.task} {r.regime}: PQ {when(getattr(r, column_of[0]))} vs "
+                f"{getattr(r, column_of[1])} {when(getattr(r, column_of[2]))}"
+                + ("" if won or not isinstance(r.why, str) or not r.why else f" ({r.why})"))
+
+    standard = tasks[tasks.task != ROBOT]
+    robot = tasks[tasks.task == ROBOT]
+    held = standard[standard.assumptions.astype(str).eq("True")] if "assumptions" in standard else standard.iloc[:0]
+    if standard.empty:
+        return None, "", UNMEASURED, rule
+    wins = standard[column].astype(bool)
+    parts = [f"PQ wins {int(wins.sum())} of {len(wins)} (task, regime) cases of the standard tasks",
+             f"{int(held[column].astype(bool).sum())} of {len(held)} of those that satisfy the paper's three "
+             "assumptions"]
+    if len(robot):
+        parts.append(f"on the paper's robot, beside them, {int(robot[column].astype(bool).sum())} of {len(robot)}")
+    measured = "; ".join(parts) + ": " + "; ".join(case(r) for r in tasks.itertuples())
     verdict = HOLDS if wins.all() else PARTLY if wins.any() else FAILS
-    return None, f"PQ wins {int(wins.sum())} of {len(wins)}: " + "; ".join(parts), verdict, rule
+    return None, measured, verdict, rule
 
 
 def claim_12(tasks: pd.DataFrame) -> Judgement:
@@ -205,17 +242,28 @@ def claim_13(tasks: pd.DataFrame) -> Judgement:
     return _task_claim(tasks, "per_backup", 13)
 
 
-
 def _rule(what):
-    return (f"every standard task and regime: PQ wins if its greedy return comes within {100 * WITHIN:g}% "
-            f"of the optimum in fewer {what} than the best of the other learners (mean over seeds, "
-            "first checkpoint); holds if it wins everywhere, partly somewhere, else does not hold")
+    return (f"every standard task and regime (the paper's robot reported beside, not counted): PQ wins if its "
+            f"greedy return comes within {100 * WITHIN:g}% of the optimum in fewer {what} than the best of the "
+            "other learners (mean over seeds, first checkpoint); holds if it wins everywhere, partly somewhere, "
+            "else does not hold; the same count over the tasks that satisfy the paper's three assumptions is "
+            "reported")
+
+
+GENERAL = ("\"First, this is a general method, which should be applicable to most reinforcement learning "
+           "tasks.\" (abstract)")
+FAIR = ("the robot is the paper's own task, so generality is read on tasks it did not choose: FrozenLake, "
+        "CliffWalking, Taxi and MountainCar; 'applicable' read as faster than the best other learner (ours), "
+        "since every learner here learns them eventually; the paper's three assumptions fail on most of them, "
+        "so the count over those that keep them is given too")
 
 
 CLAIMS = {c.id: c for c in [
     Claim(12, "tasks", "Beyond the paper: on standard tasks PQ beats the best baseline per episode",
-          (), ("self", "directed"), ("return_gap",), (WITHIN,), _rule("episodes"), claim_12),
+          (), ("self", "directed"), ("return_gap",), (WITHIN,), _rule("episodes"), claim_12,
+          sentence=GENERAL, fair=FAIR),
     Claim(13, "tasks_why", "Beyond the paper: on standard tasks PQ beats the best baseline per backup",
-          (), ("self", "directed"), ("return_gap", "backups"), (WITHIN,), _rule("backups"), claim_13),
+          (), ("self", "directed"), ("return_gap", "backups"), (WITHIN,), _rule("backups"), claim_13,
+          sentence=GENERAL, fair=FAIR),
 ]}
 TASK_CLAIMS = [(c.id, c.figure, c.words, c.judge) for c in CLAIMS.values()]

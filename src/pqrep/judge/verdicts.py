@@ -21,6 +21,10 @@ class Claim:
     """One claim in one place: what it reads, the numbers its rule turns on,
     its rule, and (claims 1 to 6) the statistic the reading search ranks it by.
 
+    `sentence` is the paper's sentence the claim judges, quoted with where it
+    stands; `fair` says in a line why each of the rule's numbers is fair to
+    it (which are the paper's and which this replication's).
+
     `learners`, `regimes` and `metrics` are what its verdict reads (the
     reading search counts a claim's readings over the decisions that change
     them); `thresholds` are this replication's rule's numbers (drawn as the
@@ -43,3 +47,5 @@ class Claim:
     statistic: Callable[..., tuple[float, float, float]] | None = None
     experience: tuple[str, str] | None = None
     told: str | None = None
+    sentence: str = ""
+    fair: str = ""

@@ -10,7 +10,15 @@ from pqrep.measure.metrics import METRICS
 COUNTER_COLUMNS = ("steps", "backups", "cpu_seconds", "memory_bytes")  # per run and checkpoint
 LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", *COUNTER_COLUMNS, "metric", "value")
 SUMMARY_COLUMNS = ("variant", "regime", "algo", "episode", "metric", "n", "mean", "std",
-                   "ci_low", "ci_high")
+                   "ci_low", "ci_high", "few_learned")
+# A share or mean taken over a learner's learned states counts only where it
+# has learned at least MIN_LEARNED of the states (mean over seeds): below
+# that, a handful of states decides it.  This replication's threshold (the
+# paper gives none): 1% is about 100 states of the paper's 10,000, where one
+# state moves an accuracy by one point.
+MIN_LEARNED = 0.01
+OVER_LEARNED = ("value_error", "value_error_v", "value_error_greedy", "value_error_signed",
+                "acc_optimal", "acc_semi", "acc_semi_at_least")
 LONG_METRICS = (*METRICS, "decreases")  # the rows of metrics.csv
 SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
@@ -106,4 +114,16 @@ def summary(long: pd.DataFrame, confidence: float = 0.95, resamples: int = 10_00
              "std": x.std(ddof=1) if x.size > 1 else np.nan,
              "ci_low": low, "ci_high": high}
             for (key, x), (low, high) in zip(groups, cis)]
-    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+    out = pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
+    out["few_learned"] = few_learned(out)
+    return out
+
+
+def few_learned(summary: pd.DataFrame) -> pd.Series:
+    """True on the rows of a measure over learned states (OVER_LEARNED) at a
+    checkpoint where the learner's mean share of learned states is below
+    MIN_LEARNED: marked in the tables, greyed in the figures, read by no rule."""
+    keys = ["variant", "regime", "algo", "episode"]
+    learned = summary[summary.metric == "pct_learned"].set_index(keys)["mean"]
+    share = pd.Series(learned.reindex(pd.MultiIndex.from_frame(summary[keys])).to_numpy(), index=summary.index)
+    return summary.metric.isin(OVER_LEARNED) & (share < MIN_LEARNED)

@@ -45,11 +45,12 @@ def variant_of(variants: pd.DataFrame, algo: str, reading: dict) -> str:
 
 
 def curves_of(cid: int, reading: dict, measures: dict) -> list[tuple[str, str]]:
-    """(regime, metric) of each curve claim `cid` reads (`reading`'s error measure for value_error)."""
+    """(regime, metric) of each curve claim `cid` reads (`reading`'s measures in the place of the
+    metrics they stand in for: its error measure for value_error, its semi-optimal test for acc_semi)."""
     claim = paper.CLAIMS[cid]
-    error = readings_judge.error_metric(reading, measures)
-    metrics = [SHARE] if set(claim.metrics) == {"decreases", "backups"} else claim.metrics
-    return [(regime, error if m == "value_error" else m) for regime in claim.regimes for m in metrics]
+    taken = readings_judge.measured_metrics(reading, measures)
+    metrics = [SHARE] if {"decreases", "backups"} <= set(claim.metrics) else claim.metrics
+    return [(regime, taken.get(m, m)) for regime in claim.regimes for m in metrics]
 
 
 def readings_data(table: pd.DataFrame, variants: pd.DataFrame, options: dict,

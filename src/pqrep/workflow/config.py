@@ -80,19 +80,20 @@ def validate(raw: dict) -> dict:
 
 
 def _check_claims(cfg, variants_):
-    """Each claim beyond the paper that a study declares names variants of
-    this config: a renamed variant stops here, with one line naming the claim."""
-    from pqrep.judge import beyond
+    """Each claim that a study declares names variants of this config: a
+    renamed variant stops here, with one line naming the claim."""
+    from pqrep.judge import claims
     tasks = [n for n, v in variants_.items() if v["task"].get("name", "robot") != "robot"]
     for cid, names in cfg["claims"].items():
         where = f"claims.{cid}"
-        if cid in (12, 13):
+        if cid in claims.TASK_IDS:
             if not tasks:
                 raise ConfigError(f"{where}: judges the standard tasks, and the config runs none")
             continue
-        if cid not in beyond.NAMES:
-            raise ConfigError(f"{where}: no claim {cid} beyond the paper (they are 7 to 13)")
-        key = beyond.NAMES[cid]
+        if cid not in claims.TOLD:
+            told = ", ".join(map(str, sorted(claims.TOLD)))
+            raise ConfigError(f"{where}: no claim {cid} that compares variants (they are {told}, 12 and 13)")
+        key = claims.TOLD[cid]
         given = names.get(key)
         if given is None:
             raise ConfigError(f"{where}.{key}: missing (the {key} the claim compares)")

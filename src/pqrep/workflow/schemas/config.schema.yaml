@@ -24,7 +24,7 @@ properties:
       max_steps: {type: integer, minimum: 1, default: 1000, description: "an episode is cut after this many steps"}
       dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
       slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
-      start: {enum: [states, ground], default: states, description: "start states: uniform over the non-terminal states (docs/method.md, The task), or robot and goal uniform on the 5 m x 5 m ground (docs/method.md, Readings)"}
+      start: {enum: [ground, states], default: ground, description: "start states: robot and goal uniform on the 5 m x 5 m ground, the paper's text (docs/method.md, The task), or uniform over the non-terminal states (docs/method.md, Readings)"}
   ground_truth:
     description: the ground truth of docs/method.md, Ground truth
     type: object
@@ -136,7 +136,7 @@ properties:
         type: object
         additionalProperties: {type: array, minItems: 1, items: {type: string}}
   claims:
-    description: "the claims beyond the paper that the config's studies judge (7 to 13), each with the variants it compares"
+    description: "the claims that compare variants of the config's studies (7 to 13 beyond the paper, 15 to 17 of the paper's other statements), each with the variants it compares"
     type: object
     default: {}
     additionalProperties:

@@ -38,7 +38,7 @@ def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: di
     held = readings_judge.held_by_reading(table, plan["readings"])
     k = int(held.idxmax())  # the first of those that hold the most
     reading, chosen = plan["readings"][k], plan["assignment"][k]
-    metric = readings_judge.error_metric(reading, plan["measures"])
+    metric = readings_judge.measured_metrics(reading, plan["measures"])
     s = readings_judge.reading_summary(readings_judge.by_setting(summary), chosen, metric)
     m = readings_judge.reading_summary(readings_judge.by_setting(long), chosen, metric)
     out_dir = Path(out_dir)
