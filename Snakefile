@@ -77,6 +77,7 @@ include: "workflow/rules/tasks.smk"
 include: "workflow/rules/readings.smk"
 include: "workflow/rules/explorer.smk"
 include: "workflow/rules/claims.smk"
+include: "workflow/rules/diagnosis.smk"
 include: "workflow/rules/article.smk"
 include: "workflow/rules/audit.smk"
 

@@ -14,7 +14,8 @@
 #   theta_bin          # degrees; paper: 1 degree (must divide 100)
 #   max_steps          # an episode is cut after this many steps
 #   slip               # probability of performing one of the other three actions (noise)
-#   start              # states: uniform over the non-terminal states; ground: robot and goal uniform on the ground (docs/method.md, Readings)
+#   start              # ground (the paper's "random location in a 5m x 5m playing ground"): robot and
+#                      # goal uniform on the ground; states: uniform over the non-terminal states (docs/method.md, Readings)
 # ground_truth:
 #   require_positive   # refuse a noise-free task with a non-terminal V* <= 0 (docs/method.md, Ground truth)
 # gamma                # discount rate, ground truth and learners (the paper gives none)
@@ -61,3 +62,6 @@ ablations:
     algos: [pq_sp, pq_tp]
     variants:
       switches: {}
+# claim 17 (docs/method.md, Claims): PQ's overshooting writes at each beta of the family above
+claims:
+  17: {variants: [beta_0.1, beta_0.33, beta_0.5]}

@@ -46,6 +46,7 @@ ablations:
       scale_x1: {}
       scale_x2: {task.d_bin: 12.5, task.theta_bin: 2.5, ground_truth.require_positive: false}
 claims:
+  17: {variants: [beta_0.1, beta_0.5]}
   7: {variant: baselines}
   8: {variant: baselines}
   9: {variant: slip_0.1}

@@ -68,7 +68,12 @@ def claim_8(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
         theirs = at_backups(ps_b, ps_e, pq_b)
         matched = ~np.isnan(theirs)
         if not matched.any():
-            parts.append(f"{regime}: the two curves share no backup count")
+            if pq_b[0] > ps_b[-1] and ps_e[-1] < pq_e[0]:  # psweep ends with fewer backups and a lower error
+                wins.append(0.0)
+                parts.append(f"{regime}: no shared backup count; psweep {100 * ps_e[-1]:.1f}% with "
+                             f"{ps_b[-1]:,.0f} backups, below PQ's {100 * pq_e[0]:.1f}% with {pq_b[0]:,.0f}")
+            else:
+                parts.append(f"{regime}: the two curves share no backup count")
             continue
         ahead = int((pq_e[matched] < theirs[matched]).sum())
         wins.append(ahead / int(matched.sum()))

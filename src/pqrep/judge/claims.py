@@ -84,7 +84,8 @@ def html(claims: pd.DataFrame, columns: Sequence[str] = COLUMNS) -> str:
     """The claims as an HTML table (a fragment), each verdict a coloured badge."""
     names = {"id": "#", "figure": "figure", "claim": "the paper claims", "episode": "episode",
              "measured": "we measured (mean [95% CI])", "verdict": "verdict", "rule": "rule",
-             "readings": "readings", "closest reading": "the reading closest to the paper"}
+             "readings": "readings", "closest reading": "the reading closest to the paper",
+             "sentence": "the paper's sentence", "fair": "why the rule is fair to it"}
     cell = 'style="border-bottom:1px solid #d0d7de;padding:4px 6px;vertical-align:top;text-align:left"'
     head = "".join(f"<th {cell}>{names[c]}</th>" for c in columns)
     rows = []
@@ -102,3 +103,36 @@ def html_page(claims: pd.DataFrame, title: str) -> str:
             f'<body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'
             f"<h1 style='font-size:18px'>{escape(title)}</h1>{html(claims, tuple(claims.columns))}"
             "</body></html>\n")
+
+
+SEEDS_COLUMNS = ("id", "claim", "seeds", "verdict", "measured", "paper's seeds", "verdict over them", "changed")
+
+
+def more_seeds(summary: pd.DataFrame, claims: pd.DataFrame, variant: str, states: dict) -> pd.DataFrame:
+    """The claims of PAPER_IDS judged on `variant`'s rows relabelled as the
+    paper variant's (its settings are the paper's, its seeds more), beside
+    their verdicts in `claims` (the paper's seeds)."""
+    rows = summary[summary.variant == variant].assign(variant=paper.PAPER)
+    if rows.empty:
+        raise ValueError(f"summary.csv has no rows of variant {variant!r} (more_seeds)")
+    n = int(rows[rows.metric == "pct_learned"]["n"].max())
+    paper_rows = summary[(summary.variant == paper.PAPER) & (summary.metric == "pct_learned")]
+    paper_n = int(paper_rows["n"].max()) if len(paper_rows) else ""
+    before = claims.set_index("id")
+    out = []
+    for cid in sorted(PAPER_IDS):
+        _, measured, verdict, _ = RECORDS[cid].judge(rows, {paper.PAPER: states.get(variant)}, {})
+        was = before.loc[cid, "verdict"] if cid in before.index else ""
+        out.append({"id": cid, "claim": RECORDS[cid].words, "seeds": n, "verdict": verdict, "measured": measured,
+                    "paper's seeds": paper_n, "verdict over them": was,
+                    "changed": bool(was) and was != verdict})
+    return pd.DataFrame(out, columns=list(SEEDS_COLUMNS))
+
+
+def seeds_markdown(table: pd.DataFrame) -> str:
+    lines = ["| # | the paper claims | verdict over the paper's seeds | verdict over more seeds | seeds | "
+             "measured over them | changed |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in table.to_dict("records"):
+        lines.append(f"| {r['id']} | {r['claim']} | {r['verdict over them']} | **{r['verdict']}** | {r['seeds']} | "
+                     f"{r['measured']} | {'yes' if r['changed'] else 'no'} |")
+    return "\n".join(lines) + "\n"

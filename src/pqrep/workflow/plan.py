@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 from pqrep import layout
 from pqrep.judge import targets as paper_targets
+from pqrep.judge.tasks import ROBOT
 from pqrep.layout import PAPER
 from pqrep.learners import registry
 from pqrep.learners.params import REGIMES, snapshot_episodes
@@ -219,9 +220,28 @@ class Plan:
         smoothness diagnostic)."""
         robot = [n for n in self.task_variants if self.variants[n]["family"] == ROBOT_TASKS]
         names = self.task_variants if robot else [PAPER, *self.task_variants]
-        return [{"variant": n, "label": "robot (paper)" if n in (PAPER, *robot) else n,
+        return [{"variant": n, "label": ROBOT if n in (PAPER, *robot) else n,
                  "task": self.variants[n]["task"], "beta": self.variants[n]["learners"]["pq"]["beta"]}
                 for n in names]
+
+    # --- more seeds and the diagnosis -------------------------------------------
+    @property
+    def more_seeds(self) -> str | None:
+        """The variant whose seeds judge the paper variant's claims again (config `more_seeds`)."""
+        return self.cfg.get("more_seeds")
+
+    def diagnosis_spec(self) -> dict:
+        """What the diagnosis of claims 2 and 3 reads: the paper variant's runs
+        of PQ and Q(λ) by (regime, algo), their seeds, the grid's states, and the
+        variants of the families outside the paper's text."""
+        run = self.paper_run
+        algos = [a for a in ("pq", "qlambda") if a in run["algos"]]
+        runs = {f"{r}/{a}": [self.source[Run(PAPER, r, a, k)].path() for k in run["seeds"]]
+                for r in run["regimes"] for a in algos}
+        outside = [v for f, spec in self.cfg["ablations"].items() if spec.get("outside_text")
+                   for v in spec["variants"]]
+        return {"runs": runs, "algos": algos, "regimes": list(run["regimes"]), "outside": outside,
+                "states": self.states[PAPER]}
 
     # --- the reading search -------------------------------------------------
     @functools.cached_property
@@ -250,7 +270,10 @@ class Plan:
     # --- the written replication (workflow/rules/article.smk) ---------------
     def written_tables(self) -> list[str]:
         """The tables the article's templates read."""
-        out = [layout.table_path(n) for n in ("claims.csv", "summary.csv")]
+        out = [layout.table_path(n) for n in ("claims.csv", "summary.csv", "diagnosis.csv", "both_learned.csv",
+                                               "diagnosis_outside.csv")]
+        if self.more_seeds:
+            out.append(layout.table_path("claims_seeds.csv"))
         if self.reading_plan:
             out += [layout.table_path(n) for n in ("readings.csv", "readings_summary.csv", "readings_shares.csv")]
         if self.task_variants:

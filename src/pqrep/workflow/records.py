@@ -242,6 +242,18 @@ def of(plan: object) -> dict[str, Record]:
                        "readings": [readings.outputs["summary"]] if readings else []}, anchor="csv",
                       shown={"csv": _shown("claims.rst", "Claims", {"table": "the same, as CSV"}),
                              "html": _shown("claims.rst", "Claims", {"table": "the paper's claims, with verdicts"})}))
+    diagnosis = plan.diagnosis_spec()
+    out.append(Record("diagnosis", "diagnosis.diagnosis",
+                      {**figure("diagnosis"), "table": tables("diagnosis.csv"), "both": tables("both_learned.csv"),
+                       "outside": tables("diagnosis_outside.csv"), "md": tables("diagnosis.md")},
+                      {"summary": summary, "truth": layout.truth_path(PAPER),
+                       "runs": [p for paths in diagnosis["runs"].values() for p in paths]},
+                      anchor="table", log_name="figures/diagnosis",
+                      shown={"png": _shown("diagnosis.rst", "Claims", {"table": "why Q(λ) learns so little"})}))
+    if plan.more_seeds:
+        out.append(Record("claims_seeds", "claims.more_seeds",
+                          {"csv": tables("claims_seeds.csv"), "md": tables("claims_seeds.md")},
+                          {"summary": summary, "claims": tables("claims.csv")}, anchor="csv"))
     # the written replication (workflow/rules/article.smk), from the tables it reads
     out.append(Record("article", "article.article",
                       {"article": layout.doc_path("article.md"), "html": layout.doc_path("article.html"),

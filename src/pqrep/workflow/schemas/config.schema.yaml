@@ -145,6 +145,7 @@ properties:
       properties:
         variant: {type: string}
         variants: {type: array, minItems: 2, uniqueItems: true, items: {type: string}}
+  more_seeds: {type: string, description: "a variant with the paper's settings and more seeds: the claims that read the paper variant are judged again over its seeds (results/tables/claims_seeds.csv)"}
   study: {type: string, description: "the name of the study this file's families and reading search belong to (default: the file's name)"}
   audit_rerun: {type: integer, minimum: 0, default: 2, description: "runs that `snakemake audit` recomputes from scratch"}
   ablations:
@@ -163,6 +164,10 @@ properties:
           description: "draw the family's comparison figures and table (the reading search's run settings: no)"
           type: boolean
           default: true
+        outside_text:
+          description: "its variants depart from the paper's text on purpose (a diagnosis): labelled so in the figures and the diagnosis table"
+          type: boolean
+          default: false
         algos:
           type: array
           minItems: 1

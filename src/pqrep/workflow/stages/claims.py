@@ -25,3 +25,15 @@ def claims(summary_path: str, states: dict[str, int], declared: dict, out: Simpl
     artefacts.save_text(out.html, paper_claims.html_page(table, "The paper's claims beside what this replication measured"))
     landing = ("id", "claim", "verdict", "measured") + (("readings",) if readings is not None else ())
     artefacts.save_text(out.landing, paper_claims.html(table, landing))
+
+
+def more_seeds(summary_path: str, claims_path: str, variant: str, states: dict[str, int],
+               out: SimpleNamespace) -> None:
+    """The claims that read the paper variant alone (judge.claims.PAPER_IDS),
+    judged again on the rows of `variant` (the paper's settings, more
+    seeds), beside the verdicts over the paper's seeds: `out.csv`, `out.md`."""
+    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    claims = artefacts.load_csv(claims_path, paper_claims.COLUMNS)
+    table = paper_claims.more_seeds(summary, claims, variant, states)
+    artefacts.save_csv(out.csv, table)
+    artefacts.save_text(out.md, paper_claims.seeds_markdown(table))
