@@ -34,7 +34,8 @@ def by_curve(frame: pd.DataFrame, variants: Iterable[str], regimes: Iterable[str
     return {key: r for key, r in _rows_of(frame, variants, regimes).groupby(CURVE_KEYS, sort=False)}
 
 
-SUMMARY_ARRAYS = ("episode", "mean", "ci_low", "ci_high")
+SUMMARY_ARRAYS = ("episode", "mean", "ci_low", "ci_high", "few_learned")
+FEW_LEARNED = "hollow grey: too few states learned to count (read by no rule)"
 
 
 def summary_curves(frame: pd.DataFrame, variants: Iterable[str], regimes: Iterable[str]) -> dict[tuple, dict[str, np.ndarray]]:
@@ -44,7 +45,9 @@ def summary_curves(frame: pd.DataFrame, variants: Iterable[str], regimes: Iterab
     filtering the table for each, or grouping it into frames, cost seconds."""
     rows = _rows_of(frame, variants, regimes).sort_values(CURVE_KEYS + ["episode"], kind="mergesort")
     keys = list(zip(*(rows[c].tolist() for c in CURVE_KEYS)))
-    columns = {c: rows[c].to_numpy() for c in SUMMARY_ARRAYS}
+    flags = rows["few_learned"].astype(str).eq("True") if "few_learned" in rows else np.zeros(len(rows), bool)
+    columns = {c: rows[c].to_numpy() for c in SUMMARY_ARRAYS if c != "few_learned"}
+    columns["few_learned"] = np.asarray(flags, dtype=bool)
     starts = [i for i in range(len(keys)) if i == 0 or keys[i] != keys[i - 1]]
     return {keys[a]: {c: v[a:b] for c, v in columns.items()} for a, b in zip(starts, starts[1:] + [len(keys)])}
 
@@ -58,9 +61,11 @@ def summary_of(summary: dict[tuple, dict[str, np.ndarray]], variant: str, regime
 
 
 def curve(ax: Axes, summary: dict[tuple, dict[str, np.ndarray]], long: dict[tuple, pd.DataFrame], variant: str, regime: str, algo: str,
-          metric: str, label: str, color: str, linestyle: str = "-") -> None:
+          metric: str, label: str, color: str, linestyle: str = "-") -> bool:
     """Mean over seeds, its confidence band, and each seed faintly; `summary`
-    as summary_curves gives it, `long` as by_curve."""
+    as summary_curves gives it, `long` as by_curve.  A checkpoint where the
+    learner has learned too few states for the metric to count (few_learned)
+    is drawn hollow and grey; True if there is one."""
     s = summary_of(summary, variant, regime, algo, metric)
     k = scale_of(metric)
     runs = long.get((variant, regime, algo, metric))
@@ -70,7 +75,12 @@ def curve(ax: Axes, summary: dict[tuple, dict[str, np.ndarray]], long: dict[tupl
     ax.fill_between(s["episode"], k * s["ci_low"], k * s["ci_high"], color=color, alpha=0.2, lw=0)
     ax.plot(s["episode"], k * s["mean"], color=color, linestyle=linestyle, marker="o", ms=3, lw=1.5,
             label=label)
+    few = s["few_learned"]
+    if few.any():
+        ax.plot(s["episode"][few], k * s["mean"][few], ls="none", marker="o", ms=6, mfc="white", mec="0.55",
+                mew=1.2, zorder=6)
     span_episodes(ax, s["episode"])
+    return bool(few.any())
 
 
 def many_curves(ax: Axes, lines: list[tuple], lw: float = 1.0) -> None:
@@ -104,17 +114,21 @@ def curves_figure(summary: pd.DataFrame, long: pd.DataFrame, variant: str, regim
     fig, ax = subplots(figsize=(7.2, 3.8))
     summary, long = summary_curves(summary, [variant], [regime]), by_curve(long, [variant], [regime])
     styles = ["-", "--", ":", "-."]
+    few = False
     for m, metric in enumerate(metrics):
         for algo in algos:
             label = learner_label(algo)
             if len(metrics) > 1:
                 label += ", " + ("optimal" if metric == "acc_optimal" else
                                  "semi-optimal" if metric == "acc_semi" else metric)
-            curve(ax, summary, long, variant, regime, algo, metric, label,
-                  learner_colour(algo), styles[m % len(styles)])
+            few |= curve(ax, summary, long, variant, regime, algo, metric, label,
+                         learner_colour(algo), styles[m % len(styles)])
     log2_episodes(ax, ticks=checkpoints(summary))
     ax.set_ylabel(METRIC_LABELS.get(metrics[0], metrics[0]))
     curves = ax.get_legend_handles_labels()
+    if few:
+        curves[0].append(Line2D([], [], ls="none", marker="o", ms=6, mfc="white", mec="0.55", mew=1.2))
+        curves[1].append(FEW_LEARNED)
     marks = paper_marks(ax, marks or [])
     from_zero(ax, metrics[0])
     ax.set_title(title, fontsize=10)
