@@ -30,7 +30,7 @@ def test_metrics_hand_case():
     errs_all = errs + [1.0, 1.0, 1.0, 1.0]  # state 2: all four Q* > 0, Qh = 0
     assert m["value_error_all"] == pytest.approx(np.mean(errs_all), abs=1e-15)
     assert m["acc_optimal"] == 0.5  # state 1 only
-    assert m["acc_semi"] == 0.5
+    assert m["acc_semi"] == 0.5 and m["acc_semi_at_least"] == 0.5  # state 0's 50 is below 90% of 100
     # docs/method.md, "Readings": V of the learned states (50 vs 100, 150 vs 200), and Q at the
     # greedy action (state 0: fwd60, 50 vs 50; state 1: fwd30, 150 vs 200)
     assert m["value_error_v"] == pytest.approx((50 / 100 + 50 / 200) / 2, abs=1e-15)
@@ -52,14 +52,121 @@ def test_optimal_within_its_tolerance():
     Q_true = np.array([[1.0, 1.0 - OPTIMAL_TOL, 0.0, 0.0], [1.0, 1.0 - 2 * OPTIMAL_TOL, 0.0, 0.0]])
     Qh = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]])  # greedy: fwd60 in both
     m = metrics(Qh, Q_true, Q_true.max(axis=1), np.zeros(2, dtype=bool))
-    assert m["acc_optimal"] == 0.5 and m["acc_semi"] == 1.0
+    assert m["acc_optimal"] == 0.5 and m["acc_semi"] == 1.0 and m["acc_semi_at_least"] == 1.0
 
 
 def test_semi_optimal_threshold():
     Qh, Q_true, V_true, terminal = hand_case()
-    Qh[0] = [0.0, 0.0, 0.0, 1.0]  # greedy right: Q* 95 >= 0.9 * 100, not optimal
+    Qh[0] = [0.0, 0.0, 0.0, 1.0]  # greedy right: Q* 95 > 0.9 * 100, not optimal
     m = metrics(Qh, Q_true, V_true, terminal)
-    assert m["acc_optimal"] == 0.5 and m["acc_semi"] == 1.0
+    assert m["acc_optimal"] == 0.5 and m["acc_semi"] == 1.0 and m["acc_semi_at_least"] == 1.0
+
+
+@pytest.mark.parametrize("above, strict, at_least", [
+    (0.0, 0.5, 1.0),  # exactly 90% of V*: the paper's "exceeded" does not count it
+    (0.5e-9, 0.5, 1.0),  # above by less than the tolerance: still a tie
+    (2e-9, 1.0, 1.0),
+    (-0.5e-9, 0.5, 1.0),
+    (-2e-9, 0.5, 0.5),
+])
+def test_semi_optimal_strictly_above_90_percent_or_at_least(above, strict, at_least):
+    """State 0's greedy action is worth 900 + `above` of V* 1000; state 1's
+    greedy action is optimal."""
+    Q_true = np.array([[1000.0, 900.0 + above, 0.0, 0.0], [1000.0, 0.0, 0.0, 0.0]])
+    Qh = np.array([[0.0, 1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]])
+    m = metrics(Qh, Q_true, Q_true.max(axis=1), np.zeros(2, dtype=bool))
+    assert (m["acc_optimal"], m["acc_semi"], m["acc_semi_at_least"]) == (0.5, strict, at_least)
+
+
+def test_a_learned_state_without_positive_optimum_is_optimal_yet_not_strictly_semi_optimal():
+    """V* = 0: the optimal action's 0 does not exceed 90% of 0 (counted
+    at least 90%); V* = -10: -10 is below -9 under both readings."""
+    Q_true = np.array([[0.0, -1000.0, -1000.0, -1000.0], [-10.0, -1000.0, -1000.0, -1000.0]])
+    Qh = np.array([[1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]])  # both learned, both greedy-optimal
+    m = metrics(Qh, Q_true, Q_true.max(axis=1), np.zeros(2, dtype=bool))
+    assert (m["acc_optimal"], m["acc_semi"], m["acc_semi_at_least"]) == (1.0, 0.0, 0.5)
+
+
+def sign_case():
+    """Two states and a terminal one; Q* and Q by hand. State 0's greedy
+    fwd60 is worth 90 = 0.9 V* exactly."""
+    Q_true = np.array([[100.0, 90.0, -1000.0, 50.0],
+                       [200.0, 20.0, -1000.0, -1000.0],
+                       [0.0, 0.0, 0.0, 0.0]])
+    Qh = np.array([[80.0, 99.0, 10.0, 50.0],
+                   [250.0, 10.0, -20.0, 0.0],
+                   [500.0, 0.0, 0.0, 0.0]])  # terminal: measured nowhere
+    return Qh, Q_true, Q_true.max(axis=1), np.array([False, False, True])
+
+
+def test_signs_and_map_by_hand():
+    m = metrics(*sign_case())
+    assert m["pct_learned"] == 1.0 and m["acc_optimal"] == 0.5
+    assert m["acc_semi"] == 0.5 and m["acc_semi_at_least"] == 1.0  # state 0: 90 is not above 90
+    # pairs with Q* > 0: (0: 80/100, 99/90, 50/50), (1: 250/200, 10/20)
+    assert m["value_error"] == pytest.approx(0.21, abs=1e-15)  # (0.2 + 0.1 + 0 + 0.25 + 0.5) / 5
+    assert m["value_error_signed"] == pytest.approx(-0.07, abs=1e-15)  # (-0.2 + 0.1 + 0 + 0.25 - 0.5) / 5
+    assert m["above_optimum"] == 0.4  # 99 > 90 and 250 > 200; 50 = 50 is not above
+    # failing pairs (0, left) 10, (1, left) -20, (1, right) 0: one above 0, one below, one at 0
+    assert m["failed_positive"] == 1 / 3 and m["failed_negative"] == 1 / 3
+    # gray / 255 with M = 200: Q (0.4, 0.495, 0.05, 0.25 | 1 (250 clipped), 0.05, 0, 0),
+    # Q* (0.5, 0.45, 0, 0.25 | 1, 0.1, 0, 0): gaps 0.1 + 0.045 + 0.05 + 0.05 over 8 pairs
+    assert m["map_error"] == pytest.approx(0.030625, abs=1e-15)
+
+
+def test_nothing_learned_leaves_the_pair_measures_defined():
+    Qh, Q_true, V_true, terminal = sign_case()
+    m = metrics(np.zeros_like(Qh), Q_true, V_true, terminal)
+    assert all(math.isnan(m[k]) for k in ("acc_semi", "acc_semi_at_least", "value_error_signed"))
+    assert m["above_optimum"] == 0.0 and m["failed_positive"] == 0.0 and m["failed_negative"] == 0.0
+    # every gap is Q*'s gray: (0.5 + 0.45 + 0 + 0.25 + 1 + 0.1 + 0 + 0) / 8
+    assert m["map_error"] == pytest.approx(0.2875, abs=1e-15)
+    # black where Q* > 0, white where Q* fails: Q*'s grays, and 1 for each of the three failing pairs
+    swapped = np.where(Q_true > 0, -1.0, 200.0)
+    assert metrics(swapped, Q_true, V_true, terminal)["map_error"] == pytest.approx(
+        (0.5 + 0.45 + 0.25 + 1 + 0.1 + 3) / 8, abs=1e-15)
+    # opposite maps: white where Q* is black (M = 200) and black where it is white
+    two = np.array([[200.0, -1000.0, 0.0, 0.0]])
+    assert metrics(200.0 - two, two, two.max(axis=1), np.zeros(1, dtype=bool))["map_error"] == 1.0
+
+
+def test_no_failing_pair_or_no_positive_optimum_gives_nan():
+    Qh, Q_true, V_true, terminal = sign_case()
+    Q_true = np.abs(Q_true)  # no failing pair
+    m = metrics(Qh, Q_true, Q_true.max(axis=1), terminal)
+    assert math.isnan(m["failed_positive"]) and math.isnan(m["failed_negative"])
+    assert not math.isnan(m["above_optimum"])
+    Q_true = -np.abs(Q_true)  # no Q* > 0: nothing to scale the maps to, no optimum to be above
+    m = metrics(Qh, Q_true, Q_true.max(axis=1), terminal)
+    assert math.isnan(m["above_optimum"]) and math.isnan(m["map_error"]) and math.isnan(m["value_error_signed"])
+    assert m["failed_positive"] == 0.75  # every pair fails; Q > 0 at 80, 99, 10, 50, 250, 10: 6 of 8
+
+
+def test_above_optimum_within_its_relative_tolerance():
+    """Q may lie 1e-9 x max(1, Q*) above Q*: 1e-9 above 0.5, 1e-7 above 100."""
+    Q_true = np.array([[0.5, 100.0, 100.0, 0.5]])
+    Qh = np.array([[0.5 + 1e-9, 100.0 + 1e-7, 100.0 + 2e-7, 0.5 + 2e-9]])
+    assert metrics(Qh, Q_true, Q_true.max(axis=1), np.zeros(1, dtype=bool))["above_optimum"] == 0.5
+
+
+def test_on_the_paper_grid_strictly_semi_optimal_is_optimal(paper_task, paper_truth):
+    """Reward only at an episode's end and gamma 0.9: every positive Q* is
+    1000 x 0.9^k, so a non-optimal action is worth at most 0.9 V*, and in
+    nearly half the states one is worth exactly that. Under the paper's
+    strict "exceeded 90%" the semi-optimal actions are the optimal ones;
+    at least 90% adds those ties."""
+    Q, V = paper_truth["Q"][~paper_task.terminal], paper_truth["V"][~paper_task.terminal]
+    assert len(V) == 9964 and V.min() > 0
+    optimal = Q >= V[:, None] - 1e-9
+    tie = ~optimal & (np.abs(Q - 0.9 * V[:, None]) <= 1e-9)
+    assert tie.any(axis=1).sum() == 4734  # 47.5% of the states
+    assert not (~optimal & (Q > 0.9 * V[:, None] + 1e-9)).any()  # none strictly semi-optimal
+    # a table whose greedy action is the best non-optimal one: never optimal, at least 90% where tied
+    second = np.where(paper_truth["Q"] >= paper_truth["V"][:, None] - 1e-9, -1.0, paper_truth["Q"])
+    m = metrics(second, paper_truth["Q"], paper_truth["V"], paper_task.terminal)
+    learned = (~optimal & (Q > 0)).any(axis=1).sum()
+    assert m["acc_optimal"] == 0.0 and m["acc_semi"] == 0.0
+    assert m["acc_semi_at_least"] == 4734 / learned
 
 
 def test_ties_go_to_the_lowest_action():
@@ -84,7 +191,8 @@ def test_ground_truth_scores_perfectly(paper_task, paper_truth):
     m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal, table)
     assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
                  "acc_optimal": 1.0, "acc_semi": 1.0, "value_error_v": 0.0, "value_error_greedy": 0.0,
-                 "return_gap": pytest.approx(0.0, abs=1e-12)}
+                 "return_gap": pytest.approx(0.0, abs=1e-12), "acc_semi_at_least": 1.0, "value_error_signed": 0.0,
+                 "above_optimum": 0.0, "failed_positive": 0.0, "failed_negative": 1.0, "map_error": 0.0}
     # an unlearned table's greedy policy (always fwd30) is far from the optimum
     unlearned = metrics(np.zeros_like(paper_truth["Q"]), paper_truth["Q"], paper_truth["V"],
                         paper_task.terminal, table)
@@ -98,19 +206,33 @@ def loop_metrics(Qh, Q_true, V_true, terminal):
     nonterminal = [s for s in range(S) if not terminal[s]]
     learned = [s for s in nonterminal if max(Qh[s]) > 0]
     greedy = {s: min(a for a in range(A) if Qh[s][a] == max(Qh[s])) for s in range(S)}  # ties: lowest
-    errors, errors_all, v_errors, greedy_errors = [], [], [], []
-    optimal = semi = 0
+    errors, errors_all, v_errors, greedy_errors, signed = [], [], [], [], []
+    optimal = semi = at_least = 0
+    above = positive = failing = promoted = kept = 0
+    top = max((Q_true[s][a] for s in nonterminal for a in range(A)), default=0.0)
+    gaps = []
     for s in nonterminal:
         for a in range(A):
             if Q_true[s][a] > 0:
                 e = abs(Qh[s][a] - Q_true[s][a]) / Q_true[s][a]
                 errors_all.append(e)
+                positive += 1
+                above += Qh[s][a] > Q_true[s][a] + 1e-9 * max(1.0, Q_true[s][a])
                 if s in learned:
                     errors.append(e)
+                    signed.append((Qh[s][a] - Q_true[s][a]) / Q_true[s][a])
+            if Q_true[s][a] < 0:
+                failing += 1
+                promoted += Qh[s][a] > 0
+                kept += Qh[s][a] < 0
+            if top > 0:
+                gray = [255 * min(max(q / top, 0.0), 1.0) for q in (Qh[s][a], Q_true[s][a])]
+                gaps.append(abs(gray[0] - gray[1]) / 255)
     for s in learned:
         chosen = Q_true[s][greedy[s]]
         optimal += chosen >= V_true[s] - 1e-9
-        semi += chosen >= 0.9 * V_true[s]
+        semi += chosen > 0.9 * V_true[s] + 1e-9
+        at_least += chosen >= 0.9 * V_true[s] - 1e-9
         if V_true[s] > 0:
             v_errors.append(abs(max(Qh[s]) - V_true[s]) / V_true[s])
         if chosen > 0:
@@ -119,9 +241,14 @@ def loop_metrics(Qh, Q_true, V_true, terminal):
     def mean(x):
         return sum(x) / len(x) if x else math.nan
     n = len(learned)
+    def share(count, of):
+        return count / of if of else math.nan
     return {"pct_learned": n / len(nonterminal), "value_error": mean(errors), "value_error_all": mean(errors_all),
-            "acc_optimal": optimal / n if n else math.nan, "acc_semi": semi / n if n else math.nan,
-            "value_error_v": mean(v_errors), "value_error_greedy": mean(greedy_errors)}
+            "acc_optimal": share(optimal, n), "acc_semi": share(semi, n), "acc_semi_at_least": share(at_least, n),
+            "value_error_v": mean(v_errors), "value_error_greedy": mean(greedy_errors),
+            "value_error_signed": mean(signed), "above_optimum": share(above, positive),
+            "failed_positive": share(promoted, failing), "failed_negative": share(kept, failing),
+            "map_error": mean(gaps)}
 
 
 def test_snapshots_measured_as_the_loops_measure_them():
@@ -139,7 +266,8 @@ def test_snapshots_measured_as_the_loops_measure_them():
     terminal[[0, 17]] = True
     noisy = Q_true + rng.normal(0, 100, (S, A))
     tied = np.round(noisy / 200) * 200  # many ties between actions
-    Q = np.stack([np.zeros((S, A)), noisy, tied, Q_true, -np.abs(noisy)])
+    wild = Q_true + rng.normal(0, 1000, (S, A))  # failing pairs promoted above 0 too
+    Q = np.stack([np.zeros((S, A)), noisy, tied, Q_true, -np.abs(noisy), wild])
     together = snapshot_metrics(Q, Q_true, V_true, terminal)
     assert all(math.isnan(x) for x in together["return_gap"])  # no return table given
     for k in range(len(Q)):
@@ -150,6 +278,32 @@ def test_snapshots_measured_as_the_loops_measure_them():
             {**expected, "return_gap": math.nan}, abs=1e-12, nan_ok=True)
     assert 0 < together["pct_learned"][1] < 1 and together["acc_optimal"][3] == 1.0
     assert math.isnan(together["value_error"][4])  # nothing learned: every value negative
+    # the noisy tables' greedy actions fall on every side of 90% of V*: the readings differ
+    assert together["acc_semi"][1] < together["acc_semi_at_least"][1]
+    assert 0 < together["above_optimum"][1] < 1 and together["failed_negative"][1] == 1.0
+    assert 0 < together["failed_positive"][5] < 1 and 0 < together["failed_negative"][5] < 1
+
+
+def test_optimal_then_strictly_semi_then_at_least_semi_on_random_tables():
+    """Where V* > 2e-8, an optimal action (>= V* - 1e-9) exceeds 0.9 V* + 1e-9,
+    and exceeding it is at least 0.9 V* - 1e-9: acc_optimal <= acc_semi <=
+    acc_semi_at_least, on tables with many exact ties at 0.9 V*."""
+    from pqrep.measure.metrics import snapshot_metrics
+    rng = np.random.default_rng(5)
+    S, A = 200, 4
+    strict_gap = at_least_gap = False
+    for _ in range(20):
+        Q_true = rng.choice([-1000.0, 0.0, 729.0, 810.0, 900.0, 950.0, 1000.0], (S, A))
+        Q_true[:, rng.integers(0, A)] = rng.choice([900.0, 1000.0])  # V* > 0 everywhere
+        V_true = Q_true.max(axis=1)
+        terminal = rng.random(S) < 0.05
+        Q = np.stack([Q_true + rng.normal(0, scale, (S, A)) for scale in (1.0, 30.0, 100.0, 1000.0)])
+        m = snapshot_metrics(Q, Q_true, V_true, terminal)
+        for k in range(len(Q)):
+            assert m["acc_optimal"][k] <= m["acc_semi"][k] <= m["acc_semi_at_least"][k], k
+            strict_gap |= m["acc_optimal"][k] < m["acc_semi"][k]
+            at_least_gap |= m["acc_semi"][k] < m["acc_semi_at_least"][k]
+    assert strict_gap and at_least_gap  # neither inequality is an equality on every table
 
 
 def test_run_rows_one_per_checkpoint_counters_then_metrics():

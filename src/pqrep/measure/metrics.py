@@ -4,9 +4,10 @@ import numpy as np
 from pqrep.tasks.interface import read_only
 
 METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
-           "value_error_v", "value_error_greedy", "return_gap")
+           "value_error_v", "value_error_greedy", "return_gap", "acc_semi_at_least", "value_error_signed",
+           "above_optimum", "failed_positive", "failed_negative", "map_error")
 OPTIMAL_TOL = 1e-9
-SEMI_OPTIMAL = 0.9  # semi-optimal: Q* of the chosen action >= 90% of V*
+SEMI_OPTIMAL = 0.9  # semi-optimal (paper): Q* of the chosen action "exceeded 90%" of V*
 
 
 def _means(samples):
@@ -28,9 +29,12 @@ def snapshot_metrics(Q: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, term
     N = ~terminal
     V_hat = Q.max(axis=2)
     learned = N & (V_hat > 0)  # [K, S]: V(s) > 0
+    flat = Q.reshape(K, S * A)
     pairs = np.flatnonzero((N[:, None] & (Q_true > 0)).ravel())  # (s, a) with Q* > 0, s in N
     qt = Q_true.ravel()[pairs]
-    errors = np.abs(Q.reshape(K, S * A)[:, pairs] - qt) / qt  # [K, pairs]
+    signed = (flat[:, pairs] - qt) / qt  # [K, pairs]
+    errors = np.abs(signed)
+    in_learned = learned[:, pairs // A]
     a_hat = Q.argmax(axis=2)  # ties to the lowest index
     q_chosen = np.take_along_axis(Q_true[None], a_hat[:, :, None], axis=2)[:, :, 0]  # Q*(s, a_hat)
     n_learned, n_states = learned.sum(axis=1), int(N.sum())
@@ -39,16 +43,41 @@ def snapshot_metrics(Q: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, term
     v_rel = np.abs(V_hat - V_true) / np.where(V_true > 0, V_true, np.nan)
     q_hat = np.take_along_axis(Q, a_hat[:, :, None], axis=2)[:, :, 0]  # Q(s, a_hat)
     greedy_rel = np.abs(q_hat - q_chosen) / np.where(q_chosen > 0, q_chosen, np.nan)
+    # the failing pairs (Q* < 0: in the robot task, the actions that lose sight of the goal)
+    failing = flat[:, np.flatnonzero((N[:, None] & (Q_true < 0)).ravel())]
     return {
         "pct_learned": [n / n_states for n in n_learned.tolist()],
-        "value_error": _means(e[m] for e, m in zip(errors, learned[:, pairs // A])),
+        "value_error": _means(e[m] for e, m in zip(errors, in_learned)),
         "value_error_all": _means(errors),
         "acc_optimal": _shares(learned & (q_chosen >= V_true - OPTIMAL_TOL), n_learned),
-        "acc_semi": _shares(learned & (q_chosen >= SEMI_OPTIMAL * V_true), n_learned),
+        # fig. 7: "exceeded 90%", strictly; at-least, the rule's other reading
+        "acc_semi": _shares(learned & (q_chosen > SEMI_OPTIMAL * V_true + OPTIMAL_TOL), n_learned),
         "value_error_v": _means(v[m] for v, m in zip(v_rel, learned & (V_true > 0))),
         "value_error_greedy": _means(g[m] for g, m in zip(greedy_rel, learned & (q_chosen > 0))),
         "return_gap": [return_gap(a, table) if table else float("nan") for a in a_hat],
+        "acc_semi_at_least": _shares(learned & (q_chosen >= SEMI_OPTIMAL * V_true - OPTIMAL_TOL), n_learned),
+        "value_error_signed": _means(e[m] for e, m in zip(signed, in_learned)),
+        "above_optimum": _shares(flat[:, pairs] > qt + OPTIMAL_TOL * np.maximum(1.0, qt), [pairs.size] * K),
+        "failed_positive": _shares(failing > 0, [failing.shape[1]] * K),
+        "failed_negative": _shares(failing < 0, [failing.shape[1]] * K),
+        "map_error": map_error(Q[:, N], Q_true[N]),
     }
+
+
+def map_error(Q: np.ndarray, Q_true: np.ndarray) -> list[float]:
+    """Fig. 6's gray maps compared, per snapshot (Q: [K, states, A] and
+    Q_true: [states, A], the non-terminal states): each value as gray
+    g(q) = 255 clip(q / M, 0, 1), M the largest Q*, and the mean over the
+    pairs of |g(Q) - g(Q*)| / 255; 0 for identical maps, 1 for opposite
+    ones.  Unlike the figure, M is the ground truth's alone (the figure
+    takes the largest value of all maps it draws) and gray is not rounded
+    to whole levels.  NaN when no Q* is positive (no scale)."""
+    M = float(Q_true.max()) if Q_true.size else 0.0
+    if M <= 0:
+        return [float("nan")] * len(Q)
+    gray = np.clip(Q / M, 0.0, 1.0)  # g / 255
+    gap = np.abs(gray - np.clip(Q_true / M, 0.0, 1.0)).reshape(len(Q), -1)  # state-then-action order
+    return _means(gap)
 
 
 # --- the greedy policy's return ------------------------------------
@@ -112,7 +141,8 @@ def _stochastic_return(policy, table):
 def metrics(Qh: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, terminal: np.ndarray,
             table: dict | None = None) -> dict[str, float]:
     """pct_learned, value errors (figs. 5, 9), decision accuracies (figs. 7,
-    10) and the greedy policy's return gap of one Q table."""
+    10), the greedy policy's return gap, the pairs above their optimum, the
+    failing pairs' signs and the value map's error (fig. 6) of one Q table."""
     return {name: values[0]
             for name, values in snapshot_metrics(Qh[None], Q_true, V_true, terminal, table).items()}
 
