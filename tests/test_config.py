@@ -142,6 +142,15 @@ def test_the_options_of_a_reading_search_are_named_by_text():
     assert problem({"readings": [1]}) == "readings: [1] is not of type 'object'"
 
 
+def test_a_measure_of_the_search_names_any_metric():
+    """readings.measures: every metric a run's table holds (the schema's metric list)."""
+    spec = {"decisions": {"gamma": {"0.9": {"gamma": 0.9}}},
+            "measures": {"semi": {"strict": "acc_semi", "at_least": "acc_semi_at_least"}}}
+    assert config.validate({"readings": spec})["readings"]["measures"] == spec["measures"]
+    assert problem({"readings": {**spec, "measures": {"semi": {"x": "acc_semi_max"}}}}).startswith(
+        "readings.measures.semi.x: 'acc_semi_max' is not one of ['pct_learned', ")
+
+
 # what a run depends on, and the reading search's families
 
 def test_a_run_setting_is_what_a_run_depends_on():

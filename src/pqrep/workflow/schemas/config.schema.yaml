@@ -127,7 +127,7 @@ properties:
         additionalProperties: {type: object, additionalProperties: {type: object}}
       measures:
         type: object
-        additionalProperties: {type: object, additionalProperties: {enum: [value_error, value_error_v, value_error_greedy, value_error_all]}}
+        additionalProperties: {type: object, additionalProperties: {$ref: "#/$defs/metric"}}
       exclude:
         type: array
         items: {type: object}
