@@ -50,7 +50,7 @@ def snapshot_metrics(Q: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, term
         "value_error": _means(e[m] for e, m in zip(errors, in_learned)),
         "value_error_all": _means(errors),
         "acc_optimal": _shares(learned & (q_chosen >= V_true - OPTIMAL_TOL), n_learned),
-        # fig. 7: "exceeded 90%", strictly; at-least, the rule's other reading
+        # figs. 7, 10: "exceeded 90%", strictly (acc_semi_at_least: the rule read as >= 90%)
         "acc_semi": _shares(learned & (q_chosen > SEMI_OPTIMAL * V_true + OPTIMAL_TOL), n_learned),
         "value_error_v": _means(v[m] for v, m in zip(v_rel, learned & (V_true > 0))),
         "value_error_greedy": _means(g[m] for g, m in zip(greedy_rel, learned & (q_chosen > 0))),
