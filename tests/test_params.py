@@ -167,6 +167,19 @@ def test_a_bad_regime_is_one_line_naming_the_field(regime, eps, explore, message
     assert str(e.value) == message
 
 
+@pytest.mark.parametrize("teacher, error, message", [
+    ("oracle", 0, "teacher: 'oracle' is not one of ['optimal', 'random']"),
+    ("optimal", 1.5, "teacher_error: 1.5 is greater than the maximum of 1"),
+    ("optimal", -0.1, "teacher_error: -0.1 is less than the minimum of 0"),
+])
+def test_a_bad_teacher_is_one_line_naming_the_field_and_self_learning_has_none(teacher, error, message):
+    with pytest.raises(params.ParamError) as e:
+        params.regime_params("directed", 0.4, "others", teacher, error)
+    assert str(e.value) == message
+    assert params.regime_params("self", 0.8, "others", teacher, error) == (0, 0.8)  # ignored
+    assert params.regime_params("directed", 0.4, "others", "random", 1) == (1, 0.4)
+
+
 def test_checkpoints_must_increase_pair_by_pair():
     assert params.checkpoints((10, 20, 40)) == [10, 20, 40]
     with pytest.raises(params.ParamError) as e:

@@ -57,14 +57,17 @@ def learner_params(algo: str, given: dict) -> dict:
     return {**p, **given, **fixed}
 
 
-def regime_params(regime: str, epsilon: float, explore: str = "others") -> tuple[int, float]:
+def regime_params(regime: str, epsilon: float, explore: str = "others", teacher: str = "optimal",
+                  teacher_error: float = 0.0) -> tuple[int, float]:
     """(regime code of learners.common, epsilon), checked against the
-    schema's block of the regime; explore "any" sets the code's EXPLORE_ANY
-    flag (2)."""
+    schema's block of the regime (the teacher's options only where the block
+    has them: the directed regime's; the self regime ignores them); explore
+    "any" sets the code's EXPLORE_ANY flag (2)."""
     if regime not in REGIMES:
         raise ParamError(f"unknown regime {regime!r}; known: {', '.join(REGIMES)}")
-    problem = _problem(config_schema()["regimes"]["properties"][regime],
-                       {"epsilon": epsilon, "explore": explore}, f"regime {regime!r}")
+    block = config_schema()["regimes"]["properties"][regime]
+    given = {"epsilon": epsilon, "explore": explore, "teacher": teacher, "teacher_error": teacher_error}
+    problem = _problem(block, {k: v for k, v in given.items() if k in block["properties"]}, f"regime {regime!r}")
     if problem:
         raise ParamError(problem)
     return REGIMES.index(regime) + 2 * (explore == "any"), float(epsilon)

@@ -7,6 +7,7 @@ import numpy as np
 
 from pqrep.learners import learner_class, params
 from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS, STEPS, no_script
+from pqrep.learners.teacher import teacher_actions
 from pqrep.tasks.task import Task
 
 PROGRESS_CHUNK = 256  # episodes between progress reports
@@ -18,27 +19,28 @@ def make_learner(algo: str, task: Task, learner_params: dict) -> object:
 
 def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dict, regime: str,
         epsilon: float, seed: int, checkpoints: list[int], progress: Callable | None = None,
-        explore: str = "others") -> dict[str, np.ndarray]:
+        explore: str = "others", teacher: str = "optimal", teacher_error: float = 0.0) -> dict[str, np.ndarray]:
     """Run `algo` for max(checkpoints) episodes; snapshot Q at each checkpoint.
 
-    `truth` supplies the teacher's pi* (directed regime) and the mask Q* > 0,
+    `truth` supplies the teacher's pi* (directed regime; `teacher` and
+    `teacher_error` make it wrong, learners.teacher) and the mask Q* > 0,
     used only to count `decreases`; the learner never reads Q*.
     `progress(episode, total, counters)` is called every PROGRESS_CHUNK episodes.
     """
     p = params.learner_params(algo, learner_params)
-    regime_code, epsilon = params.regime_params(regime, epsilon, explore)
+    regime_code, epsilon = params.regime_params(regime, epsilon, explore, teacher, teacher_error)
     checkpoints = params.checkpoints(checkpoints)
     learner = make_learner(algo, task, p)
     S, A = task.next.shape
     Q = np.zeros((S, A))
     positive = truth["Q"] > 0
-    teacher = np.ascontiguousarray(truth["policy"], dtype=np.int64)
+    taught = teacher_actions(truth["policy"], task.terminal, params.seed(seed), teacher, teacher_error, A)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.array([params.seed(seed)], dtype=np.uint64)
     script = no_script()
 
     def advance(n):
-        learner.episodes(n, Q, positive, counters, rng, regime_code, epsilon, teacher, script)
+        learner.episodes(n, Q, positive, counters, rng, regime_code, epsilon, taught, script)
 
     advance(0)  # compile (or load from numba's cache) before the clock starts
     K = len(checkpoints)

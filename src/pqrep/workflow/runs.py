@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from pqrep import layout
 from pqrep.learners import registry
 
+TEACHER = ("teacher", "teacher_error")  # the directed regime's teacher options; the self regime has none
+
 
 @dataclass(frozen=True, order=True)
 class Run:
@@ -32,6 +34,7 @@ def run_spec(variant: dict, run: Run) -> dict:
     """Everything one learning run depends on: the learn rule's params, stored
     in the run's .npz, and what `pqrep audit` compares with the config."""
     fam = registry.family(run.algo)
+    regime = variant["regimes"][run.regime]
     return {
         "variant": run.variant,
         "regime": run.regime,
@@ -40,8 +43,9 @@ def run_spec(variant: dict, run: Run) -> dict:
         "task": variant["task"],
         "gamma": variant["gamma"],
         "learners": {fam: variant["learners"][fam]},
-        "epsilon": variant["regimes"][run.regime]["epsilon"],
-        "explore": variant["regimes"][run.regime]["explore"],
+        "epsilon": regime["epsilon"],
+        "explore": regime["explore"],
+        **{k: regime[k] for k in TEACHER if k in regime},
         "episodes": variant["run"]["episodes"],
         "checkpoints": variant["run"]["checkpoints"],
     }

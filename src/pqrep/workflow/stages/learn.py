@@ -12,6 +12,7 @@ from pqrep.learners import family
 from pqrep.learners.params import snapshot_episodes
 from pqrep.measure.metrics import RUN_COLUMNS, run_rows
 from pqrep.measure.metrics import return_table as metric_table
+from pqrep.workflow.runs import TEACHER
 from pqrep.workflow.stages.jobs import params_array
 from pqrep.workflow.stages.truth import load_truth
 
@@ -25,7 +26,8 @@ def return_table(truth: dict[str, np.ndarray], task_params: dict, gamma: float) 
 def learn(truth_path: str, out: SimpleNamespace, spec: dict, log: str | None = None, threads: int = 1,
           table: dict | None = None) -> None:
     """One run.  `spec`: variant, regime, algo, seed, task, gamma, learners,
-    epsilon, episodes, checkpoints (as the workflow's learn rule passes them).
+    epsilon, explore, episodes, checkpoints, and a directed run's teacher
+    and teacher_error (as the workflow's learn rule passes them).
     With `table`, the run's metrics are written there too, from the snapshots
     in memory (the same rows as run_metrics reads back from the file).
     Progress is appended to the file `log` (standard error without one).
@@ -46,7 +48,8 @@ def learn(truth_path: str, out: SimpleNamespace, spec: dict, log: str | None = N
                   file=log_file, flush=True)
 
         result = run(task, truth, algo, given, spec["regime"], spec["epsilon"], spec["seed"],
-                     checkpoints, progress=progress, explore=spec["explore"])
+                     checkpoints, progress=progress, explore=spec["explore"],
+                     **{k: spec[k] for k in TEACHER if k in spec})
     provenance.save_npz(out, {**result, "params": params_array(spec)})
     if table is not None:
         artefacts.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
