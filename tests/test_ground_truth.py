@@ -232,3 +232,20 @@ def test_doomed_states_are_refused_unless_allowed():
         solve(task, 0.9)
     assert str(e.value) == (f"40 non-terminal states have V* <= 0 (first: state {doomed[0]}): the paper's second "
                             "assumption fails for this task (ground_truth.require_positive: false allows it)")
+
+
+def test_under_stay_the_ground_truth_passes_its_checks_and_a_failing_pair_costs_1000_and_a_step(small_task):
+    """failure: stay on the 25 cm x 5 deg grid: solve's checks (PI = VI, every
+    non-terminal V* > 0) pass, and V* is `end`'s, since pi* never fails.  By
+    hand, state 0 (12.5 cm, -47.5 deg) turns right 9 times to (12.5, -2.5), a
+    success: V* = 0.9^8 1000 = 430.46721; its failing `left` stays in state 0:
+    Q* = -1000 + 0.9 V* = -612.579511.  Failing pairs keep Q* < 0 (at most
+    -1000 + 0.9 1000 = -100), and are the only pairs with Q* < 0."""
+    stay = make_task(25, 5, failure="stay")
+    truth, end = solve(stay, 0.9), solve(small_task, 0.9)
+    assert (truth["V"][~stay.terminal] > 0).all() and np.allclose(truth["V"], end["V"], rtol=0, atol=1e-9)
+    assert truth["V"][0] == pytest.approx(430.46721, abs=1e-9)
+    assert truth["Q"][0, 2] == pytest.approx(-612.579511, abs=1e-9) == -1000 + 0.9 * truth["V"][0]
+    failing = small_task.next == FAILURE
+    assert np.array_equal(truth["Q"] < 0, failing) and truth["Q"][failing].max() == pytest.approx(-100.0)
+    assert np.allclose(truth["Q"][failing], -1000 + 0.9 * truth["V"][np.nonzero(failing)[0]], rtol=0, atol=1e-9)

@@ -129,3 +129,27 @@ def test_continuous_step_follows_the_dynamics():
     before = rng.copy()
     assert step(s, 2, 0.0, 0.0, discrete)[:2] == (discrete.next[s, 2], 0.0) == (20 * 100 + 55, 0.0)
     assert rng[0] == before[0]
+
+
+def test_a_failing_action_under_stay_leaves_the_robot_where_it_was(small_task):
+    """failure: stay (docs/method.md, "The task"): the table of `end` with
+    each FAILURE replaced by the state itself, its reward still -1000."""
+    stay = make_task(25, 5, failure="stay")
+    failing = small_task.next == FAILURE
+    rows = np.nonzero(failing)[0]
+    assert failing.sum() == 260 and np.array_equal(stay.next[failing], rows)
+    assert (stay.reward[failing] == -1000.0).all() and np.array_equal(stay.reward, small_task.reward)
+    assert np.array_equal(stay.next[~failing], small_task.next[~failing]) and (stay.next != FAILURE).all()
+    # state 0, (12.5 cm, -47.5 deg): both forward moves and `left` lose sight of the goal
+    assert stay.next[0].tolist() == [0, 0, 0, 1] and small_task.next[0].tolist() == [FAILURE] * 3 + [1]
+
+
+@pytest.mark.parametrize("kw, message", [
+    ({"failure": "wait"}, "failure must be one of end, stay, got 'wait'"),
+    ({"failure": "stay", "dynamics": "continuous"},
+     "failure: stay applies to the discrete dynamics only, not to dynamics: continuous"),
+])
+def test_stay_is_the_discrete_table_s_alone(kw, message):
+    with pytest.raises(ValueError) as e:
+        make_task(25, 5, **kw)
+    assert str(e.value) == message

@@ -26,7 +26,8 @@ OWN = {"frozenlake": {"slippery": False}, "cliffwalking": {}, "taxi": {},
        "mountaincar": {"position_bin": 0.02, "velocity_bin": 0.002}}
 # the robot's parameters: the config fills them in for every task; here they
 # must keep the robot's defaults (d_bin and theta_bin are not read)
-ROBOT = {"slip": 0, "dynamics": "discrete", "start": "states", "d_bin": None, "theta_bin": None}
+ROBOT = {"slip": 0, "dynamics": "discrete", "start": "states", "failure": "end", "d_bin": None,
+         "theta_bin": None}
 POSITION = (-1.2, 0.6)  # MountainCar-v0's range
 SPEED = 0.07
 START_POSITION = (-0.6, -0.4)  # its start: position uniform in this range, velocity 0

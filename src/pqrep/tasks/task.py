@@ -79,11 +79,16 @@ def is_success_bin(grid: Grid, s: int) -> bool:
     return outcome(*centre(grid, s)) == SUCCESS
 
 
-def transition_table(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+FAILURES = ("end", "stay")  # what a failing action does (docs/method.md, "The task")
+
+
+def transition_table(grid: Grid, failure: str = "end") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """next[s, a], reward[s, a], terminal[s] of the deterministic discrete MDP.
 
     Each state acts from its bin centre.  Terminal states (success bins) are
-    absorbing: next = SUCCESS, reward 0, so their Q* and V* are 0.
+    absorbing: next = SUCCESS, reward 0, so their Q* and V* are 0.  A failing
+    action gives REWARD_FAILURE and ends the episode (next = FAILURE); with
+    `failure` "stay" it leaves the robot where it was (next = s).
     """
     S, A = grid.n_states, len(ACTIONS)
     nxt = np.empty((S, A), dtype=np.int64)
@@ -99,7 +104,7 @@ def transition_table(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             d2, theta2 = move(d, theta, a)
             code = outcome(d2, theta2)
             if code == FAILURE:
-                nxt[s, a], reward[s, a] = FAILURE, REWARD_FAILURE
+                nxt[s, a], reward[s, a] = FAILURE if failure == "end" else s, REWARD_FAILURE
             elif code == SUCCESS:
                 nxt[s, a], reward[s, a] = SUCCESS, REWARD_SUCCESS
             else:
@@ -135,7 +140,7 @@ def n_states(params: dict) -> int:
 
 
 def robot_task(d_bin: float = 5.0, theta_bin: float = 1.0, max_steps: int = 1000, slip: float = 0.0,
-               dynamics: str = "discrete", start: str = "states") -> Task:
+               dynamics: str = "discrete", start: str = "states", failure: str = "end") -> Task:
     """The robot's task; with `slip` > 0 the robot performs, with that probability, one
     of the other three actions instead of the chosen one (the paper's named
     limit, section 4: noise in the state transitions).  With dynamics
@@ -143,9 +148,12 @@ def robot_task(d_bin: float = 5.0, theta_bin: float = 1.0, max_steps: int = 1000
     point drawn uniformly in the start bin, and the learner sees only its bin;
     the transition table (and so the ground truth) stays the discrete one.
     `start`: "states", uniform over the non-terminal states (docs/method.md, "The task"), or
-    "ground", robot and goal placed on the 5 m x 5 m ground (docs/method.md, "Readings")."""
+    "ground", robot and goal placed on the 5 m x 5 m ground (docs/method.md, "Readings").
+    `failure` "stay": a failing action leaves the robot in its state, the
+    episode goes on (a diagnosis outside the paper; the discrete table only)."""
     if dynamics not in ("discrete", "continuous"):
         raise ValueError(f"dynamics must be discrete or continuous, got {dynamics!r}")
+    check_failure(failure, dynamics)
     if start not in STARTS:
         raise ValueError(f"start must be one of {', '.join(STARTS)}, got {start!r}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
@@ -153,16 +161,24 @@ def robot_task(d_bin: float = 5.0, theta_bin: float = 1.0, max_steps: int = 1000
     if isinstance(slip, bool) or not isinstance(slip, (int, float)) or not 0 <= slip < 1:
         raise ValueError(f"slip must lie in [0, 1), got {slip!r}")
     grid = make_grid(d_bin, theta_bin)
-    nxt, reward, terminal = shared_transition_table(grid)
+    nxt, reward, terminal = shared_transition_table(grid, failure)
     return Task(grid, nxt, reward, terminal, max_steps, float(slip), dynamics == "continuous",
                 start == "ground")
 
 
+def check_failure(failure: str, dynamics: str = "discrete") -> None:
+    """`failure` "stay" changes the transition table, which continuous dynamics do not step."""
+    if failure not in FAILURES:
+        raise ValueError(f"failure must be one of {', '.join(FAILURES)}, got {failure!r}")
+    if failure == "stay" and dynamics != "discrete":
+        raise ValueError("failure: stay applies to the discrete dynamics only, not to dynamics: continuous")
+
+
 @functools.lru_cache(maxsize=8)
-def shared_transition_table(grid: Grid) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """transition_table(grid), built once per process (a second at 160,000
+def shared_transition_table(grid: Grid, failure: str = "end") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """transition_table(grid, failure), built once per process (a second at 160,000
     states; the workflow's jobs share a process) and read-only, since it is shared."""
-    arrays = transition_table(grid)
+    arrays = transition_table(grid, failure)
     for a in arrays:
         a.flags.writeable = False
     return arrays

@@ -14,7 +14,7 @@ from pqrep.layout import PAPER  # noqa: F401  (the name the plan and the judges 
 from pqrep.learners import params
 from pqrep.learners.registry import family
 from pqrep.tasks import standard
-from pqrep.tasks.task import make_grid
+from pqrep.tasks.task import check_failure, make_grid
 from pqrep.workflow import schema
 from pqrep.workflow.config_files import (DEFAULT_FILE, STUDY_KEYS, ConfigError, merge, overrides, read,  # noqa: F401
                                          unite_studies, workflow_files)
@@ -184,6 +184,8 @@ def _check_variant(v, prefix=""):
         make_grid(task["d_bin"], task["theta_bin"])
         if task.get("name", "robot") != "robot":
             standard.check(task["name"], {k: x for k, x in task.items() if k != "name"})
+        else:
+            check_failure(task["failure"], task["dynamics"])
     except ValueError as e:
         raise ConfigError(f"{prefix}task.{e}") from None
     run = v["run"]
