@@ -85,7 +85,9 @@ def test_validate_fills_the_schema_s_defaults_into_a_copy():
     assert raw == {"gamma": 0.95, "run": {"seeds": [0, 3]}}
     assert cfg["gamma"] == 0.95 and cfg["run"] == {**RUN_DEFAULTS, "seeds": [0, 3]}
     assert cfg["regimes"] == {"self": {"epsilon": 0.8, "explore": "others"},
-                              "directed": {"epsilon": 0.4, "explore": "others"}}
+                              "directed": {"epsilon": 0.4, "explore": "others", "teacher": "optimal",
+                                           "teacher_error": 0}}
+    assert cfg["task"]["failure"] == "end"
     assert cfg["ablations"] == {} and cfg["claims"] == {} and "readings" not in cfg
 
 
@@ -151,10 +153,10 @@ def test_a_run_setting_is_what_a_run_depends_on():
     v = config.variants(cfg)["paper"]
     assert config._run_setting(v, "pq_tp") == {
         "algo": "pq_tp", "task": {"d_bin": 5, "theta_bin": 1, "max_steps": 1000, "dynamics": "discrete",
-                                  "slip": 0, "start": "states"},
+                                  "slip": 0, "start": "states", "failure": "end"},
         "gamma": 0.9, "learners": {"pq": {"alpha": 0.5, "beta": 0.2, "threshold": 0.001,
                                           "spatial": True, "temporal": True}},
-        "regimes": {"directed": {"epsilon": 0.4, "explore": "others"}},
+        "regimes": {"directed": {"epsilon": 0.4, "explore": "others", "teacher": "optimal", "teacher_error": 0}},
         "seeds": [2, 3], "episodes": 5120, "checkpoints": RUN_DEFAULTS["checkpoints"]}
 
 
@@ -227,6 +229,9 @@ def test_a_search_that_cannot_be_read_is_the_config_s_one_line(change, message):
     ({"task": {"d_bin": 3}}, "task.d_bin = 3 must divide 500 into whole bins"),
     ({"task": {"name": "mountaincar", "position_bin": 0.07}}, "task.position_bin = 0.07 must divide 1.8"),
     ({"task": {"name": "frozenlake", "velocity_bin": 0.01}}, "task.velocity_bin: not a parameter of task frozenlake"),
+    ({"task": {"failure": "stay", "dynamics": "continuous"}},
+     "task.failure: stay applies to the discrete dynamics only, not to dynamics: continuous"),
+    ({"task": {"name": "taxi", "failure": "stay"}}, "task.failure: applies to the robot task only, not to taxi"),
     ({"run": {"checkpoints": [20, 10]}}, "run.checkpoints: must increase, got [20, 10]"),
     ({"run": {"episodes": 100, "checkpoints": [10, 101]}}, "run.checkpoints: 101 is beyond run.episodes (100)"),
     ({"maps": {"seed": 7}}, "maps.seed: 7 is not among run.seeds [0, 1, 2, 3, 4]"),
@@ -255,6 +260,13 @@ def test_limits_that_are_met_exactly_pass():
     ({"gamma": 2}, "gamma: 2 is greater than or equal to the maximum of 1"),
     ({"task.d_bin": 3}, "task.d_bin = 3 must divide 500 into whole bins"),
     ({"task.slipp": 0.1}, "task.slipp: unknown key"),
+    ({"task.failure": "stay", "task.dynamics": "continuous"},
+     "task.failure: stay applies to the discrete dynamics only, not to dynamics: continuous"),
+    ({"task.failure": "wait"}, "task.failure: 'wait' is not one of ['end', 'stay']"),
+    ({"regimes.directed.teacher_error": 1.5}, "regimes.directed.teacher_error: 1.5 is greater than the maximum of 1"),
+    ({"regimes.directed.teacher": "human"},
+     "regimes.directed.teacher: 'human' is not one of ['optimal', 'random']"),
+    ({"regimes.self.teacher": "random"}, "unknown parameter 'regimes.self.teacher'"),
     ({"run.checkpoints": [20, 10]}, "run.checkpoints: must increase, got [20, 10]"),
     ({"run.episodes": 100}, "run.checkpoints: 5120 is beyond run.episodes (100)"),
 ])

@@ -12,6 +12,7 @@ from pqrep.judge import targets as paper_targets
 from pqrep.learners import registry
 from pqrep.workflow import code_versions, config, plan
 from pqrep.workflow.plan import Family
+from pqrep.workflow.runs import Run
 
 from workflow_helpers import ROOT, TEST_CONFIG
 
@@ -292,6 +293,26 @@ def test_the_computed_runs_are_those_that_are_their_own_source(test_run, tiny):
     # tiny: q1's runs differ from the paper's by theta_bin only; the paper's 3 learners x 2 seeds,
     # gammas 7 x 2 algos x 2 regimes x 2 seeds, res 2 x 2 seeds, quiet 1 x 2 seeds: nothing shared
     assert len(tiny.computed) == len(tiny.runs) == 6 + 56 + 4 + 2
+
+
+def test_a_teacher_or_failure_variant_is_not_the_paper_s_runs():
+    """The schema's defaults, with a family of both regimes: a directed run's
+    setting holds its teacher's options, a self run's none (self-learning
+    ignores them, and shares the paper's runs); a task's `failure` is in its
+    runs' setting and its ground truth's."""
+    cfg = config.validate({"ablations": {"teach": {"algos": ["pq"], "variants": {
+        "wrong": {"regimes.directed.teacher_error": 0.2}, "random": {"regimes.directed.teacher": "random"},
+        "right": {"regimes.directed.teacher_error": 0}, "stay": {"task.failure": "stay"}}}}})
+    p = plan.build(cfg)
+
+    def source(variant, regime):
+        return p.source[Run(variant, regime, "pq", 0)].variant
+    spec = p.run_spec(Run("wrong", "directed", "pq", 0))
+    assert (spec["teacher"], spec["teacher_error"]) == ("optimal", 0.2)
+    assert not {"teacher", "teacher_error"} & set(p.run_spec(Run("wrong", "self", "pq", 0)))
+    assert [source(v, "directed") for v in ("wrong", "random", "right", "stay")] == ["wrong", "random", "paper", "stay"]
+    assert [source(v, "self") for v in ("wrong", "random", "right", "stay")] == ["paper", "paper", "paper", "stay"]
+    assert p.truth_of["wrong"] == "paper" and p.truth_of["stay"] == "stay"
 
 
 def test_every_variant_keeps_snapshots_at_its_checkpoints_and_last_episode(tiny, test_run):

@@ -25,6 +25,7 @@ properties:
       dynamics: {enum: [discrete, continuous], default: discrete, description: "continuous: the true (d, theta) evolves, the learner sees its bin"}
       slip: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0, description: "probability that the robot performs one of the other three actions"}
       start: {enum: [states, ground], default: states, description: "start states: uniform over the non-terminal states (docs/method.md, The task), or robot and goal uniform on the 5 m x 5 m ground (docs/method.md, Readings)"}
+      failure: {enum: [end, stay], default: end, description: "end: a failing action ends the episode (the paper); stay: it gives -1000 and the robot stays where it was, the episode goes on (a diagnosis outside the paper; discrete robot only; docs/method.md, The task)"}
   ground_truth:
     description: the ground truth of docs/method.md, Ground truth
     type: object
@@ -64,6 +65,8 @@ properties:
         properties:
           epsilon: {type: number, minimum: 0, maximum: 1, default: 0.4}
           explore: {enum: [others, any], default: others, description: "exploring, one of the three actions other than the teacher's, or of all four (docs/method.md, Readings)"}
+          teacher: {enum: [optimal, random], default: optimal, description: "optimal: pi* of the ground truth (wrong at a share teacher_error of the states); random: an action drawn uniformly for each state, once for the run (teacher_error ignored) (docs/method.md, Regimes)"}
+          teacher_error: {type: number, minimum: 0, maximum: 1, default: 0, description: "probability that the optimal teacher's action at a non-terminal state is, for the whole run, one of the three others (docs/method.md, Regimes)"}
   run:
     type: object
     additionalProperties: false
