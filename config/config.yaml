@@ -15,6 +15,8 @@
 #   max_steps          # an episode is cut after this many steps
 #   slip               # probability of performing one of the other three actions (noise)
 #   start              # states: uniform over the non-terminal states; ground: robot and goal uniform on the ground (docs/method.md, Readings)
+#   failure            # end (paper): a failing action ends the episode; stay: -1000 and the robot stays, the
+#                      # episode goes on (a diagnosis outside the paper; discrete dynamics only)
 # ground_truth:
 #   require_positive   # refuse a noise-free task with a non-terminal V* <= 0 (docs/method.md, Ground truth)
 # gamma                # discount rate, ground truth and learners (the paper gives none)
@@ -31,6 +33,8 @@
 #   self: epsilon      # paper: 0.8
 #   directed: epsilon  # paper: 0.4
 #   explore            # others: with probability epsilon one of the other three actions (any: of the four; docs/method.md, Readings)
+#   directed: teacher  # optimal (pi*, the paper's) or random (an action drawn per state, once a run)
+#   directed: teacher_error  # the share of states where the optimal teacher is wrong, once a run (default 0)
 # run:
 #   algos              # pq and qlambda
 #   regimes            # self and directed
