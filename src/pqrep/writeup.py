@@ -57,6 +57,7 @@ REFERENCES = [
 ]
 
 PAPER_CLAIMS = range(1, 7)
+STATEMENT_CLAIMS = range(14, 20)  # the paper's other statements (judge.statements)
 
 
 def templates_version(templates: Path) -> str:
@@ -182,6 +183,38 @@ class Summary:
         return out
 
 
+class Diagnosis:
+    """diagnosis.csv, both_learned.csv and diagnosis_outside.csv as the
+    templates ask them (each None when the config made none)."""
+
+    def __init__(self, table: pd.DataFrame | None, both: pd.DataFrame | None, outside: pd.DataFrame | None):
+        self.table, self.both_table = table, both
+        self.outside = _records(outside)
+
+    def __bool__(self):
+        return self.table is not None and not self.table.empty
+
+    def row(self, regime: str, algo: str, episode: int) -> dict | None:
+        """One learner's row at a checkpoint: the episodes since the last one, their length and outcomes."""
+        t = self.table[(self.table.regime == regime) & (self.table.algo == algo) & (self.table.episode == episode)]
+        return _records(t)[0] if len(t) else None
+
+    def both(self, regime: str, episode: int) -> dict | None:
+        if self.both_table is None:
+            return None
+        t = self.both_table[(self.both_table.regime == regime) & (self.both_table.episode == episode)]
+        return _records(t)[0] if len(t) else None
+
+    def reaching(self, low: float) -> list[dict]:
+        """The variants outside the paper's text whose Q(λ) learned at least `low` of the states."""
+        return [r for r in self.outside[1:] if r["learned_share"] is not None and r["learned_share"] >= low]
+
+    def best_outside(self) -> dict | None:
+        """The variant outside the paper's text whose Q(λ) learned the most."""
+        rows = [r for r in self.outside[1:] if r["learned_share"] is not None]
+        return max(rows, key=lambda r: r["learned_share"]) if rows else None
+
+
 class Readings:
     """readings.csv and readings_shares.csv as the templates ask them."""
 
@@ -214,7 +247,8 @@ def rule_thresholds() -> dict:
     from pqrep.judge import paper
     return {"most": paper.MOST, "half": paper.HALF, "pq_error": paper.PQ_ERROR,
             "qlambda_error": paper.QLAMBDA_ERROR, "directed_accuracy": paper.DIRECTED_ACCURACY,
-            "directed_error": paper.DIRECTED_ERROR, "decrease_share": paper.DECREASE_SHARE}
+            "directed_error": paper.DIRECTED_ERROR, "decrease_share": paper.DECREASE_SHARE,
+            "min_learned": paper.MIN_LEARNED}
 
 
 def load_tables(paths: list[str]) -> dict[str, pd.DataFrame]:
@@ -233,7 +267,10 @@ def context(tables: dict[str, pd.DataFrame], cfg: dict) -> dict:
         "cfg": cfg,
         "claims": made,
         "paper_claims": [made[c] for c in PAPER_CLAIMS if c in made],
-        "beyond_claims": [c for i, c in sorted(made.items()) if i not in PAPER_CLAIMS],
+        "statement_claims": [made[c] for c in STATEMENT_CLAIMS if c in made],
+        "beyond_claims": [c for i, c in sorted(made.items()) if i not in PAPER_CLAIMS and i not in STATEMENT_CLAIMS],
+        "diagnosis": Diagnosis(tables.get("diagnosis"), tables.get("both_learned"), tables.get("diagnosis_outside")),
+        "more_seeds": _records(tables.get("claims_seeds")),
         "readings": (counted := readings(tables.get("readings_summary"))),
         "consistent": any(r["consistent holds"] is not None for r in counted.values()),
         "search": Readings(tables.get("readings"), tables.get("readings_shares")),
