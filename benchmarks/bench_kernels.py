@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 from pqrep.learners import params  # noqa: E402
 from pqrep.tasks.ground_truth import solve  # noqa: E402
-from pqrep.learners.common import BACKUPS, N_COUNTERS, STEPS, no_script  # noqa: E402
+from pqrep.learners.common import BACKUPS, N_COUNTERS, STEPS, no_script, referee_of  # noqa: E402
 from pqrep.learners.run import make_learner  # noqa: E402
 from pqrep.tasks.task import make_task  # noqa: E402
 from twins.pq import pq_twin  # noqa: E402
@@ -42,7 +42,7 @@ def kernel_run(task, truth, algo, regime, epsilon, given=None):
     Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.zeros(1, dtype=np.uint64)
     regime_code, _ = params.regime_params(regime, epsilon)
-    args = (Q, truth["Q"] > 0, counters, rng, regime_code, epsilon, truth["policy"], no_script())
+    args = (Q, referee_of(truth["Q"]), counters, rng, regime_code, epsilon, truth["policy"], no_script())
     learner.episodes(0, *args)  # compile / load from cache
     t0 = time.thread_time()
     learner.episodes(EPISODES, *args)
@@ -56,20 +56,19 @@ def twin_ratio(task, truth, algo, twin, n_episodes, teacher_share, repeats):
     starts, actions = scripted_experience(task, truth, n_episodes, 200, 0, teacher_share)
     p = params.learner_params(algo, {})
     S, A = task.next.shape
-    positive = truth["Q"] > 0
     script = script_arrays(starts, actions)
     kernel_times, twin_times = [], []
     for k in range(repeats + 1):  # the first call compiles or loads from cache
         learner = make_learner(algo, task, p)
         Q, counters = np.zeros((S, A)), np.zeros(N_COUNTERS, dtype=np.int64)
         t0 = time.thread_time()
-        learner.episodes(len(starts), Q, positive, counters, np.zeros(1, dtype=np.uint64), 0, 0.0,
+        learner.episodes(len(starts), Q, referee_of(truth["Q"]), counters, np.zeros(1, dtype=np.uint64), 0, 0.0,
                          truth["policy"], script)
         if k:
             kernel_times.append(time.thread_time() - t0)
     while len(twin_times) < repeats and sum(twin_times) < 5.0:
         t0 = time.thread_time()
-        Q_twin, _ = twin(task, p, starts, actions, positive.tolist())
+        Q_twin, _ = twin(task, p, starts, actions, truth["Q"].tolist())
         twin_times.append(time.thread_time() - t0)
     assert np.max(np.abs(Q - np.array(Q_twin))) <= 1e-12
     tk, tt = statistics.median(kernel_times), statistics.median(twin_times)

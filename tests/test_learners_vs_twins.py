@@ -1,11 +1,13 @@
 """Every kernel against its plain-Python twin (tests/twins) on the same
-scripted experience, bit for bit: on the table, under the robot's slip, in
-its continuous dynamics, and with episodes cut at max_steps."""
+scripted experience, bit for bit, Q and every counter: on the table, under
+the robot's slip, in its continuous dynamics, and with episodes cut at
+max_steps."""
 import numpy as np
 import pytest
 
 from pqrep.learners import params
-from pqrep.learners.common import BACKUPS, DECREASES, STEPS
+from pqrep.layout import RUN_COUNTERS
+from pqrep.learners.common import BACKUPS, CUTS, STEPS
 from pqrep.tasks.ground_truth import solve
 from pqrep.tasks.task import make_task
 from twins.dyna_q import dyna_q_twin
@@ -39,13 +41,11 @@ def compare(task, truth, algo, given, twin, starts, actions, steps=None):
     steps the episodes take (by default the script's every action)."""
     p = params.learner_params(algo, given)
     Q, counters = run_script(task, truth, algo, given, starts, actions)
-    Q_twin, count = twin(task, p, starts, actions, (truth["Q"] > 0).tolist())
+    Q_twin, count = twin(task, p, starts, actions, truth["Q"].tolist())
     assert Q.tobytes() == np.array(Q_twin).tobytes()
-    assert counters[STEPS] == count["steps"]
+    assert dict(zip(RUN_COUNTERS, counters.tolist())) == count
     if steps is not False:
         assert count["steps"] == (sum(len(a) for a in actions) if steps is None else steps)
-    assert counters[BACKUPS] == count["backups"]
-    assert counters[DECREASES] == count["decreases"]
     return Q, counters
 
 
@@ -120,8 +120,9 @@ def test_kernels_equal_twins_with_episodes_cut_at_max_steps(small_truth, algo, g
     task = make_task(25, 5, max_steps=4)
     starts, actions = scripted_experience(task, small_truth, 60, 30, seed=10, teacher_share=0.8)
     assert max(len(a) for a in actions) > 4  # some episodes would run on
-    compare(task, small_truth, algo, given, twin, starts, actions,
-            steps=sum(min(len(a), 4) for a in actions))
+    _, counters = compare(task, small_truth, algo, given, twin, starts, actions,
+                          steps=sum(min(len(a), 4) for a in actions))
+    assert counters[CUTS] == sum(len(a) > 4 for a in actions) > 0  # the others reached an ending
 
 
 def chain(task):
@@ -148,7 +149,7 @@ def test_qlambda_bootstraps_at_the_cut(paper_truth):
     assert Q[A, 0] == pytest.approx(192.375 + 0.5 * 247.5 * 0.81, abs=1e-9)
     assert counters[STEPS] == 5 and counters[BACKUPS] == 7
     Q_twin, _ = qlambda_twin(task, params.learner_params("qlambda", {}), [C, B, A], [[0], [0, 0], [0, 0, 0]],
-                             (paper_truth["Q"] > 0).tolist())
+                             paper_truth["Q"].tolist())
     assert Q.tobytes() == np.array(Q_twin).tobytes()
 
 

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, no_script
+from pqrep.layout import RUN_COUNTERS
+from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, OVERSHOOTS, no_script, referee_of
 from pqrep.learners.pq import TILED_FROM, reach, spatial_propagation
 from pqrep.learners.params import learner_params
 from pqrep.learners.run import make_learner, run
@@ -21,12 +22,15 @@ def neighbour_offsets(beta, n_d, n_theta):
     return di - R, dj - R, rho[di, dj]
 
 
-def sp_once(Q, u, b, beta, task, threshold=1e-3):
+def sp_once(Q, u, b, beta, task, threshold=1e-3, Q_true=None):
+    """One spatial propagation from (u, b), its overshoots counted against
+    Q_true (by default none: Q* 0 everywhere)."""
     learner = make_learner("pq", task, learner_params("pq", {"beta": beta}))
     promotable = learner.promotable_table(Q)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rose = np.zeros(learner.rho.size + 1, dtype=np.int64)
-    n = spatial_propagation(Q, learner.spatial(promotable), u, b, threshold, counters, rose, 0)
+    ceiling = referee_of(np.zeros_like(Q) if Q_true is None else Q_true).ceiling
+    n = spatial_propagation(Q, learner.spatial(promotable), u, b, threshold, ceiling, counters, rose, 0)
     # the table beside Q, and its minima, follow every write
     assert_same_tables(promotable, learner.promotable_table(Q))
     return rose[:n], counters
@@ -119,6 +123,20 @@ def test_spatial_propagation_hand_built():
     assert np.all(Q[promoted, 1] <= (1 - 0.2 * dist[promoted]) * 100 + 1e-12)
 
 
+@pytest.mark.parametrize("beta, optimum, overshoots", [
+    (0.2, 75.0, 4),  # rho 0.8 > 0.75 at distance 1 only: the four beside u
+    (0.2, 80.0, 0),  # rho * 100 <= 80 everywhere: 80 beside u is its optimum (up to rounding)
+    (0.02, 97.0, 8),  # rho 0.98 at distance 1, 0.9717 at sqrt 2, 0.96 at 2: the eight around u (by tiles)
+])
+def test_a_promotion_above_its_optimum_is_an_overshoot(paper_task, beta, optimum, overshoots):
+    u = 50 * 100 + 50
+    Q = np.zeros((paper_task.grid.n_states, 4))
+    Q[u, 1] = 100.0
+    _, counters = sp_once(Q, u, 1, beta, paper_task, Q_true=np.full(Q.shape, optimum))
+    assert counters[OVERSHOOTS] == overshoots
+    assert counters[BACKUPS] == np.count_nonzero(Q[:, 1]) - 1 > overshoots  # every neighbour promoted
+
+
 def test_spatial_propagation_spares_terminal_states_and_edges(paper_task):
     u = 0 * 100 + 44  # the corner row: neighbours off the grid are skipped
     Q = np.zeros((10_000, 4))
@@ -199,7 +217,7 @@ def test_same_seed_same_bytes(small_task, small_truth):
     a = run(small_task, small_truth, "pq", {}, "self", 0.8, 3, [20, 40])
     b = run(small_task, small_truth, "pq", {}, "self", 0.8, 3, [20, 40])
     c = run(small_task, small_truth, "pq", {}, "self", 0.8, 4, [20, 40])
-    for key in ("Q", "steps", "backups", "decreases", "episodes"):
+    for key in ("Q", *RUN_COUNTERS, "episodes"):
         assert a[key].tobytes() == b[key].tobytes()
     assert a["Q"].tobytes() != c["Q"].tobytes()
 
@@ -211,7 +229,8 @@ def test_chunking_does_not_change_the_run(small_task, small_truth, monkeypatch):
     seen = []
     b = run(small_task, small_truth, "qlambda", {}, "directed", 0.4, 1, [300],
             progress=lambda done, total, c: seen.append(done))
-    assert a["Q"].tobytes() == b["Q"].tobytes()
+    for key in ("Q", *RUN_COUNTERS):  # the visited states too, kept from chunk to chunk
+        assert a[key].tobytes() == b[key].tobytes()
     assert seen[:3] == [7, 14, 21] and seen[-1] == 300
 
 
@@ -220,7 +239,7 @@ def test_a_full_queue_raises_rather_than_loses_work(paper_task, paper_truth):
     learner.queue = np.zeros((4, 3), dtype=np.int64)  # room for 4 pairs
     Q = np.zeros((paper_task.grid.n_states, 4))
     with pytest.raises(RuntimeError, match="queue overflowed"):
-        learner.episodes(200, Q, paper_truth["Q"] > 0, np.zeros(N_COUNTERS, dtype=np.int64),
+        learner.episodes(200, Q, referee_of(paper_truth["Q"]), np.zeros(N_COUNTERS, dtype=np.int64),
                          np.zeros(1, dtype=np.uint64), DIRECTED, 0.4, paper_truth["policy"],
                          no_script())
 
@@ -234,7 +253,7 @@ def test_the_promotable_table_follows_q_through_a_run(paper_task, paper_truth, b
     assert tiled == (beta == 0.02)
     Q = np.zeros((paper_task.grid.n_states, 4))
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
-    learner.episodes(100, Q, paper_truth["Q"] > 0, counters, np.zeros(1, dtype=np.uint64),
+    learner.episodes(100, Q, referee_of(paper_truth["Q"]), counters, np.zeros(1, dtype=np.uint64),
                      DIRECTED, 0.4, paper_truth["policy"], no_script())
     assert np.count_nonzero(Q) > 1000 and counters[DECREASES] > 0
     # 100 grid rows and columns, a border of 50 each side, padded to 208: 13 x 13 tiles of 16 x 16

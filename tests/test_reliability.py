@@ -14,6 +14,7 @@ import yaml
 
 from pqrep import artefacts
 from pqrep.cli import main
+from pqrep.layout import RUN_COUNTERS
 from pqrep.provenance import TIMING_FIGURES
 from pqrep.learners.run import run
 from pqrep.workflow import config, plan
@@ -261,9 +262,8 @@ def test_nan_in_a_snapshot_fails_loudly(small_task, small_truth, tmp_path):
     Q = np.zeros((1, 400, 4))
     Q[0, 7, 2] = np.nan
     bad = tmp_path / "run.npz"
-    artefacts.save_npz(bad, {"episodes": np.array([10]), "Q": Q, "steps": np.array([1]),
-                      "backups": np.array([1]), "decreases": np.array([0]), "cpu_seconds": np.array([0.0]),
-                      "memory_bytes": np.array([Q[0].nbytes])})
+    artefacts.save_npz(bad, {"episodes": np.array([10]), "Q": Q, **{c: np.array([1]) for c in RUN_COUNTERS},
+                             "cpu_seconds": np.array([0.0]), "memory_bytes": np.array([Q[0].nbytes])})
     with pytest.raises(artefacts.ArtefactError, match="run.npz: Q holds NaN or infinity"):
         run_metrics(bad, truth, tmp_path / "out.csv")
     assert not (tmp_path / "out.csv").exists()

@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from pqrep.learners import params
+from pqrep.learners.common import N_COUNTERS, referee_of
 from pqrep.measure import scale
 from pqrep.measure.aggregate import SUMMARY_COLUMNS
 from pqrep.learners.run import make_learner
@@ -113,7 +114,7 @@ def test_memory_of_pq_counts_what_it_stored(small_task, small_truth):
     s = int(np.flatnonzero(~small_task.terminal & (small_task.reward.max(axis=1) == 0))[0])
     a = int(np.flatnonzero(small_task.reward[s] == 0)[0])
     n = small_task.next.shape[0]
-    learner.episodes(1, np.zeros((n, 4)), small_truth["Q"] > 0, np.zeros(3, dtype=np.int64),
+    learner.episodes(1, np.zeros((n, 4)), referee_of(small_truth["Q"]), np.zeros(N_COUNTERS, dtype=np.int64),
                      np.zeros(1, dtype=np.uint64), 0, 0.0, np.zeros(n, dtype=np.int64),
                      script_arrays([s], [[a]]))
     assert int(learner.model.n_experiences[0]) == 1 and int(learner.peak_queue[0]) == 1

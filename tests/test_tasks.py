@@ -149,7 +149,7 @@ def test_pq_propagates_inside_one_layer_only(tasks):
     """On Taxi, spatial propagation from one (u, b) promotes exactly the
     states of u's layer (passenger place and destination) within reach, by
     figure 1's factor of their distance on the 5 x 5 grid."""
-    from pqrep.learners.common import N_COUNTERS
+    from pqrep.learners.common import N_COUNTERS, referee_of
     from pqrep.learners.pq import spatial_propagation
     from pqrep.learners.run import make_learner
     from pqrep.learners.params import learner_params
@@ -162,7 +162,8 @@ def test_pq_propagates_inside_one_layer_only(tasks):
     Q[u, b] = 10.0
     promotable = learner.promotable_table(Q)
     rose = np.zeros(learner.rho.size + 1, dtype=np.int64)
-    spatial_propagation(Q, learner.spatial(promotable), u, b, 1e-3, np.zeros(N_COUNTERS, dtype=np.int64), rose, 0)
+    spatial_propagation(Q, learner.spatial(promotable), u, b, 1e-3, referee_of(np.zeros_like(Q)).ceiling,
+                        np.zeros(N_COUNTERS, dtype=np.int64), rose, 0)
     layer, i, j = t.coords[u]
     for n in range(t.n_states):
         ln, In, jn = t.coords[n]

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from pqrep.layout import RUN_COUNTERS
 from pqrep.learners import params, registry
 from twins.scripts import scripted_experience
 from pqrep.workflow import config as configuration, schema
@@ -44,6 +45,10 @@ def test_the_toy_kernel_equals_its_twin(toy, small_task, small_truth):
     starts, actions = scripted_experience(small_task, small_truth, 40, 30, seed=1)
     Q, counters = compare(small_task, small_truth, "sarsa", {"alpha": 0.5}, sarsa_twin, starts, actions)
     assert (Q > 0).any()  # it did learn
+    # what it does not count stays 0: how episodes end, trace cuts, the states visited
+    counts = dict(zip(RUN_COUNTERS, counters.tolist()))
+    assert [counts[c] for c in ("successes", "failures", "cuts", "trace_cuts", "visited")] == [0] * 5
+    assert counts["steps"] > 0 and counts["backups"] == counts["steps"]
     with pytest.raises(ValueError, match=r"^alpha: 2 is greater than the maximum of 1$"):
         params.learner_params("sarsa", {"alpha": 2})
 

@@ -71,7 +71,7 @@ def test_run_artefacts(done, cfg):
             # memory in use: Q and more, growing with the model
             assert z["memory_bytes"].dtype == np.int64 and z["memory_bytes"][0] > S * 4 * 8
             assert (np.diff(z["memory_bytes"]) >= 0).all()
-            for key in ("steps", "backups", "decreases"):
+            for key in layout.RUN_COUNTERS:
                 assert z[key].dtype == np.int64 and z[key].shape == (K,)
                 assert (np.diff(z[key]) >= 0).all()  # cumulative
             assert z["cpu_seconds"].shape == (K,) and (np.diff(z["cpu_seconds"]) >= 0).all()

@@ -24,7 +24,11 @@ AUDIT = f"{LOGS}/audit.txt"  # what `snakemake audit` found
 
 TRUTH_KEYS = ("next", "reward", "terminal", "starts", "coords", "outcome_next", "outcome_reward",
               "outcome_prob", "V", "Q", "policy")
-RUN_KEYS = ("episodes", "Q", "steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
+# a run's cumulative counts, int64 [K] each (docs/method.md, "Learners"): the
+# kernels' counters array holds them in this order (pqrep.learners.common)
+RUN_COUNTERS = ("steps", "backups", "decreases", "overshoots", "successes", "failures", "cuts", "trace_cuts",
+                "visited")
+RUN_KEYS = ("episodes", "Q", *RUN_COUNTERS, "cpu_seconds", "memory_bytes")
 
 
 def truth_path(variant: str) -> str:

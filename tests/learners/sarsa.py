@@ -19,7 +19,7 @@ LEARNER = {
 
 
 @kernel
-def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, alpha, gamma):
+def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, alpha, gamma):
     """Q(s, a) <- Q(s, a) + alpha (r + gamma Q(s', a') - Q(s, a)), a' the
     action then taken in s'; 0 after a terminal state, V(s') where the
     episode is cut."""
@@ -39,7 +39,7 @@ def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, al
             else:
                 a2 = next_action(Q, s2, ep, t + 1, policy, rng, script)
                 v2 = Q[s2, a2]
-            write(Q, s, a, Q[s, a] + alpha * (r + gamma * v2 - Q[s, a]), positive, counters)
+            write(Q, s, a, Q[s, a] + alpha * (r + gamma * v2 - Q[s, a]), referee, counters)
             if end or cut:
                 break
             s, a = s2, a2
@@ -51,9 +51,9 @@ class Learner:
     def __init__(self, task, params):
         self.task, self.p = task, params
 
-    def episodes(self, n, Q, positive, counters, rng, regime, epsilon, teacher, script):
+    def episodes(self, n, Q, referee, counters, rng, regime, epsilon, teacher, script):
         p = self.p
-        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, positive,
+        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, referee,
                      counters, rng, float(p["alpha"]), float(p["gamma"]))
 
     def memory_bytes(self):

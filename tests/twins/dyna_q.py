@@ -3,17 +3,16 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from twins.counts import Counts
 from twins.rng import SplitMix64
 from twins.world import World
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from pqrep.tasks.task import Task
 
 
 def dyna_q_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
-                positive: np.ndarray, seed: int = 0) -> tuple[list[list[float]], dict[str, int]]:
+                Q_true: list[list[float]], seed: int = 0) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
     model = {}  # (s, a) -> (r, s')
@@ -21,21 +20,17 @@ def dyna_q_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]]
     taken = {}  # s -> actions taken in s
     rng = SplitMix64(seed)  # the kernels' stream: the task's draws and the planning's
     world = World(task, rng)
-    count = {"steps": 0, "backups": 0, "decreases": 0}
+    counts = Counts(task, Q_true)
 
     def update(s, a, r, s2):
         v2 = 0.0 if s2 < 0 else max(Q[s2])
-        new = Q[s][a] + p["alpha"] * (r + p["gamma"] * v2 - Q[s][a])
-        if new < Q[s][a] and positive[s][a]:
-            count["decreases"] += 1
-        Q[s][a] = new
-        count["backups"] += 1
+        counts.write(Q, s, a, Q[s][a] + p["alpha"] * (r + p["gamma"] * v2 - Q[s][a]))
 
     for s, acts in zip(starts, actions):
         s = world.start(s)
         for a in acts[:task.max_steps]:
             s2, r = world.step(s, a)
-            count["steps"] += 1
+            counts.step(s)
             update(s, a, r, s2)  # (d)
             if s not in taken:
                 observed.append(s)
@@ -49,4 +44,5 @@ def dyna_q_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]]
             if s2 < 0 or task.terminal[s2]:
                 break
             s = s2
-    return Q, count
+        counts.end(s2)
+    return Q, counts.count

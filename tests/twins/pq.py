@@ -4,17 +4,16 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from twins.counts import Counts
 from twins.rng import SplitMix64
 from twins.world import World
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from pqrep.tasks.task import Task
 
 
 def pq_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
-            positive: np.ndarray) -> tuple[list[list[float]], dict[str, int]]:
+            Q_true: list[list[float]]) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     layer, row, col = (task.coords[:, k].tolist() for k in range(3))
     # fig. 1 goes row by row: the states of a layer in grid order
@@ -22,16 +21,13 @@ def pq_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
     world = World(task, SplitMix64(0))  # the kernels' stream in run_script
     Q = [[0.0] * A for _ in range(S)]
     predecessors = [[] for _ in range(S)]  # distinct (s, a, r) seen before s'
-    count = {"steps": 0, "backups": 0, "decreases": 0}
+    counts = Counts(task, Q_true)
 
     def V(s):
         return 0.0 if s < 0 else max(Q[s])
 
     def write(s, a, new):
-        if new < Q[s][a] and positive[s][a]:
-            count["decreases"] += 1
-        Q[s][a] = new
-        count["backups"] += 1
+        counts.write(Q, s, a, new)
 
     def spatial_propagation(u, b):  # figure 1
         rose = []
@@ -62,7 +58,7 @@ def pq_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
         s = world.start(s)
         for a in acts[:task.max_steps]:
             s2, r = world.step(s, a)
-            count["steps"] += 1
+            counts.step(s)
             before = V(s)
             write(s, a, Q[s][a] + p["alpha"] * (r + p["gamma"] * V(s2) - Q[s][a]))
             if s2 >= 0 and (s, a, r) not in predecessors[s2]:
@@ -79,4 +75,5 @@ def pq_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
             if s2 < 0 or task.terminal[s2]:
                 break
             s = s2
-    return Q, count
+        counts.end(s2)
+    return Q, counts.count

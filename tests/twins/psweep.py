@@ -5,24 +5,23 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from twins.counts import Counts
 from twins.rng import SplitMix64
 from twins.world import World
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from pqrep.tasks.task import Task
 
 
 def psweep_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
-                positive: np.ndarray) -> tuple[list[list[float]], dict[str, int]]:
+                Q_true: list[list[float]]) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
     model = {}  # (s, a) -> (r, s')
     leads_to = [[] for _ in range(S)]  # s' -> [(s, a, r)], in order of first sight
     queue = {}  # (s, a) -> priority
     n = p["n"]
-    count = {"steps": 0, "backups": 0, "decreases": 0}
+    counts = Counts(task, Q_true)
     world = World(task, SplitMix64(0))  # the kernels' stream in run_script
 
     def V(s):
@@ -36,7 +35,7 @@ def psweep_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]]
         s = world.start(s)
         for a in acts[:task.max_steps]:
             s2, r = world.step(s, a)  # (c)
-            count["steps"] += 1
+            counts.step(s)
             model[(s, a)] = (r, s2)  # (d)
             if s2 >= 0 and (s, a, r) not in leads_to[s2]:
                 leads_to[s2].append((s, a, r))
@@ -48,11 +47,7 @@ def psweep_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]]
                 u, b = max(queue, key=lambda k: (queue[k], -(k[0] * A + k[1])))
                 del queue[(u, b)]
                 ru, su = model[(u, b)]
-                new = Q[u][b] + p["alpha"] * (ru + p["gamma"] * V(su) - Q[u][b])
-                if new < Q[u][b] and positive[u][b]:
-                    count["decreases"] += 1
-                Q[u][b] = new
-                count["backups"] += 1
+                counts.write(Q, u, b, Q[u][b] + p["alpha"] * (ru + p["gamma"] * V(su) - Q[u][b]))
                 done += 1
                 for (sb, ab, rb) in leads_to[u]:
                     priority = abs(rb + p["gamma"] * V(u) - Q[sb][ab])
@@ -61,4 +56,5 @@ def psweep_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]]
             if s2 < 0 or task.terminal[s2]:
                 break
             s = s2
-    return Q, count
+        counts.end(s2)
+    return Q, counts.count

@@ -3,20 +3,19 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from twins.counts import Counts
 from twins.rng import SplitMix64
 from twins.world import World
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from pqrep.tasks.task import Task
 
 
 def qlambda_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]],
-                 positive: np.ndarray) -> tuple[list[list[float]], dict[str, int]]:
+                 Q_true: list[list[float]]) -> tuple[list[list[float]], dict[str, int]]:
     S, A = task.next.shape
     Q = [[0.0] * A for _ in range(S)]
-    count = {"steps": 0, "backups": 0, "decreases": 0}
+    counts = Counts(task, Q_true)
     world = World(task, SplitMix64(0))  # the kernels' stream in run_script
 
     for s, acts in zip(starts, actions):
@@ -26,7 +25,7 @@ def qlambda_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]
         length = min(len(acts), task.max_steps)
         for t in range(length):
             s2, r = world.step(s, a)  # take a, observe r, s'
-            count["steps"] += 1
+            counts.step(s)
             # the episode ends at an outcome or a terminal state (V = 0), or is
             # cut after its last step (the script's or max_steps'): no terminal
             # reward, delta bootstraps from V(s') as on any step, and no a'
@@ -45,16 +44,14 @@ def qlambda_twin(task: Task, p: dict, starts: list[int], actions: list[list[int]
                 e[(s, a)] = e.get((s, a), 0.0) + 1.0
             for (x, b), trace in e.items():
                 if trace != 0.0:
-                    new = Q[x][b] + p["alpha"] * delta * trace
-                    if new < Q[x][b] and positive[x][b]:
-                        count["decreases"] += 1
-                    Q[x][b] = new
-                    count["backups"] += 1
+                    counts.write(Q, x, b, Q[x][b] + p["alpha"] * delta * trace)
             if done:
                 break
             if p["naive"] or a2 == a_star:
                 e = {k: v * (p["gamma"] * p["lambda"]) for k, v in e.items()}
-            else:
+            else:  # an exploratory a': the traces are cut
                 e = {}
+                counts.count["trace_cuts"] += 1
             s, a = s2, a2
-    return Q, count
+        counts.end(s2)
+    return Q, counts.count

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pqrep.learners import params
-from pqrep.learners.common import N_COUNTERS, Script
+from pqrep.learners.common import N_COUNTERS, Script, referee_of
 from pqrep.learners.run import make_learner
 
 if TYPE_CHECKING:
@@ -36,7 +36,7 @@ def run_script(task: Task, truth: dict[str, np.ndarray], algo: str, learner_para
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.zeros(1, dtype=np.uint64)
     teacher = np.zeros(S, dtype=np.int64)
-    learner.episodes(len(starts), Q, truth["Q"] > 0, counters, rng, 0, 0.0, teacher,
+    learner.episodes(len(starts), Q, referee_of(truth["Q"]), counters, rng, 0, 0.0, teacher,
                      script_arrays(starts, actions))
     return Q, counters
 

@@ -3,12 +3,14 @@ the two regimes (docs/method.md, "Regimes"), an episode's start and its
 actions (drawn, or read from a script), and the groups of arguments every
 kernel takes after the number of episodes:
 
-    run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, ...)
+    run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, ...)
 
 env (pqrep.tasks.dynamics.Env) the task, policy the regime, script the
 scripted experience (empty: draw from the behaviour policy), Q the values
-learnt, positive the mask Q* > 0 (to count decreases), counters the int64
-array of STEPS, BACKUPS, DECREASES, rng the random stream (pqrep.jit).
+learnt, referee what the counters are taken against (Referee: from Q*, read
+only to count, never to learn), counters the int64 array of the run's counts
+(slots STEPS ... VISITED, layout.RUN_COUNTERS's order), rng the random stream
+(pqrep.jit).
 """
 from typing import NamedTuple
 
@@ -16,13 +18,17 @@ import numpy as np
 from numba import njit
 
 from pqrep.jit import peek, randint, scaled, take
+from pqrep.layout import RUN_COUNTERS
 from pqrep.tasks import dynamics
 from pqrep.tasks.dynamics import ground_start, start_situation
 from pqrep.tasks.interface import Task, read_only
+from pqrep.tasks.task import FAILURE, SUCCESS
 
 SELF, DIRECTED = 0, 1  # regimes
-STEPS, BACKUPS, DECREASES = 0, 1, 2  # slots of the int64 counters array
-N_COUNTERS = 3
+# slots of the int64 counters array, in the order of the run's arrays of the same names
+STEPS, BACKUPS, DECREASES, OVERSHOOTS, SUCCESSES, FAILURES, CUTS, TRACE_CUTS, VISITED = range(len(RUN_COUNTERS))
+N_COUNTERS = len(RUN_COUNTERS)
+OVERSHOOT_TOL = 1e-9  # a value overshoots Q* > 0 above Q* + OVERSHOOT_TOL max(1, Q*)
 # a flag of the regime code: explore among all four actions (docs/method.md, "Readings", explore
 # "any"), not only the three other than the greedy or the teacher's
 EXPLORE_ANY = 2
@@ -34,6 +40,49 @@ class Policy(NamedTuple):
     regime: int
     epsilon: float
     teacher: np.ndarray  # int64 [S], read-only
+
+
+class Referee(NamedTuple):
+    """What a run's counters are taken against and keep, never read to learn
+    (docs/method.md, "Learners"): Q* enters a kernel only here."""
+    positive: np.ndarray  # bool [S, A], read-only: Q*(s, a) > 0 (decreases)
+    ceiling: np.ndarray  # float64 [S, A], read-only: Q* + OVERSHOOT_TOL max(1, Q*) where Q* > 0, else +inf
+    visited: np.ndarray  # bool [S]: the states an action has been taken from in the run
+
+
+def referee_of(Q_true: np.ndarray) -> Referee:
+    """The Referee of a run against the optimum Q_true (Q*, [S, A]); no state visited yet."""
+    positive = Q_true > 0
+    ceiling = np.where(positive, Q_true + OVERSHOOT_TOL * np.maximum(1.0, Q_true), np.inf)
+    return Referee(read_only(positive), read_only(ceiling), np.zeros(Q_true.shape[0], dtype=bool))
+
+
+@njit(cache=True, inline="always")
+def overshoots(old, new, ceiling):
+    """1 when a write of old -> new raises a value and leaves it above its
+    ceiling (above its optimum Q* > 0), else 0."""
+    return (new > old) & (new > ceiling)
+
+
+@njit(cache=True, inline="always")
+def count_step(s, referee, counters):
+    """A real step taken from s: counts it, and s as visited the first time."""
+    counters[STEPS] += 1
+    counters[VISITED] += not referee.visited[s]
+    referee.visited[s] = True
+
+
+@njit(cache=True, inline="always")
+def count_end(s2, env, counters):
+    """Count how an episode ended, from the state or outcome code s2 its last
+    step reached: a success (the code SUCCESS or a terminal state), a failure
+    (the code FAILURE), else cut at its length cap."""
+    if s2 == SUCCESS or (s2 >= 0 and env.terminal[s2]):
+        counters[SUCCESSES] += 1
+    elif s2 == FAILURE:
+        counters[FAILURES] += 1
+    else:
+        counters[CUTS] += 1
 
 
 class Script(NamedTuple):

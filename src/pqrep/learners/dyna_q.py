@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from pqrep.jit import kernel, randint
-from pqrep.learners.common import STEPS, Script, episode_start, next_action, task_inputs
+from pqrep.learners.common import Referee, Script, count_end, count_step, episode_start, next_action, task_inputs
 from pqrep.learners.model import backup
 from pqrep.tasks.dynamics import env_step
 
@@ -68,24 +68,26 @@ def random_taken_action(taken_bits, rng, n_actions):
 
 
 @kernel
-def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, params, model):
+def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, params, model):
     alpha, gamma = params.alpha, params.gamma
     n_observed = model.n_observed[0]
     for ep in range(n_episodes):
         s, length, d, theta = episode_start(ep, env, rng, script)
+        s2 = s
         for t in range(length):
             a = next_action(Q, s, ep, t, policy, rng, script)
             s2, r, d, theta = env_step(s, a, d, theta, env, rng)
-            counters[STEPS] += 1
-            backup(Q, s, a, r, s2, alpha, gamma, positive, counters)  # (d) direct RL
+            count_step(s, referee, counters)
+            backup(Q, s, a, r, s2, alpha, gamma, referee, counters)  # (d) direct RL
             n_observed = remember(model, s, a, r, s2, n_observed)  # (e)
             for _ in range(params.n):  # (f) planning
                 ps = model.observed[randint(rng, n_observed)]
                 pa = random_taken_action(model.taken[ps], rng, Q.shape[1])
-                backup(Q, ps, pa, model.r[ps, pa], model.next[ps, pa], alpha, gamma, positive, counters)
+                backup(Q, ps, pa, model.r[ps, pa], model.next[ps, pa], alpha, gamma, referee, counters)
             if s2 < 0 or env.terminal[s2]:
                 break
             s = s2
+        count_end(s2, env, counters)
     model.n_observed[0] = n_observed
 
 
@@ -101,10 +103,10 @@ class Learner:
         self.observed = np.zeros(S, dtype=np.int64)
         self.n_observed = np.zeros(1, dtype=np.int64)
 
-    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+    def episodes(self, n: int, Q: np.ndarray, referee: Referee, counters: np.ndarray, rng: np.ndarray,
                  regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         p = self.p
-        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, positive,
+        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, referee,
                      counters, rng, Params(float(p["alpha"]), float(p["gamma"]), int(p["n"])),
                      Model(self.model_r, self.model_next, self.taken, self.observed, self.n_observed))
 

@@ -8,23 +8,26 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import BACKUPS, DECREASES, value
+from pqrep.learners.common import BACKUPS, DECREASES, OVERSHOOTS, overshoots, value
 
 
 @njit(cache=True, inline="always")
-def write(Q, s, a, new, positive, counters):
+def write(Q, s, a, new, referee, counters):
     """Every write of a Q value is a backup; one that lowers a value whose
-    Q* > 0 is also counted as a decrease (section 2.2: they should not occur)."""
-    if new < Q[s, a] and positive[s, a]:
+    Q* > 0 is also counted as a decrease (section 2.2: they should not occur),
+    one that raises it above its Q* > 0 as an overshoot (section 2.2: promoted
+    values do not exceed their optimums)."""
+    if new < Q[s, a] and referee.positive[s, a]:
         counters[DECREASES] += 1
+    counters[OVERSHOOTS] += overshoots(Q[s, a], new, referee.ceiling[s, a])
     Q[s, a] = new
     counters[BACKUPS] += 1
 
 
 @njit(cache=True, inline="always")
-def backup(Q, s, a, r, s2, alpha, gamma, positive, counters):
+def backup(Q, s, a, r, s2, alpha, gamma, referee, counters):
     """Q(s, a) <- Q(s, a) + alpha (r + gamma V(s') - Q(s, a)), eq. 1, counted."""
-    write(Q, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]), positive, counters)
+    write(Q, s, a, Q[s, a] + alpha * (r + gamma * value(Q, s2) - Q[s, a]), referee, counters)
 
 
 class Predecessors(NamedTuple):

@@ -11,7 +11,8 @@ import numpy as np
 from numba import njit
 
 from pqrep.jit import kernel
-from pqrep.learners.common import STEPS, Script, episode_start, next_action, task_inputs, value
+from pqrep.learners.common import (Referee, Script, count_end, count_step, episode_start, next_action,
+                                   task_inputs, value)
 from pqrep.learners.model import new_predecessors, predecessors_bytes, remember, write
 from pqrep.learners.pq_spatial import (SEGMENT, SHIFT, TILED_FROM, Promotable, Spatial,  # noqa: F401
                                        promotable_layout, promotable_table, reach, reducing_factor,
@@ -58,17 +59,17 @@ class Queue(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def pq_write(Q, sp, s, a, new, positive, counters):
+def pq_write(Q, sp, s, a, new, referee, counters):
     """A counted write of Q(s, a) (s is never terminal here), mirrored in the
     promotable table."""
-    write(Q, s, a, new, positive, counters)
+    write(Q, s, a, new, referee, counters)
     set_promotable(sp.promotable, a, sp.cell[s], new if new >= 0.0 else np.inf, sp.width >> SHIFT)
 
 
 # --- figure 2: temporal propagation -----------------------------------------
 
 @njit(cache=True, inline="always")
-def temporal_propagation(Q, sp, m, params, model, positive, counters, pairs, q_head, q_tail):
+def temporal_propagation(Q, sp, m, params, model, referee, counters, pairs, q_head, q_tail):
     """Replay every remembered predecessor (p, c, r) of m against the new V(m);
     queue (p, c) when its value moved by more than threshold."""
     k = model.head[m]
@@ -76,7 +77,7 @@ def temporal_propagation(Q, sp, m, params, model, positive, counters, pairs, q_h
         p, c = model.s[k], model.a[k]
         old, v_before = Q[p, c], value(Q, p)
         pq_write(Q, sp, p, c, old + params.alpha * (model.r[k] + params.gamma * value(Q, m) - old),
-                 positive, counters)
+                 referee, counters)
         if abs(Q[p, c] - old) > params.threshold:
             # V(p) rose by Q(p, c) - v_before when that is positive (a lower
             # Q(p, c) cannot raise it)
@@ -99,11 +100,11 @@ def push(pairs, q_head, q_tail, s, a, v_rose):
 # --- figure 3: one real step ------------------------------------------------
 
 @njit(cache=True, inline="always")
-def pq_update(Q, s, a, r, s2, params, sp, model, positive, counters, queue):
+def pq_update(Q, s, a, r, s2, params, sp, model, referee, counters, queue):
     pairs, rose = queue.pairs, queue.rose
     # 1. one-step Q-learning, eq. 1
     v_before = value(Q, s)
-    pq_write(Q, sp, s, a, Q[s, a] + params.alpha * (r + params.gamma * value(Q, s2) - Q[s, a]), positive, counters)
+    pq_write(Q, sp, s, a, Q[s, a] + params.alpha * (r + params.gamma * value(Q, s2) - Q[s, a]), referee, counters)
     # 2. remember the experience
     if s2 >= 0:
         remember(model, s2, s, a, r)
@@ -118,27 +119,30 @@ def pq_update(Q, s, a, r, s2, params, sp, model, positive, counters, queue):
             rose[0] = u
             n_rose = 1
         if params.spatial:
-            n_rose = spatial_propagation(Q, sp, u, b, params.threshold, counters, rose, n_rose)
+            n_rose = spatial_propagation(Q, sp, u, b, params.threshold, referee.ceiling, counters, rose,
+                                             n_rose)
         if params.temporal:
             for k in range(n_rose):
-                q_tail = temporal_propagation(Q, sp, rose[k], params, model, positive, counters, pairs,
+                q_tail = temporal_propagation(Q, sp, rose[k], params, model, referee, counters, pairs,
                                               q_head, q_tail)
     # the queue's slots ever used: its memory in use (each step starts at slot 0)
     queue.peak[0] = max(queue.peak[0], min(q_tail, pairs.shape[0]))
 
 
 @kernel
-def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, params, sp, model, queue):
+def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, params, sp, model, queue):
     for ep in range(n_episodes):
         s, length, d, theta = episode_start(ep, env, rng, script)
+        s2 = s
         for t in range(length):
             a = next_action(Q, s, ep, t, policy, rng, script)
             s2, r, d, theta = env_step(s, a, d, theta, env, rng)
-            counters[STEPS] += 1
-            pq_update(Q, s, a, r, s2, params, sp, model, positive, counters, queue)
+            count_step(s, referee, counters)
+            pq_update(Q, s, a, r, s2, params, sp, model, referee, counters, queue)
             if s2 < 0 or env.terminal[s2]:
                 break
             s = s2
+        count_end(s2, env, counters)
 
 
 class Learner:
@@ -172,11 +176,11 @@ class Learner:
         """What spatial propagation reads and keeps, with this promotable table."""
         return Spatial(self.rho, self.cell, self.state, self.width, self.open_segments, promotable)
 
-    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+    def episodes(self, n: int, Q: np.ndarray, referee: Referee, counters: np.ndarray, rng: np.ndarray,
                  regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         p = self.p
         self.promotable = self.promotable_table(Q)  # Q is the caller's: it may have been set
-        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, positive,
+        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, referee,
                      counters, rng, Params(float(p["alpha"]), float(p["gamma"]), float(p["threshold"]),
                                            bool(p["spatial"]), bool(p["temporal"])),
                      self.spatial(self.promotable), self.model, Queue(self.queue, self.rose, self.peak_queue))

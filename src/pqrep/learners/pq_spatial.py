@@ -9,7 +9,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import BACKUPS, value
+from pqrep.learners.common import BACKUPS, OVERSHOOTS, value
 from pqrep.tasks.interface import Task
 
 
@@ -166,25 +166,27 @@ def gap(lo, hi, x):
 
 
 @njit(cache=True, inline="always")
-def spatial_propagation(Q, sp, u, b, threshold, counters, rose, n_rose):
+def spatial_propagation(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
     """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
     neighbours taken row by row.  States whose V rose by more than threshold
-    are appended to rose[n_rose:]; returns the new n_rose."""
+    are appended to rose[n_rose:]; returns the new n_rose.  A promotion
+    always raises Q(n, b): it overshoots where it leaves Q(n, b) above
+    ceiling[n, b] (learners.common.Referee)."""
     if Q[u, b] <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
         return n_rose
     if sp.promotable.tiles.shape[1] == 0:
-        return scan_every_row(Q, sp, u, b, threshold, counters, rose, n_rose)
-    return scan_by_tiles(Q, sp, u, b, threshold, counters, rose, n_rose)
+        return scan_every_row(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose)
+    return scan_by_tiles(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose)
 
 
 @njit(cache=True, inline="always")
-def scan_every_row(Q, sp, u, b, threshold, counters, rose, n_rose):
+def scan_every_row(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
     """Every cell of the neighbourhood, a row at a time (small neighbourhoods)."""
     rho, cell, state, width, table = sp.rho, sp.cell, sp.state, sp.width, sp.promotable.table
     q = Q[u, b]
     w = rho.shape[0]
     R = w // 2
-    n_promoted = 0
+    n_promoted, n_over = 0, 0
     for di in range(w):
         # the row's (di, -R) neighbour; unsigned indices, free of numba's
         # negative-index wraparound, let the scan below run in vector registers
@@ -205,15 +207,17 @@ def scan_every_row(Q, sp, u, b, threshold, counters, rose, n_rose):
                 Q[n, b] = fq
                 table[b, first + np.uint64(k)] = fq
                 n_promoted += 1
+                n_over += fq > ceiling[n, b]
                 if fq - v_before > threshold:
                     rose[n_rose] = n
                     n_rose += 1
     counters[BACKUPS] += n_promoted
+    counters[OVERSHOOTS] += n_over
     return n_rose
 
 
 @njit(cache=True, inline="always")
-def scan_by_tiles(Q, sp, u, b, threshold, counters, rose, n_rose):
+def scan_by_tiles(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
     """The neighbourhood's rows in the same order, but only the segments of
     the tiles whose minima some factor times Q(u, b) beats (large neighbourhoods)."""
     rho, cell, state, width, open_segments = sp.rho, sp.cell, sp.state, sp.width, sp.open_segments
@@ -223,7 +227,7 @@ def scan_by_tiles(Q, sp, u, b, threshold, counters, rose, n_rose):
     n_segments = width >> SHIFT
     ur, uc = cell[u] // width, cell[u] % width
     g_lo, g_hi = (uc - R) >> SHIFT, (uc + R) >> SHIFT
-    n_promoted = 0
+    n_promoted, n_over = 0, 0
     for band in range((ur - R) >> SHIFT, ((ur + R) >> SHIFT) + 1):
         r_lo, r_hi = max(band << SHIFT, ur - R), min((band << SHIFT) + SEGMENT - 1, ur + R)
         dy = gap(r_lo, r_hi, ur)
@@ -262,6 +266,7 @@ def scan_by_tiles(Q, sp, u, b, threshold, counters, rose, n_rose):
                         table[b, r * width + c] = fq
                         promoted = True
                         n_promoted += 1
+                        n_over += fq > ceiling[n, b]
                         if fq - v_before > threshold:
                             rose[n_rose] = n
                             n_rose += 1
@@ -272,4 +277,5 @@ def scan_by_tiles(Q, sp, u, b, threshold, counters, rose, n_rose):
             tiles[b, band * n_segments + g] = tile_min(seg_min, b, (band << SHIFT) * n_segments + g,
                                                        n_segments)
     counters[BACKUPS] += n_promoted
+    counters[OVERSHOOTS] += n_over
     return n_rose

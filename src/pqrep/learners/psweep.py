@@ -15,7 +15,8 @@ import numpy as np
 from numba import njit
 
 from pqrep.jit import kernel
-from pqrep.learners.common import STEPS, Script, episode_start, next_action, task_inputs, value
+from pqrep.learners.common import (Referee, Script, count_end, count_step, episode_start, next_action,
+                                   task_inputs, value)
 from pqrep.learners.model import backup, new_predecessors, predecessors_bytes, remember
 from pqrep.tasks.dynamics import env_step
 
@@ -112,7 +113,7 @@ def pop(size, heap):
 
 
 @kernel
-def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, params, model, preds, heap):
+def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, params, model, preds, heap):
     """`model` (r, next): Model(S, A); `preds`: the predecessor model."""
     gamma, threshold = params.gamma, params.threshold
     model_r, model_next = model
@@ -120,10 +121,11 @@ def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, pa
     A = Q.shape[1]
     for ep in range(n_episodes):
         s, length, d, theta = episode_start(ep, env, rng, script)
+        s2 = s
         for t in range(length):
             a = next_action(Q, s, ep, t, policy, rng, script)
             s2, r, d, theta = env_step(s, a, d, theta, env, rng)
-            counters[STEPS] += 1
+            count_step(s, referee, counters)
             model_r[s, a], model_next[s, a] = r, s2  # (d) Model(S, A) <- R, S'
             if s2 >= 0:
                 remember(preds, s2, s, a, r)
@@ -134,7 +136,7 @@ def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, pa
             while size > 0 and (params.n < 0 or done < params.n):  # (g)
                 k, size = pop(size, heap)
                 u, b = k // A, k % A
-                backup(Q, u, b, model_r[u, b], model_next[u, b], params.alpha, gamma, positive, counters)
+                backup(Q, u, b, model_r[u, b], model_next[u, b], params.alpha, gamma, referee, counters)
                 done += 1
                 j = preds.head[u]  # every (s_bar, a_bar) predicted to lead to u
                 while j >= 0:
@@ -145,6 +147,7 @@ def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, pa
             if s2 < 0 or env.terminal[s2]:
                 break
             s = s2
+        count_end(s2, env, counters)
     heap.size[0] = size
 
 
@@ -163,10 +166,10 @@ class Learner:
         self.pos = np.full(S * A, -1, dtype=np.int64)
         self.size = np.zeros(1, dtype=np.int64)
 
-    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+    def episodes(self, n: int, Q: np.ndarray, referee: Referee, counters: np.ndarray, rng: np.ndarray,
                  regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         p = self.p
-        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, positive,
+        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, referee,
                      counters, rng, Params(float(p["alpha"]), float(p["gamma"]), self.n, float(p["threshold"])),
                      (self.model_r, self.model_next), self.model, Heap(self.keys, self.pri, self.pos, self.size))
 

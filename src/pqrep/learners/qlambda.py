@@ -11,7 +11,8 @@ import numpy as np
 from numba import njit
 
 from pqrep.jit import at, flat, kernel
-from pqrep.learners.common import BACKUPS, DECREASES, STEPS, Script, episode_start, next_action, task_inputs, value
+from pqrep.learners.common import (BACKUPS, DECREASES, OVERSHOOTS, STEPS, TRACE_CUTS, VISITED, Referee, Script,
+                                   count_end, episode_start, next_action, overshoots, task_inputs, value)
 from pqrep.tasks.dynamics import env_step
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
@@ -52,36 +53,44 @@ class Traces(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def update(Q_pairs, e, positive, p, step, backups, decreases):
-    """Q(p) <- Q(p) + step e(p), with the counters of model.write.  A pair
-    whose trace was zeroed is written unchanged (Q + 0 is Q) but not counted.
-    Selects, not branches: whether e(p) is 0 looks random."""
+def update(Q_pairs, e, referee, p, step, backups, decreases, n_over):
+    """Q(p) <- Q(p) + step e(p), with the counters of model.write (referee's
+    arrays flat, as Q_pairs).  A pair whose trace was zeroed is written
+    unchanged (Q + 0 is Q) but not counted.  Selects, not branches: whether
+    e(p) is 0 looks random."""
     old = Q_pairs[p]
     new = old + step * e[p]
     Q_pairs[p] = new
-    return backups + (e[p] != 0.0), decreases + ((new < old) & positive[p])
+    return (backups + (e[p] != 0.0), decreases + ((new < old) & referee.positive[p]),
+            n_over + overshoots(old, new, referee.ceiling[p]))
 
 
 @kernel
-def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, params, traces, Q_pairs):
+def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, params, traces, Q_pairs):
     """Figure 7.14 of Sutton & Barto.  The traces and the Q values they update
     are read pair by pair, flat: pair (s, a) is p = s * A + a in the traces,
-    positive and Q_pairs (a 1-D view of Q).  An episode cut at max_steps
-    (docs/method.md, "The task": no terminal reward) ends with an update that
-    bootstraps from V(s'), as any other step, and no next action."""
+    the referee's positive and ceiling, and Q_pairs (a 1-D view of Q).  An
+    episode cut at max_steps (docs/method.md, "The task": no terminal reward)
+    ends with an update that bootstraps from V(s'), as any other step, and no
+    next action."""
     e, traced, in_trace = traces
     alpha, gamma, trace, naive = params.alpha, params.gamma, params.trace, params.naive
-    steps, backups, decreases = 0, 0, 0  # kept local: array counters cost 30 ns a write
+    visited = referee.visited
+    # kept local: array counters cost 30 ns a write
+    steps, backups, decreases, n_over, trace_cuts, n_visited = 0, 0, 0, 0, 0, 0
     decay = gamma * params.lam
     A = Q.shape[1]
     for ep in range(n_episodes):
         n_traced = 0
         s, length, d, theta = episode_start(ep, env, rng, script)
         a = next_action(Q, s, ep, 0, policy, rng, script)
+        s2 = s
         for t in range(length):
             # take action a, observe r, s'
             s2, r, d, theta = env_step(s, a, d, theta, env, rng)
             steps += 1
+            n_visited += not visited[at(s)]
+            visited[at(s)] = True
             done = s2 < 0 or env.terminal[s2] or t + 1 == length
             v2 = value(Q, s2)  # = Q(s', a*), a* <- argmax_b Q(s', b)
             # choose a' from s'; it is a* (a' if it ties) exactly when Q(s', a') = V(s')
@@ -108,8 +117,8 @@ def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, pa
             keep = not done and (naive or greedy)
             step = alpha * delta
             for k in range(n_traced):
-                backups, decreases = update(Q_pairs, e, positive, traced[k], step, backups,
-                                            decreases)
+                backups, decreases, n_over = update(Q_pairs, e, referee, traced[k], step, backups,
+                                                    decreases, n_over)
                 if keep:
                     e[traced[k]] *= decay
                 else:
@@ -117,12 +126,17 @@ def run_episodes(n_episodes, env, policy, script, Q, positive, counters, rng, pa
                     in_trace[traced[k]] = False
             if not keep:
                 n_traced = 0
+            trace_cuts += not (done or naive or greedy)  # cut after an exploratory a'
             if done:
                 break
             s, a = s2, a2
+        count_end(s2, env, counters)
     counters[STEPS] += steps
     counters[BACKUPS] += backups
     counters[DECREASES] += decreases
+    counters[OVERSHOOTS] += n_over
+    counters[TRACE_CUTS] += trace_cuts
+    counters[VISITED] += n_visited
 
 
 class Learner:
@@ -136,10 +150,11 @@ class Learner:
         self.traced = np.zeros(S * A, dtype=np.uint64)  # the pairs with a trace
         self.in_trace = np.zeros(S * A, dtype=bool)
 
-    def episodes(self, n: int, Q: np.ndarray, positive: np.ndarray, counters: np.ndarray, rng: np.ndarray,
+    def episodes(self, n: int, Q: np.ndarray, referee: Referee, counters: np.ndarray, rng: np.ndarray,
                  regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         p = self.p
-        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, flat(positive),
+        flat_referee = Referee(flat(referee.positive), flat(referee.ceiling), referee.visited)
+        run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, flat_referee,
                      counters, rng, Params(float(p["alpha"]), float(p["gamma"]), float(p["lambda"]), self.trace,
                                            bool(p["naive"])),
                      Traces(self.e, self.traced, self.in_trace), flat(Q))

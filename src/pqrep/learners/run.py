@@ -6,7 +6,8 @@ from collections.abc import Callable
 import numpy as np
 
 from pqrep.learners import learner_class, params
-from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS, STEPS, no_script
+from pqrep.layout import RUN_COUNTERS
+from pqrep.learners.common import N_COUNTERS, no_script, referee_of
 from pqrep.tasks.task import Task
 
 PROGRESS_CHUNK = 256  # episodes between progress reports
@@ -21,8 +22,9 @@ def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dic
         explore: str = "others") -> dict[str, np.ndarray]:
     """Run `algo` for max(checkpoints) episodes; snapshot Q at each checkpoint.
 
-    `truth` supplies the teacher's pi* (directed regime) and the mask Q* > 0,
-    used only to count `decreases`; the learner never reads Q*.
+    `truth` supplies the teacher's pi* (directed regime) and Q*, used only to
+    count `decreases` and `overshoots` (learners.common.Referee); the learner
+    never reads Q*.
     `progress(episode, total, counters)` is called every PROGRESS_CHUNK episodes.
     """
     p = params.learner_params(algo, learner_params)
@@ -31,22 +33,20 @@ def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dic
     learner = make_learner(algo, task, p)
     S, A = task.next.shape
     Q = np.zeros((S, A))
-    positive = truth["Q"] > 0
+    referee = referee_of(truth["Q"])
     teacher = np.ascontiguousarray(truth["policy"], dtype=np.int64)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.array([params.seed(seed)], dtype=np.uint64)
     script = no_script()
 
     def advance(n):
-        learner.episodes(n, Q, positive, counters, rng, regime_code, epsilon, teacher, script)
+        learner.episodes(n, Q, referee, counters, rng, regime_code, epsilon, teacher, script)
 
     advance(0)  # compile (or load from numba's cache) before the clock starts
     K = len(checkpoints)
     out = {"episodes": np.array(checkpoints, dtype=np.int64),
            "Q": np.zeros((K, S, A)),
-           "steps": np.zeros(K, dtype=np.int64),
-           "backups": np.zeros(K, dtype=np.int64),
-           "decreases": np.zeros(K, dtype=np.int64),
+           **{name: np.zeros(K, dtype=np.int64) for name in RUN_COUNTERS},
            "cpu_seconds": np.zeros(K),
            "memory_bytes": np.zeros(K, dtype=np.int64)}
     done, cpu = 0, 0.0
@@ -62,9 +62,8 @@ def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dic
             if progress is not None:
                 progress(done, checkpoints[-1], counters)
         out["Q"][k] = Q
-        out["steps"][k] = counters[STEPS]
-        out["backups"][k] = counters[BACKUPS]
-        out["decreases"][k] = counters[DECREASES]
+        for slot, name in enumerate(RUN_COUNTERS):  # the counters' slots are in this order
+            out[name][k] = counters[slot]
         out["cpu_seconds"][k] = cpu
         out["memory_bytes"][k] = Q.nbytes + learner.memory_bytes()  # its arrays in use
     return out
