@@ -9,6 +9,7 @@ import yaml
 
 from pqrep.audit import run_audit
 from pqrep.cli import main
+from pqrep.measure.aggregate import COUNTED
 from pqrep.measure.metrics import METRICS
 from pqrep.workflow import config, plan
 
@@ -41,8 +42,8 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
                      "summary.csv vs metrics.csv", "runs recomputed from scratch"]
     checked = dict((name, n) for name, n, _ in audit.checks)
     runs, checkpoints = planned_counts()
-    # runs x checkpoints x metrics (the paper's and the decreases counter)
-    assert checked["metrics.csv vs snapshots"] == runs * checkpoints * (len(METRICS) + 1)
+    # runs x checkpoints x metrics (the paper's and the counts: decreases, overshoots, ...)
+    assert checked["metrics.csv vs snapshots"] == runs * checkpoints * (len(METRICS) + len(COUNTED))
     assert checked["runs recomputed from scratch"] == 2
     assert main(["audit", str(done / "results")]) == 0
     out = capsys.readouterr()

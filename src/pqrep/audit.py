@@ -134,7 +134,7 @@ def _close(a, b):
 
 def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progress = None) -> pd.DataFrame:
     from pqrep.layout import RUN_KEYS, TRUTH_KEYS
-    from pqrep.measure.aggregate import COUNTER_COLUMNS, LONG_COLUMNS
+    from pqrep.measure.aggregate import COUNTED, COUNTER_COLUMNS, LONG_COLUMNS
     from pqrep.measure.metrics import snapshot_metrics
     from pqrep.workflow.stages.learn import return_table
     long = artefacts.load_csv(root / the_plan.rules["aggregate"].outputs["metrics"], LONG_COLUMNS)
@@ -158,7 +158,7 @@ def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progr
         t = truths[source.variant]
         table = return_table(t, spec["task"], spec["gamma"])
         every = snapshot_metrics(run["Q"], t["Q"], t["V"], t["terminal"], table)
-        every["decreases"] = run["decreases"].tolist()
+        every.update({name: run[name].tolist() for name in COUNTED})
         k_of = {int(e): k for k, e in enumerate(run["episodes"])}
         ks = np.array([k_of.get(int(e), -1) for e in rows["episode"]])
         if (ks < 0).any():

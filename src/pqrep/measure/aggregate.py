@@ -5,13 +5,16 @@ import warnings
 import numpy as np
 import pandas as pd
 
+from pqrep.layout import RUN_COUNTERS
 from pqrep.measure.metrics import METRICS
 
 COUNTER_COLUMNS = ("steps", "backups", "cpu_seconds", "memory_bytes")  # per run and checkpoint
 LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", *COUNTER_COLUMNS, "metric", "value")
 SUMMARY_COLUMNS = ("variant", "regime", "algo", "episode", "metric", "n", "mean", "std",
                    "ci_low", "ci_high")
-LONG_METRICS = (*METRICS, "decreases")  # the rows of metrics.csv
+# a run's other counts (decreases, overshoots, ...): rows of metrics.csv, as the metrics are
+COUNTED = tuple(c for c in RUN_COUNTERS if c not in COUNTER_COLUMNS)
+LONG_METRICS = (*METRICS, *COUNTED)  # the rows of metrics.csv
 SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 

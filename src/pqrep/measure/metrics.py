@@ -1,6 +1,7 @@
 """The paper's measures of a learned Q table (docs/method.md, "Metrics")."""
 import numpy as np
 
+from pqrep.layout import RUN_COUNTERS
 from pqrep.tasks.interface import read_only
 
 METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
@@ -117,7 +118,7 @@ def metrics(Qh: np.ndarray, Q_true: np.ndarray, V_true: np.ndarray, terminal: np
             for name, values in snapshot_metrics(Qh[None], Q_true, V_true, terminal, table).items()}
 
 
-COUNTERS = ("steps", "backups", "decreases", "cpu_seconds", "memory_bytes")
+COUNTERS = (*RUN_COUNTERS, "cpu_seconds", "memory_bytes")  # a run's, per checkpoint
 RUN_COLUMNS = ("episode", *COUNTERS, *METRICS)
 
 
