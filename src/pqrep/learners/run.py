@@ -6,7 +6,8 @@ from collections.abc import Callable
 import numpy as np
 
 from pqrep.learners import learner_class, params
-from pqrep.learners.common import BACKUPS, DECREASES, N_COUNTERS, STEPS, no_script
+from pqrep.layout import RUN_COUNTERS
+from pqrep.learners.common import N_COUNTERS, no_script, referee_of
 from pqrep.learners.teacher import teacher_actions
 from pqrep.tasks.task import Task
 
@@ -23,8 +24,9 @@ def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dic
     """Run `algo` for max(checkpoints) episodes; snapshot Q at each checkpoint.
 
     `truth` supplies the teacher's pi* (directed regime; `teacher` and
-    `teacher_error` make it wrong, learners.teacher) and the mask Q* > 0,
-    used only to count `decreases`; the learner never reads Q*.
+    `teacher_error` make it wrong, learners.teacher) and Q*, used only to
+    count `decreases` and `overshoots` (learners.common.Referee); the learner
+    never reads Q*.
     `progress(episode, total, counters)` is called every PROGRESS_CHUNK episodes.
     """
     p = params.learner_params(algo, learner_params)
@@ -33,22 +35,20 @@ def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dic
     learner = make_learner(algo, task, p)
     S, A = task.next.shape
     Q = np.zeros((S, A))
-    positive = truth["Q"] > 0
+    referee = referee_of(truth["Q"])
     taught = teacher_actions(truth["policy"], task.terminal, params.seed(seed), teacher, teacher_error, A)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rng = np.array([params.seed(seed)], dtype=np.uint64)
     script = no_script()
 
     def advance(n):
-        learner.episodes(n, Q, positive, counters, rng, regime_code, epsilon, taught, script)
+        learner.episodes(n, Q, referee, counters, rng, regime_code, epsilon, taught, script)
 
     advance(0)  # compile (or load from numba's cache) before the clock starts
     K = len(checkpoints)
     out = {"episodes": np.array(checkpoints, dtype=np.int64),
            "Q": np.zeros((K, S, A)),
-           "steps": np.zeros(K, dtype=np.int64),
-           "backups": np.zeros(K, dtype=np.int64),
-           "decreases": np.zeros(K, dtype=np.int64),
+           **{name: np.zeros(K, dtype=np.int64) for name in RUN_COUNTERS},
            "cpu_seconds": np.zeros(K),
            "memory_bytes": np.zeros(K, dtype=np.int64)}
     done, cpu = 0, 0.0
@@ -64,9 +64,8 @@ def run(task: Task, truth: dict[str, np.ndarray], algo: str, learner_params: dic
             if progress is not None:
                 progress(done, checkpoints[-1], counters)
         out["Q"][k] = Q
-        out["steps"][k] = counters[STEPS]
-        out["backups"][k] = counters[BACKUPS]
-        out["decreases"][k] = counters[DECREASES]
+        for slot, name in enumerate(RUN_COUNTERS):  # the counters' slots are in this order
+            out[name][k] = counters[slot]
         out["cpu_seconds"][k] = cpu
         out["memory_bytes"][k] = Q.nbytes + learner.memory_bytes()  # its arrays in use
     return out

@@ -5,12 +5,16 @@ import warnings
 import numpy as np
 import pandas as pd
 
+from pqrep.layout import RUN_COUNTERS
 from pqrep.measure.metrics import METRICS
 
 COUNTER_COLUMNS = ("steps", "backups", "cpu_seconds", "memory_bytes")  # per run and checkpoint
 LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", *COUNTER_COLUMNS, "metric", "value")
 SUMMARY_COLUMNS = ("variant", "regime", "algo", "episode", "metric", "n", "mean", "std",
                    "ci_low", "ci_high", "few_learned")
+# a run's other counts (decreases, overshoots, ...): rows of metrics.csv, as the metrics are
+COUNTED = tuple(c for c in RUN_COUNTERS if c not in COUNTER_COLUMNS)
+LONG_METRICS = (*METRICS, *COUNTED)  # the rows of metrics.csv
 # A share or mean taken over a learner's learned states counts only where it
 # has learned at least MIN_LEARNED of the states (mean over seeds): below
 # that, a handful of states decides it.  This replication's threshold (the
@@ -19,7 +23,6 @@ SUMMARY_COLUMNS = ("variant", "regime", "algo", "episode", "metric", "n", "mean"
 MIN_LEARNED = 0.01
 OVER_LEARNED = ("value_error", "value_error_v", "value_error_greedy", "value_error_signed",
                 "acc_optimal", "acc_semi", "acc_semi_at_least")
-LONG_METRICS = (*METRICS, "decreases")  # the rows of metrics.csv
 SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 
