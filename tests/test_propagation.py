@@ -29,8 +29,8 @@ def sp_once(Q, u, b, beta, task, threshold=1e-3, Q_true=None):
     promotable = learner.promotable_table(Q)
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
     rose = np.zeros(learner.rho.size + 1, dtype=np.int64)
-    ceiling = referee_of(np.zeros_like(Q) if Q_true is None else Q_true).ceiling
-    n = spatial_propagation(Q, learner.spatial(promotable), u, b, threshold, ceiling, counters, rose, 0)
+    referee = referee_of(np.zeros_like(Q) if Q_true is None else Q_true)
+    n = spatial_propagation(Q, learner.spatial(promotable), u, b, threshold, referee, counters, rose, 0)
     # the table beside Q, and its minima, follow every write
     assert_same_tables(promotable, learner.promotable_table(Q))
     return rose[:n], counters

@@ -162,7 +162,7 @@ def test_pq_propagates_inside_one_layer_only(tasks):
     Q[u, b] = 10.0
     promotable = learner.promotable_table(Q)
     rose = np.zeros(learner.rho.size + 1, dtype=np.int64)
-    spatial_propagation(Q, learner.spatial(promotable), u, b, 1e-3, referee_of(np.zeros_like(Q)).ceiling,
+    spatial_propagation(Q, learner.spatial(promotable), u, b, 1e-3, referee_of(np.zeros_like(Q)),
                         np.zeros(N_COUNTERS, dtype=np.int64), rose, 0)
     layer, i, j = t.coords[u]
     for n in range(t.n_states):

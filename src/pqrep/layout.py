@@ -27,7 +27,7 @@ TRUTH_KEYS = ("next", "reward", "terminal", "starts", "coords", "outcome_next", 
 # a run's cumulative counts, int64 [K] each (docs/method.md, "Learners"): the
 # kernels' counters array holds them in this order (pqrep.learners.common)
 RUN_COUNTERS = ("steps", "backups", "decreases", "overshoots", "successes", "failures", "cuts", "trace_cuts",
-                "visited")
+                "visited", "strayed_states", "negatives_raised")
 RUN_KEYS = ("episodes", "Q", *RUN_COUNTERS, "cpu_seconds", "memory_bytes")
 
 

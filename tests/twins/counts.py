@@ -10,7 +10,8 @@ from pqrep.tasks.task import FAILURE
 if TYPE_CHECKING:
     from pqrep.tasks.task import Task
 
-NAMES = ("steps", "backups", "decreases", "overshoots", "successes", "failures", "cuts", "trace_cuts", "visited")
+NAMES = ("steps", "backups", "decreases", "overshoots", "successes", "failures", "cuts", "trace_cuts", "visited",
+         "strayed_states", "negatives_raised")
 
 
 class Counts:
@@ -20,6 +21,7 @@ class Counts:
         self.task, self.Q_true = task, Q_true
         self.count = dict.fromkeys(NAMES, 0)
         self.visited = set()
+        self.strayed = set()
 
     def step(self, s: int) -> None:
         """A real step taken from state s."""
@@ -29,12 +31,19 @@ class Counts:
 
     def write(self, Q: list[list[float]], s: int, a: int, new: float) -> None:
         """Q(s, a) <- new: a backup; a decrease when it lowers a value whose
-        Q* > 0; an overshoot when it raises one above Q* + 1e-9 max(1, Q*)."""
+        Q* > 0; an overshoot when it raises one above Q* + 1e-9 max(1, Q*);
+        either makes s a strayed state; a value below 0 that rises, a
+        negative raised."""
         old, optimum = Q[s][a], self.Q_true[s][a]
-        if optimum > 0 and new < old:
-            self.count["decreases"] += 1
-        if optimum > 0 and new > old and new > optimum + 1e-9 * max(1.0, optimum):
-            self.count["overshoots"] += 1
+        lowered = optimum > 0 and new < old
+        over = optimum > 0 and new > old and new > optimum + 1e-9 * max(1.0, optimum)
+        self.count["decreases"] += lowered
+        self.count["overshoots"] += over
+        if lowered or over:
+            self.strayed.add(s)
+            self.count["strayed_states"] = len(self.strayed)
+        if old < 0 and new > old:
+            self.count["negatives_raised"] += 1
         Q[s][a] = new
         self.count["backups"] += 1
 

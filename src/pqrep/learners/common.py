@@ -26,7 +26,8 @@ from pqrep.tasks.task import FAILURE, SUCCESS
 
 SELF, DIRECTED = 0, 1  # regimes
 # slots of the int64 counters array, in the order of the run's arrays of the same names
-STEPS, BACKUPS, DECREASES, OVERSHOOTS, SUCCESSES, FAILURES, CUTS, TRACE_CUTS, VISITED = range(len(RUN_COUNTERS))
+(STEPS, BACKUPS, DECREASES, OVERSHOOTS, SUCCESSES, FAILURES, CUTS, TRACE_CUTS, VISITED, STRAYED_STATES,
+ NEGATIVES_RAISED) = range(len(RUN_COUNTERS))
 N_COUNTERS = len(RUN_COUNTERS)
 OVERSHOOT_TOL = 1e-9  # a value overshoots Q* > 0 above Q* + OVERSHOOT_TOL max(1, Q*)
 # a flag of the regime code: explore among all four actions (docs/method.md, "Readings", explore
@@ -48,13 +49,15 @@ class Referee(NamedTuple):
     positive: np.ndarray  # bool [S, A], read-only: Q*(s, a) > 0 (decreases)
     ceiling: np.ndarray  # float64 [S, A], read-only: Q* + OVERSHOOT_TOL max(1, Q*) where Q* > 0, else +inf
     visited: np.ndarray  # bool [S]: the states an action has been taken from in the run
+    strayed: np.ndarray  # bool [S]: the states one of whose values with Q* > 0 was lowered or overshot
 
 
 def referee_of(Q_true: np.ndarray) -> Referee:
     """The Referee of a run against the optimum Q_true (Q*, [S, A]); no state visited yet."""
     positive = Q_true > 0
     ceiling = np.where(positive, Q_true + OVERSHOOT_TOL * np.maximum(1.0, Q_true), np.inf)
-    return Referee(read_only(positive), read_only(ceiling), np.zeros(Q_true.shape[0], dtype=bool))
+    S = Q_true.shape[0]
+    return Referee(read_only(positive), read_only(ceiling), np.zeros(S, dtype=bool), np.zeros(S, dtype=bool))
 
 
 @njit(cache=True, inline="always")
@@ -62,6 +65,18 @@ def overshoots(old, new, ceiling):
     """1 when a write of old -> new raises a value and leaves it above its
     ceiling (above its optimum Q* > 0), else 0."""
     return (new > old) & (new > ceiling)
+
+
+@njit(cache=True, inline="always")
+def count_astray(s, old, new, lowered, over, referee, counters):
+    """The rare counts of a write of old -> new at state s (claims 14 and
+    18): s strays the first time one of its values with Q* > 0 is lowered or
+    overshot; a value below 0 that rises is a negative raised."""
+    if lowered or over:
+        counters[STRAYED_STATES] += not referee.strayed[s]
+        referee.strayed[s] = True
+    if old < 0.0 and new > old:
+        counters[NEGATIVES_RAISED] += 1
 
 
 @njit(cache=True, inline="always")

@@ -8,7 +8,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import BACKUPS, DECREASES, OVERSHOOTS, overshoots, value
+from pqrep.learners.common import BACKUPS, DECREASES, OVERSHOOTS, count_astray, overshoots, value
 
 
 @njit(cache=True, inline="always")
@@ -16,10 +16,14 @@ def write(Q, s, a, new, referee, counters):
     """Every write of a Q value is a backup; one that lowers a value whose
     Q* > 0 is also counted as a decrease (section 2.2: they should not occur),
     one that raises it above its Q* > 0 as an overshoot (section 2.2: promoted
-    values do not exceed their optimums)."""
-    if new < Q[s, a] and referee.positive[s, a]:
-        counters[DECREASES] += 1
-    counters[OVERSHOOTS] += overshoots(Q[s, a], new, referee.ceiling[s, a])
+    values do not exceed their optimums), and the state's strays and the
+    negatives raised (common.count_astray)."""
+    old = Q[s, a]
+    lowered = new < old and referee.positive[s, a]
+    over = overshoots(old, new, referee.ceiling[s, a])
+    counters[DECREASES] += lowered
+    counters[OVERSHOOTS] += over
+    count_astray(s, old, new, lowered, over, referee, counters)
     Q[s, a] = new
     counters[BACKUPS] += 1
 

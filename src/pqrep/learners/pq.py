@@ -119,7 +119,7 @@ def pq_update(Q, s, a, r, s2, params, sp, model, referee, counters, queue):
             rose[0] = u
             n_rose = 1
         if params.spatial:
-            n_rose = spatial_propagation(Q, sp, u, b, params.threshold, referee.ceiling, counters, rose,
+            n_rose = spatial_propagation(Q, sp, u, b, params.threshold, referee, counters, rose,
                                              n_rose)
         if params.temporal:
             for k in range(n_rose):

@@ -9,7 +9,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from pqrep.learners.common import BACKUPS, OVERSHOOTS, value
+from pqrep.learners.common import BACKUPS, OVERSHOOTS, STRAYED_STATES, value
 from pqrep.tasks.interface import Task
 
 
@@ -166,21 +166,31 @@ def gap(lo, hi, x):
 
 
 @njit(cache=True, inline="always")
-def spatial_propagation(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
+def spatial_propagation(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
     """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
     neighbours taken row by row.  States whose V rose by more than threshold
     are appended to rose[n_rose:]; returns the new n_rose.  A promotion
     always raises Q(n, b): it overshoots where it leaves Q(n, b) above
-    ceiling[n, b] (learners.common.Referee)."""
+    its ceiling, which strays n (learners.common.Referee)."""
     if Q[u, b] <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
         return n_rose
     if sp.promotable.tiles.shape[1] == 0:
-        return scan_every_row(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose)
-    return scan_by_tiles(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose)
+        return scan_every_row(Q, sp, u, b, threshold, referee, counters, rose, n_rose)
+    return scan_by_tiles(Q, sp, u, b, threshold, referee, counters, rose, n_rose)
 
 
 @njit(cache=True, inline="always")
-def scan_every_row(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
+def overshot(n, b, fq, referee, counters):
+    """A promotion of Q(n, b) to fq above its ceiling: an overshoot, and n strays."""
+    over = fq > referee.ceiling[n, b]
+    if over:
+        counters[STRAYED_STATES] += not referee.strayed[n]
+        referee.strayed[n] = True
+    return over
+
+
+@njit(cache=True, inline="always")
+def scan_every_row(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
     """Every cell of the neighbourhood, a row at a time (small neighbourhoods)."""
     rho, cell, state, width, table = sp.rho, sp.cell, sp.state, sp.width, sp.promotable.table
     q = Q[u, b]
@@ -207,7 +217,7 @@ def scan_every_row(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
                 Q[n, b] = fq
                 table[b, first + np.uint64(k)] = fq
                 n_promoted += 1
-                n_over += fq > ceiling[n, b]
+                n_over += overshot(n, b, fq, referee, counters)
                 if fq - v_before > threshold:
                     rose[n_rose] = n
                     n_rose += 1
@@ -217,7 +227,7 @@ def scan_every_row(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
 
 
 @njit(cache=True, inline="always")
-def scan_by_tiles(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
+def scan_by_tiles(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
     """The neighbourhood's rows in the same order, but only the segments of
     the tiles whose minima some factor times Q(u, b) beats (large neighbourhoods)."""
     rho, cell, state, width, open_segments = sp.rho, sp.cell, sp.state, sp.width, sp.open_segments
@@ -266,7 +276,7 @@ def scan_by_tiles(Q, sp, u, b, threshold, ceiling, counters, rose, n_rose):
                         table[b, r * width + c] = fq
                         promoted = True
                         n_promoted += 1
-                        n_over += fq > ceiling[n, b]
+                        n_over += overshot(n, b, fq, referee, counters)
                         if fq - v_before > threshold:
                             rose[n_rose] = n
                             n_rose += 1

@@ -12,7 +12,8 @@ from numba import njit
 
 from pqrep.jit import at, flat, kernel
 from pqrep.learners.common import (BACKUPS, DECREASES, OVERSHOOTS, STEPS, TRACE_CUTS, VISITED, Referee, Script,
-                                   count_end, episode_start, next_action, overshoots, task_inputs, value)
+                                   count_astray, count_end, episode_start, next_action, overshoots, task_inputs,
+                                   value)
 from pqrep.tasks.dynamics import env_step
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
@@ -53,16 +54,20 @@ class Traces(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def update(Q_pairs, e, referee, p, step, backups, decreases, n_over):
+def update(Q_pairs, e, referee, p, step, backups, decreases, n_over, counters, A):
     """Q(p) <- Q(p) + step e(p), with the counters of model.write (referee's
-    arrays flat, as Q_pairs).  A pair whose trace was zeroed is written
-    unchanged (Q + 0 is Q) but not counted.  Selects, not branches: whether
-    e(p) is 0 looks random."""
+    arrays flat, as Q_pairs; the rare counts of common.count_astray, by the
+    pair's state p // A, straight into `counters`).  A pair whose trace was
+    zeroed is written unchanged (Q + 0 is Q) but not counted.  Selects, not
+    branches: whether e(p) is 0 looks random."""
     old = Q_pairs[p]
     new = old + step * e[p]
     Q_pairs[p] = new
-    return (backups + (e[p] != 0.0), decreases + ((new < old) & referee.positive[p]),
-            n_over + overshoots(old, new, referee.ceiling[p]))
+    lowered = (new < old) & referee.positive[p]
+    over = overshoots(old, new, referee.ceiling[p])
+    if lowered or over or old < 0.0:
+        count_astray(p // A, old, new, lowered, over, referee, counters)
+    return backups + (e[p] != 0.0), decreases + lowered, n_over + over
 
 
 @kernel
@@ -118,7 +123,7 @@ def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, par
             step = alpha * delta
             for k in range(n_traced):
                 backups, decreases, n_over = update(Q_pairs, e, referee, traced[k], step, backups,
-                                                    decreases, n_over)
+                                                    decreases, n_over, counters, A)
                 if keep:
                     e[traced[k]] *= decay
                 else:
@@ -153,7 +158,7 @@ class Learner:
     def episodes(self, n: int, Q: np.ndarray, referee: Referee, counters: np.ndarray, rng: np.ndarray,
                  regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         p = self.p
-        flat_referee = Referee(flat(referee.positive), flat(referee.ceiling), referee.visited)
+        flat_referee = Referee(flat(referee.positive), flat(referee.ceiling), referee.visited, referee.strayed)
         run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, flat_referee,
                      counters, rng, Params(float(p["alpha"]), float(p["gamma"]), float(p["lambda"]), self.trace,
                                            bool(p["naive"])),
