@@ -70,3 +70,43 @@ def test_one_step_backups_cannot_overshoot_on_a_deterministic_table(small_task, 
     starts, actions = scripted_experience(small_task, small_truth, 60, 30, seed=11)
     Q, counters = run_script(small_task, small_truth, algo, {}, starts, actions)
     assert (Q > 0).sum() > 20 and counters[OVERSHOOTS] == 0
+
+
+def test_the_states_a_promotion_overshoots_have_strayed(paper_task, paper_truth):
+    """The overshoot case above, one success from C: no value is lowered,
+    so the strayed states are exactly the states with a value above its
+    optimum (a state with two overshot actions counts once)."""
+    A, B, C = chain(paper_task)
+    Q_true = paper_truth["Q"]
+    Q, counters = run_script(paper_task, paper_truth, "pq", {"alpha": 1.0, "beta": 0.02}, [C], [[0]])
+    c = dict(zip(RUN_COUNTERS, counters.tolist()))
+    above = (Q_true > 0) & (Q > Q_true + 1e-9 * np.maximum(1.0, Q_true))
+    assert c["decreases"] == 0
+    assert c["strayed_states"] == above.any(axis=1).sum() > 100
+    assert c["negatives_raised"] == 0  # figure 1 never promotes a value below 0
+
+
+def test_a_failing_action_learned_below_zero_is_never_raised(paper_task, paper_truth):
+    """F's left turn fails twice: lowered to -500 and then -750 by the
+    one-step update (alpha 0.5; Dyna-Q's planning replays it more, further down),
+    never raised, and Q*(F, left) < 0: neither a decrease nor a stray."""
+    F = int(np.flatnonzero((paper_task.next[:, 2] == FAILURE) & ~paper_task.terminal)[0])
+    for algo in ("pq", "qlambda", "dyna_q", "psweep"):
+        Q, counters = run_script(paper_task, paper_truth, algo, {}, [F, F], [[2], [2]])
+        c = dict(zip(RUN_COUNTERS, counters.tolist()))
+        assert Q[F, 2] < -750.0 if algo == "dyna_q" else Q[F, 2] == -750.0
+        assert (c["negatives_raised"], c["strayed_states"], c["decreases"]) == (0, 0, 0), algo
+
+
+@pytest.mark.parametrize("algo", ["q", "pq"])
+def test_a_value_below_zero_that_rises_is_counted(algo):
+    """With slip, the same chosen action fails once and succeeds or moves on
+    later: its value, below 0 after the failure, rises again; counted as the
+    Q table's history says (at least one pair went below 0 and ended higher
+    than its lowest, which only a raising write can do)."""
+    task = make_task(25, 5, slip=0.3)
+    from pqrep.tasks.ground_truth import solve
+    truth = solve(task, 0.9)
+    starts, actions = scripted_experience(task, truth, 200, 30, seed=5)
+    Q, counters = run_script(task, truth, algo, {}, starts, actions)
+    assert dict(zip(RUN_COUNTERS, counters.tolist()))["negatives_raised"] > 0
