@@ -4,6 +4,9 @@ task:
   d_bin: 25
   theta_bin: 5
   max_steps: 200
+  # from the paper's ground, this grid's self-learning reaches the goal too
+  # rarely in 80 episodes to learn a state: the tests start anywhere on it
+  start: states
 run:
   seeds: [0, 1]
   episodes: 80

@@ -105,17 +105,15 @@ def claim_16(summary: pd.DataFrame, states: dict, names: dict) -> Judgement:
 def claim_17(summary: pd.DataFrame, states: dict, names: dict) -> Judgement:
     variants = [PAPER, *names["variants"]]
     rule = CLAIMS[17].rule.format(variants=", ".join(names["variants"]))
-    rates = {}
-    for v in variants:
-        e = _last(summary, v)
-        got = [[stat(summary, r, "pq", m, e, v) for r in REGIMES] for m in ("overshoots", "backups")] if e else None
-        if got is None or not all(x for row in got for x in row):
-            continue
-        rates[v] = (sum(x[0] for x in got[0]), sum(x[0] for x in got[1]))
-    if len(rates) < 2:
+    got = {(v, r, m): stat(summary, r, "pq", m, _last(summary, v), v) if _last(summary, v) else None
+           for v in variants for r in REGIMES for m in ("overshoots", "backups")}
+    # the regimes every β runs, so that each sum is over the same runs
+    regimes = [r for r in REGIMES if all(got[v, r, m] for v in variants for m in ("overshoots", "backups"))]
+    if not regimes:
         return None, "", UNMEASURED, rule
-    measured = "; ".join(f"{v}: {o:,.0f} overshooting writes ({100 * o / b:.3f}% of {b:,.0f} backups)"
-                         for v, (o, b) in rates.items())
+    rates = {v: tuple(sum(got[v, r, m][0] for r in regimes) for m in ("overshoots", "backups")) for v in variants}
+    measured = (f"{' and '.join(regimes)}: " + "; ".join(
+        f"{v}: {o:,.0f} overshooting writes ({100 * o / b:.3f}% of {b:,.0f} backups)" for v, (o, b) in rates.items()))
     none = any(o == 0 for o, _ in rates.values())
     return _last(summary), measured, HOLDS if none else FAILS, rule
 
@@ -186,8 +184,8 @@ CLAIMS = {c.id: c for c in [
           "the respective optimums.\" (section 2.2)",
           fair="the paper gives no β, so every β run is a candidate (the paper variant's and variants "
           "{variants}); a guarantee admits no exception: a β is proper only with no overshooting write",
-          rule="over the whole run, both regimes, for PQ at each β (the paper variant's and {variants}): holds if "
-          "at some β no write lifted a value with Q* > 0 above its optimum; else does not hold",
+          rule="over the whole run, in the regimes every β runs, for PQ at each β (the paper variant's and "
+          "{variants}): holds if at some β no write lifted a value with Q* > 0 above its optimum; else does not hold",
           judge=claim_17),
     Claim(18, "section 2.2", "Negative values are never promoted; failed actions are learned and kept",
           ("pq",), REGIMES, ("negatives_raised", "failed_positive", "failed_negative"), (),
