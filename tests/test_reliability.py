@@ -338,3 +338,12 @@ def test_snapshots_are_stored_compressed_and_lossless(tmp_path, small_task, smal
     assert a.stat().st_size < 0.75 * sum(v.nbytes for v in out.values())  # 0.65 here, 0.03-0.4 on the paper grid
     with np.load(a) as z:  # any numpy reads it
         assert np.array_equal(z["Q"], out["Q"])
+
+
+def test_pqrep_timed_without_a_command_is_one_line(capsys):
+    """`pqrep timed NAME` with nothing to run: exit 2 and one line naming what
+    is missing (it died with a NameError before)."""
+    from pqrep import cli
+    assert cli.main(["timed", "replicate"]) == 2
+    err = capsys.readouterr().err
+    assert err == "pqrep: timed: no command given (pqrep timed NAME -- COMMAND ...)\n"

@@ -49,7 +49,7 @@ def timed(args: argparse.Namespace) -> int:
     from pqrep.timed import timed as run_timed
     command = args.command_line[1:] if args.command_line[:1] == ["--"] else args.command_line
     if not command:
-        raise ArtefactError("timed: no command given (pqrep timed NAME -- COMMAND ...)")
+        raise Error("timed: no command given (pqrep timed NAME -- COMMAND ...)")
     return run_timed(args.name, command, Path(args.templates))
 
 
