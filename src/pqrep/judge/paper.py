@@ -53,8 +53,8 @@ def _flags(summary):
     return flags if flags.dtype == bool else flags.astype(str).eq("True")
 
 
-def checkpoints(summary: pd.DataFrame) -> list[int]:
-    return sorted(summary[summary.variant == PAPER].episode.unique())
+def checkpoints(summary: pd.DataFrame, variant: str = PAPER) -> list[int]:
+    return sorted(summary[summary.variant == variant].episode.unique())
 
 
 def first_of(episodes: list[int], episode: int) -> int | None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from pqrep.judge.paper import MOST, PQ_ERROR, first_at_least, pct, percent, stat
+from pqrep.judge.paper import MOST, PQ_ERROR, checkpoints, first_at_least, pct, percent, stat
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
 
@@ -48,17 +48,14 @@ def claim_14(summary: pd.DataFrame, states: dict, names: dict) -> Judgement:
 
 
 def _falling(summary, regime, variant):
-    """(last checkpoint's value error, whether it fell at each of the last TREND checkpoints)."""
-    episodes = checkpoints_of(summary, variant)[-TREND:]
+    """(the last checkpoint's value error, whether it fell at each of the
+    last TREND checkpoints, those checkpoints), or None where one is missing."""
+    episodes = checkpoints(summary, variant)[-TREND:]
     errors = [stat(summary, regime, "pq", "value_error", e, variant) for e in episodes]
     if len(episodes) < 2 or not all(errors):
         return None
     means = [x[0] for x in errors]
     return errors[-1], all(b < a for a, b in zip(means, means[1:])), episodes
-
-
-def checkpoints_of(summary, variant):
-    return sorted(summary[summary.variant == variant].episode.unique())
 
 
 def claim_15(summary: pd.DataFrame, states: dict, names: dict) -> Judgement:
