@@ -146,8 +146,10 @@ def statistic_2(summary: pd.DataFrame, episode: int) -> tuple[float, float, floa
 def claim_3(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = CLAIMS[3].rule
     e = first_at_least(summary, ERROR_EPISODE)
-    pq = stat(summary, "self", "pq", "value_error", e, counted=True) if e else None
-    ql = stat(summary, "self", "qlambda", "value_error", e, counted=True) if e else None
+    # both learners measured; a learner's error counted only where it has learned enough
+    if not e or not all(stat(summary, "self", a, "value_error", e) for a in ("pq", "qlambda")):
+        return e, "", UNMEASURED, rule
+    pq, ql = (stat(summary, "self", a, "value_error", e, counted=True) for a in ("pq", "qlambda"))
     if pq is None and ql is None:
         return e, "", UNMEASURED, rule
     parts = [pct(pq, "PQ ") if pq else "PQ not counted (too few states learned)",
