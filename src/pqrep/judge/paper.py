@@ -196,7 +196,8 @@ def claim_4(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     last = max(leads)
     both = [e for e, m in leads.items() if all(x[0] for x in m.values())]
     behind = [e for e, m in leads.items() if any(x[1] for x in m.values())]
-    some = all(any(x[0] for x in m.values()) for m in leads.values())
+    # one accuracy (the same one) led by PQ at every counted checkpoint
+    some = any(all(m[metric][0] for m in leads.values()) for metric in ACCURACIES)
     verdict = (HOLDS if len(leads) >= 2 and len(both) == len(leads) else
                PARTLY if last in both or some else FAILS)
     at_last = "; ".join(f"{ACCURACIES[k]}: " + pct(v[2], "PQ ") + " vs " + pct(v[3], "Q(λ) ")
