@@ -193,9 +193,12 @@ def why_none(cid: int, t: pd.DataFrame, states: int) -> str:
                 f"{int(t.episode.iloc[0]):,} (the rule asks {paper.percent(paper.HALF[0])}-"
                 f"{paper.percent(paper.HALF[1])}); it took at most {steps:,.0f} environment steps (mean over "
                 f"seeds), enough to visit at most {bound:.0%} of the {states:,} states, {because}")
-    if cid == 6:
+    if cid == 6 and lo > 0:
         return (f"under every reading some write lowers a value whose Q* > 0: at least "
                 f"{100 * lo:.3f}% of PQ's backups (the rule holds only at none)")
+    if cid == 6:  # the statistic counts lowering writes alone: where there are none, an overshoot broke it
+        return ("under every reading without a lowering write some write lifts a value whose Q* > 0 above its "
+                "optimum (the rule holds only at neither)")
     return (f"its statistic ({claim.statistic_label.replace(chr(10), ' ')}) ranges from {100 * lo:.1f} to "
             f"{100 * hi:.1f} over its readings")
 
