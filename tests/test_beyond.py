@@ -2,6 +2,7 @@
 not centred on their means: each comparison of a rule is tried where the mean,
 the lower or the upper bound would give another verdict, and the measured text
 is read in full."""
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -65,35 +66,93 @@ def test_claim_7_judges_the_one_regime_measured():
                                       HOLDS)
 
 
-def claim_8(pq_error, pq_backups, ps_error, ps_backups):
-    return judge(8, frame(("paper", "directed", "pq", "value_error", *pq_error),
-                          ("paper", "directed", "pq", "backups", *pq_backups),
-                          ("baselines", "directed", "psweep", "value_error", *ps_error),
-                          ("baselines", "directed", "psweep", "backups", *ps_backups)))
+def test_claim_7_reports_psweep_without_its_cap_beside():
+    summary = frame(*touching_then_below("paper", "baselines", "psweep"),
+                    ("psweep_inf", "self", "psweep", "value_error", 0.05, 0.04, 0.06))
+    assert judge(7, summary)[1:3] == (
+        "self: PQ 10.0% [8.0, 12.0] (n=5) vs psweep 30.0% [12.0, 40.0] (n=5); psweep without its cap 5.0% "
+        "[4.0, 6.0] (n=5); directed: PQ 10.0% [5.0, 20.0] (n=5) vs psweep 30.0% [25.0, 35.0] (n=5)", PARTLY)
 
 
-@pytest.mark.parametrize("pq_error, pq_backups, ps_error, ps_backups, expected", [
-    # the means decide: 25% < 30% though psweep's lower bound is 20%; equal backups are "no more"
-    ((0.25, 0.24, 0.26), (1000.0, 900.0, 1100.0), (0.30, 0.20, 0.40), (1000.0, 500.0, 1500.0), HOLDS),
-    # 35% is not below 30%, though PQ's lower bound (10%) is
-    ((0.35, 0.10, 0.60), (1000.0, 900.0, 1100.0), (0.30, 0.05, 0.55), (1000.0, 900.0, 1100.0), FAILS),
-    # lower error, 1,200 backups against 1,000 (PQ's lower bound, 800, would be fewer)
-    ((0.25, 0.24, 0.26), (1200.0, 800.0, 1600.0), (0.30, 0.29, 0.31), (1000.0, 900.0, 1100.0), PARTLY),
-    # equal mean errors: not lower
-    ((0.30, 0.29, 0.31), (100.0, 90.0, 110.0), (0.30, 0.29, 0.31), (1000.0, 900.0, 1100.0), FAILS),
+EPISODES = (100, 200, 400)
+
+
+def curves(pq, ps, regime="directed"):
+    """pq, ps: [(backups, value error)] at EPISODES, PQ's in the paper variant,
+    prioritized sweeping's in baselines (intervals -/+ 0.01: never read)."""
+    rows = []
+    for variant, algo, points in (("paper", "pq", pq), ("baselines", "psweep", ps)):
+        for e, (b, err) in zip(EPISODES, points):
+            rows += [(variant, regime, algo, "backups", b, b - 1, b + 1, e),
+                     (variant, regime, algo, "value_error", err, err - 0.01, err + 0.01, e)]
+    return rows
+
+
+# PQ's curve: 1,000, 2,000, 4,000 backups; prioritized sweeping's read between
+# 500, 2,000 and 8,000, linear in log backups: 1,000 and 4,000 are halfway
+PQ = [(1000.0, 0.55), (2000.0, 0.4), (4000.0, 0.1)]
+PS = [(500.0, 0.6), (2000.0, 0.4), (8000.0, 0.2)]  # read at PQ's: 0.5, 0.4 (its own point), 0.3
+
+
+def test_a_curve_is_read_between_its_points_linear_in_log_backups():
+    b, e = np.array([500.0, 2000.0, 8000.0]), np.array([0.6, 0.4, 0.2])
+    got = beyond.at_backups(b, e, np.array([250.0, 500.0, 1000.0, 2000.0, 4000.0, 8000.0, 8001.0]))
+    assert got[1:-1] == pytest.approx([0.6, 0.5, 0.4, 0.3, 0.2])
+    assert np.isnan(got[0]) and np.isnan(got[-1])  # outside the curve: nothing to compare
+
+
+def test_a_curve_is_each_checkpoint_s_mean_backups_and_error_by_backups():
+    """Sorted by backups; a checkpoint without an error, or with no backups, left out."""
+    rows = [("paper", "self", "pq", "backups", b, 0.0, 0.0, e) for e, b in ((100, 300.0), (200, 200.0),
+                                                                             (400, 0.0), (800, 900.0))]
+    rows += [("paper", "self", "pq", "value_error", err, 0.0, 0.0, e) for e, err in ((100, 0.3), (200, 0.5),
+                                                                                      (400, 0.9))]
+    b, e = beyond.curve(frame(*rows), "self", "pq", "paper")
+    assert b.tolist() == [200.0, 300.0] and e.tolist() == [0.5, 0.3]
+
+
+@pytest.mark.parametrize("pq, expected", [
+    ([(1000.0, 0.49), (2000.0, 0.39), (4000.0, 0.29)], HOLDS),  # lower at all three
+    (PQ, PARTLY),  # above at 1,000, level at 2,000 (not lower), lower at 4,000
+    ([(1000.0, 0.55), (2000.0, 0.4), (4000.0, 0.35)], FAILS),  # above or level everywhere
+    ([(100.0, 0.1), (1000.0, 0.6), (2000.0, 0.5)], FAILS),  # 100 is before psweep's curve: not counted
 ])
-def test_claim_8_compares_the_means(pq_error, pq_backups, ps_error, ps_backups, expected):
-    assert claim_8(pq_error, pq_backups, ps_error, ps_backups)[2] == expected
+def test_claim_8_compares_the_errors_at_matched_backups(pq, expected):
+    assert judge(8, frame(*curves(pq, PS)))[2] == expected
 
 
-def test_claim_8_measured_text_and_a_missing_baseline():
-    _, measured, _, _ = claim_8((0.25, 0.20, 0.30), (1234.0, 1000.0, 1500.0),
-                                (0.30, 0.10, 0.50), (5678.0, 5000.0, 6000.0))
-    assert measured == "PQ 25.0% with 1,234 backups; psweep 30.0% with 5,678 backups"
+def test_claim_8_measured_text_and_both_regimes():
+    _, measured, verdict, _ = judge(8, frame(*curves(PQ, PS)))
+    assert measured == ("directed: PQ lower at 1 of 3 matched backup counts; at 4,000 backups PQ 10.0% vs "
+                        "psweep 30.0%")
+    # self-learning lower everywhere, directed partly: partly
+    both = frame(*curves(PQ, PS), *curves([(1000.0, 0.1), (2000.0, 0.1), (4000.0, 0.1)], PS, "self"))
+    _, measured, verdict, _ = judge(8, both)
+    assert verdict == PARTLY and measured == (
+        "self: PQ lower at 3 of 3 matched backup counts; at 4,000 backups PQ 10.0% vs psweep 30.0%; "
+        "directed: PQ lower at 1 of 3 matched backup counts; at 4,000 backups PQ 10.0% vs psweep 30.0%")
+
+
+def test_claim_8_without_a_shared_backup_count():
+    """Prioritized sweeping done with fewer backups than PQ's first checkpoint
+    and a lower error than PQ's there: a loss; done with more than PQ's last,
+    no comparison (not measured, saying why)."""
+    early = [(100.0, 0.3), (150.0, 0.2), (200.0, 0.05)]
+    assert judge(8, frame(*curves(PQ, early)))[1:3] == (
+        "directed: no shared backup count; psweep 5.0% with 200 backups, below PQ's 55.0% with 1,000", FAILS)
+    higher = [(100.0, 0.9), (150.0, 0.8), (200.0, 0.7)]  # fewer backups, but a higher error
+    assert judge(8, frame(*curves(PQ, higher)))[1:3] == (
+        "directed: the two curves share no backup count", UNMEASURED)
+    late = [(5000.0, 0.9), (6000.0, 0.8), (8000.0, 0.7)]
+    assert judge(8, frame(*curves(PQ, late)))[1:3] == ("directed: the two curves share no backup count",
+                                                         UNMEASURED)
+
+
+def test_claim_8_needs_two_points_on_each_curve():
+    one = [r for r in curves(PQ, PS) if r[2] == "pq" or r[7] == 100]  # psweep at 100 alone
+    assert judge(8, frame(*one))[1:3] == ("", UNMEASURED)
     # PQ measured, prioritized sweeping not: not measured
-    summary = frame(("paper", "directed", "pq", "value_error", 0.25, 0.20, 0.30),
-                    ("paper", "directed", "pq", "backups", 1234.0, 1000.0, 1500.0))
-    assert judge(8, summary)[1:3] == ("", UNMEASURED)
+    assert judge(8, frame(*[r for r in curves(PQ, PS) if r[2] == "pq"]))[1:3] == ("", UNMEASURED)
 
 
 def claim_9(clean, noisy, ql=None):
@@ -103,23 +162,30 @@ def claim_9(clean, noisy, ql=None):
     return judge(9, frame(*rows))
 
 
-@pytest.mark.parametrize("clean, noisy, ql, expected", [
-    ((0.1, 0.01, 0.19), (0.2, 0.19, 0.21), None, HOLDS),                  # 20% is twice 10%: at most twice
-    ((0.1, 0.09, 0.11), (0.5, 0.1, 0.9), (0.6, 0.45, 0.75), PARTLY),      # 50% > 20%, but below Q(λ)'s 60%
-    ((0.1, 0.09, 0.11), (0.5, 0.1, 0.9), (0.4, 0.3, 0.5), FAILS),         # 50% > 20% and above Q(λ)'s 40%
-    ((0.1, 0.09, 0.11), (0.5, 0.49, 0.51), (0.5, 0.3, 0.7), FAILS),       # level with Q(λ): not below
-    ((0.1, 0.09, 0.11), (0.5, 0.49, 0.51), None, FAILS),                  # no Q(λ) to be below
+@pytest.mark.parametrize("noisy, expected", [
+    ((0.25, 0.0, 0.5), HOLDS),    # 2.5 times the noise-free 10%: the limitation holds
+    ((0.2, 0.19, 0.21), PARTLY),  # exactly twice: more, but not more than twice
+    ((0.11, 0.0, 0.9), PARTLY),   # the mean rises, the intervals overlap: the means decide
+    ((0.1, 0.0, 0.9), FAILS),     # no rise
+    ((0.05, 0.04, 0.06), FAILS),  # lower under noise
 ])
-def test_claim_9_compares_the_means(clean, noisy, ql, expected):
-    assert claim_9(clean, noisy, ql)[2] == expected
+def test_claim_9_the_paper_s_limitation_at_its_factor(noisy, expected):
+    assert claim_9((0.1, 0.09, 0.11), noisy, (0.6, 0.5, 0.7))[2] == expected
+    assert claim_9((0.1, 0.09, 0.11), noisy)[2] == expected  # Q(λ) is reported, never judged
 
 
 def test_claim_9_measured_text_with_and_without_q_lambda():
     assert claim_9((0.1, 0.05, 0.15), (0.3, 0.2, 0.4))[1] == \
-        "PQ noise-free 10.0% [5.0, 15.0] (n=5); PQ in slip_0.1 30.0% [20.0, 40.0] (n=5)"
+        "PQ noise-free 10.0% [5.0, 15.0] (n=5); PQ in slip_0.1 30.0% [20.0, 40.0] (n=5) (3.0 times)"
     assert claim_9((0.1, 0.05, 0.15), (0.3, 0.2, 0.4), (0.6, 0.5, 0.7))[1] == (
-        "PQ noise-free 10.0% [5.0, 15.0] (n=5); PQ in slip_0.1 30.0% [20.0, 40.0] (n=5); "
+        "PQ noise-free 10.0% [5.0, 15.0] (n=5); PQ in slip_0.1 30.0% [20.0, 40.0] (n=5) (3.0 times); "
         "Q(λ) in slip_0.1 60.0% [50.0, 70.0] (n=5)")
+    # no ratio to a noise-free error of 0; any rise is more than twice 0
+    assert claim_9((0.0, 0.0, 0.0), (0.3, 0.2, 0.4))[1:3] == (
+        "PQ noise-free 0.0% [0.0, 0.0] (n=5); PQ in slip_0.1 30.0% [20.0, 40.0] (n=5)", HOLDS)
+    assert claim_9((0.1, 0.05, 0.15), (0.3, 0.2, 0.4))[3].startswith(
+        "directed, last checkpoint, variant slip_0.1: the limitation holds if PQ's mean value error is more than "
+        "2 times its noise-free one")
 
 
 def test_claim_10_reads_the_bounds_and_the_discrete_cost():
@@ -146,12 +212,15 @@ def test_claim_10_skips_a_regime_without_both_learners():
                                         HOLDS)
 
 
-def scale_summary(backups, memory, learned=(0.95, 0.95, 0.95)):
-    """Claim 11's rows: per variant backups and memory as (mean, ci_low, ci_high),
-    the share of learned states at episodes 2560 and 5120 (reached at 5120)."""
+def scale_summary(backups, memory, learned=(0.95, 0.95, 0.95), cpu=(1.0, 4.0, 16.0)):
+    """Claim 11's rows: per variant backups, memory and CPU seconds as (mean,
+    ci_low, ci_high), the share of learned states at episodes 2560 and 5120
+    (reached at 5120), backups 10 at 2560."""
     rows = []
-    for v, b, m, share in zip(STATES, backups, memory, learned):
+    for v, b, m, share, c in zip(STATES, backups, memory, learned, cpu):
         rows += [(v, "directed", "pq", "backups", *b), (v, "directed", "pq", "memory_bytes", *m),
+                 (v, "directed", "pq", "cpu_seconds", c, c, c),
+                 (v, "directed", "pq", "backups", 10.0, 10.0, 10.0, 2560),
                  (v, "directed", "pq", "pct_learned", 0.5, 0.4, 0.6, 2560),
                  (v, "directed", "pq", "pct_learned", share, share - 0.01, share + 0.01)]
     return frame(*rows)
@@ -162,16 +231,34 @@ MB = 2.0**20
 
 def test_claim_11_fits_the_means_and_names_the_episodes():
     """Backups 1,000 / 2,000 / 4,000 over 1x, 4x, 16x the states: k = 0.5 (the
-    lower bounds, 10 each, would give 0); memory 1, 4, 16 MB: k = 1; 90%
-    learned at 5120 for two resolutions, never for the third."""
+    lower bounds, 10 each, would give 0); memory 1, 4, 16 MB: k = 1; CPU 1, 2, 8
+    seconds: k = 0.75, reported; 90% learned at 5120 for two resolutions, never
+    for the third."""
     summary = scale_summary([(1000.0, 10.0, 2000.0), (2000.0, 10.0, 3000.0), (4000.0, 10.0, 5000.0)],
                             [(MB, 1.0, 2 * MB), (4 * MB, 1.0, 5 * MB), (16 * MB, 1.0, 17 * MB)],
-                            learned=(0.95, 0.95, 0.5))
+                            learned=(0.95, 0.95, 0.5), cpu=(1.0, 2.0, 8.0))
     episode, measured, verdict, rule = judge(11, summary)
     assert (episode, verdict) == (LAST, PARTLY)
     assert measured == ("PQ at 10,000, 40,000, 160,000 states: backups k = 0.50 (1,000, 2,000, 4,000), "
-                        "memory k = 1.00 (1.0 MB, 4.0 MB, 16.0 MB); 90% learned at episode 5120, 5120, never")
+                        "memory k = 1.00 (1.0 MB, 4.0 MB, 16.0 MB), CPU k = 0.75 (not judged); 90% learned at "
+                        "episode 5,120, 5,120, never (backups by then: 1,000, 2,000, -)")
     assert rule.startswith("variants scale_x1, scale_x2, scale_x4, directed, last checkpoint: ")
+
+
+def test_claim_11_reports_the_backups_when_90_percent_were_learned():
+    """Reached at 2560 (its backups there, 10) for the first resolution."""
+    summary = scale_summary(growth(0.5), growth(0.5), learned=(0.95, 0.95, 0.95))
+    summary.loc[(summary.variant == "scale_x1") & (summary.metric == "pct_learned") & (summary.episode == 2560),
+                "mean"] = 0.9
+    measured = judge(11, summary)[1]
+    assert measured.endswith("; 90% learned at episode 2,560, 5,120, 5,120 (backups by then: 10, 2,000, 4,000)")
+
+
+def test_claim_11_judges_without_cpu_seconds():
+    summary = scale_summary(growth(0.5), growth(0.5))
+    summary = summary[summary.metric != "cpu_seconds"]
+    episode, measured, verdict, _ = judge(11, summary)
+    assert verdict == HOLDS and "CPU k = nan (not judged)" in measured
 
 
 def growth(k):

@@ -16,60 +16,86 @@ MEASURES = {"error": {"q": "value_error", "v": "value_error_v"}}
 
 def test_a_reading_summary_is_its_learners_chosen_rows_labelled_as_the_papers():
     """PQ from the paper's runs, Q(λ) from r1's, value_error_v standing in for
-    value_error; a learner whose runs are missing adds nothing; the index runs
-    0, 1, 2, ... over the rows kept."""
+    value_error and acc_semi_at_least for acc_semi; a learner whose runs are
+    missing adds nothing; the index runs 0, 1, 2, ... over the rows kept."""
     rows = [(v, a, m, mean) for v, a, m, mean in [
         ("paper", "pq", "pct_learned", 0.6), ("paper", "pq", "value_error", 0.1), ("paper", "pq", "value_error_v", 0.3),
+        ("paper", "pq", "acc_semi", 0.7), ("paper", "pq", "acc_semi_at_least", 0.75),
         ("paper", "qlambda", "pct_learned", 0.5), ("paper", "qlambda", "value_error", 0.4),
         ("r1", "qlambda", "pct_learned", 0.2), ("r1", "qlambda", "value_error", 0.7),
         ("r1", "qlambda", "value_error_v", 0.8)]]
     frame = pd.DataFrame(rows, columns=["variant", "algo", "metric", "mean"])
     groups = {(v, a): frame[(frame.variant == v) & (frame.algo == a)] for v, a in [("paper", "pq"), ("r1", "qlambda")]}
-    s = readings.reading_summary(groups, {"pq": "paper", "qlambda": "r1", "dqn": "none"}, "value_error_v")
+    chosen = {"pq": "paper", "qlambda": "r1", "dqn": "none"}
+    s = readings.reading_summary(groups, chosen, {"value_error": "value_error_v", "acc_semi": "acc_semi_at_least"})
     assert list(s.itertuples(index=False, name=None)) == [
         ("paper", "pq", "pct_learned", 0.6), ("paper", "pq", "value_error_v", 0.3),
-        ("paper", "pq", "value_error", 0.3),
+        ("paper", "pq", "acc_semi_at_least", 0.75),
+        ("paper", "pq", "value_error", 0.3), ("paper", "pq", "acc_semi", 0.75),
         ("paper", "qlambda", "pct_learned", 0.2), ("paper", "qlambda", "value_error_v", 0.8),
         ("paper", "qlambda", "value_error", 0.8)]
-    assert s.index.tolist() == list(range(6))
+    assert s.index.tolist() == list(range(8))
+    # no measure decision: every row as it is
+    s = readings.reading_summary(groups, {"pq": "paper"}, {})
+    assert s.metric.tolist() == ["pct_learned", "value_error", "value_error_v", "acc_semi", "acc_semi_at_least"]
+
+
+SEMI = {"semi": {"exceeds": "acc_semi", "at_least": "acc_semi_at_least"}}
 
 
 def test_a_reading_takes_its_measure_options_metric():
-    """readings.measures: error v reads value_error_v; a reading without the
-    measure decision reads value_error itself."""
-    assert readings.error_metric({"gamma": "0.9", "error": "v"}, MEASURES) == "value_error_v"
-    assert readings.error_metric({"gamma": "0.9", "error": "q"}, MEASURES) == "value_error"
-    assert readings.error_metric({"gamma": "0.9"}, MEASURES) == "value_error"
+    """readings.measures: each decision stands in for its first option's metric;
+    error v reads value_error_v, semi at_least acc_semi_at_least; a reading
+    without a measure decision reads the metric itself."""
+    measures = {**MEASURES, **SEMI}
+    assert readings.stand_in(MEASURES["error"]) == "value_error"
+    assert readings.stand_in(SEMI["semi"]) == "acc_semi"
+    assert readings.measured_metrics({"gamma": "0.9", "error": "v", "semi": "at_least"}, measures) == {
+        "value_error": "value_error_v", "acc_semi": "acc_semi_at_least"}
+    assert readings.measured_metrics({"gamma": "0.9", "error": "q", "semi": "exceeds"}, measures) == {
+        "value_error": "value_error", "acc_semi": "acc_semi"}
+    assert readings.measured_metrics({"gamma": "0.9", "semi": "at_least"}, measures) == {
+        "acc_semi": "acc_semi_at_least"}
+    assert readings.measured_metrics({"gamma": "0.9"}, measures) == {}
 
 
 def test_a_learner_without_runs_is_taken_to_ignore_every_run_decision():
     """Claim 2 reads Q(λ) alone: with no runs of Q(λ) in the assignment, no
     run decision changes it; claim 3 reads PQ (which ignores the trace here)
-    and Q(λ), and value_error, so the measure decision too."""
+    and Q(λ), and value_error, so the error measure too; claim 4 the
+    accuracies (the semi measure), claim 5 both."""
     ignores = {"pq": {"trace"}}
-    assert readings.depends_on(2, ignores, ["gamma", "trace"], MEASURES) == []
-    assert readings.depends_on(3, ignores, ["gamma", "trace"], MEASURES) == ["gamma", "error"]
+    measures = {**MEASURES, **SEMI}
+    assert readings.depends_on(2, ignores, ["gamma", "trace"], measures) == []
+    assert readings.depends_on(3, ignores, ["gamma", "trace"], measures) == ["gamma", "error"]
+    assert readings.depends_on(4, ignores, ["gamma", "trace"], measures) == ["gamma", "semi"]
+    assert readings.depends_on(5, ignores, ["gamma", "trace"], measures) == ["gamma", "error", "semi"]
+    assert readings.depends_on(6, ignores, ["gamma", "trace"], measures) == ["gamma"]
 
 
 # A search of two decisions: trace (a run decision Q(λ) reads: r_naive holds its
 # naive-trace runs) and error (a measure).  Checkpoints 100 and 1000: claim 1
-# reads 100, claim 2 1000, claim 3 has none from 5000 on, claims 4 and 6 the
-# last (1000), claim 5 the last up to 100.
+# reads 100, claim 2 1000, claim 3 has none from 5000 on, claim 4 every
+# checkpoint where both learners have learned enough (100 and 1000 with
+# watkins' runs, 1000 alone with the naive trace's), claim 6 the last (1000),
+# claim 5 the last up to 100.
 VALUES = {
     ("self", "pq", "pct_learned"): {100: (0.6, 0.55, 0.65), 1000: (0.9, 0.85, 0.95)},
     ("self", "pq", "steps"): {100: (5000.0, 4000.0, 6000.0), 1000: (50000.0, 40000.0, 60000.0)},
-    ("self", "qlambda", "pct_learned"): {1000: (0.5, 0.45, 0.55)},
+    ("self", "qlambda", "pct_learned"): {100: (0.2, 0.15, 0.25), 1000: (0.5, 0.45, 0.55)},
     ("self", "qlambda", "steps"): {1000: (20000.0, 19000.0, 21000.0)},
-    ("self", "pq", "acc_optimal"): {1000: (0.8, 0.75, 0.85)},
-    ("self", "pq", "acc_semi"): {1000: (0.9, 0.85, 0.95)},
-    ("self", "qlambda", "acc_optimal"): {1000: (0.5, 0.4, 0.6)},
-    ("self", "qlambda", "acc_semi"): {1000: (0.6, 0.5, 0.7)},
+    ("self", "pq", "acc_optimal"): {100: (0.7, 0.65, 0.75), 1000: (0.8, 0.75, 0.85)},
+    ("self", "pq", "acc_semi"): {100: (0.8, 0.75, 0.85), 1000: (0.9, 0.85, 0.95)},
+    ("self", "qlambda", "acc_optimal"): {100: (0.3, 0.25, 0.35), 1000: (0.5, 0.4, 0.6)},
+    ("self", "qlambda", "acc_semi"): {100: (0.4, 0.35, 0.45), 1000: (0.6, 0.5, 0.7)},
     ("directed", "pq", "acc_semi"): {100: (0.95, 0.94, 0.96)},
     ("directed", "pq", "value_error"): {100: (0.1, 0.09, 0.11)},
     ("directed", "pq", "value_error_v"): {100: (0.3, 0.29, 0.31)},
     ("directed", "pq", "steps"): {100: (700.0, 600.0, 800.0)},
     ("self", "pq", "decreases"): {1000: (2.0, 1.0, 3.0)},
     ("directed", "pq", "decreases"): {1000: (0.0, 0.0, 0.0)},
+    ("self", "pq", "overshoots"): {1000: (0.0, 0.0, 0.0)},
+    ("directed", "pq", "overshoots"): {1000: (0.0, 0.0, 0.0)},
     ("self", "pq", "backups"): {1000: (1000.0, 900.0, 1100.0)},
     ("directed", "pq", "backups"): {1000: (3000.0, 2900.0, 3100.0)},
 }
@@ -84,8 +110,10 @@ ASSIGNMENT = [{"pq": "paper", "qlambda": "paper" if r["trace"] == "watkins" else
 STATED = {"trace": ["watkins"], "error": ["q"]}
 DEFAULT = {"trace": "watkins", "error": "q"}
 PQ_60 = "PQ 60.0% [55.0, 65.0] (n=5)"
-ACC = "acc_optimal: PQ 80.0% [75.0, 85.0] (n=5) vs Q(λ) {}; acc_semi: PQ 90.0% [85.0, 95.0] (n=5) vs Q(λ) {}"
-SEMI = "semi-optimal accuracy 95.0% [94.0, 96.0] (n=5); value error {}"
+ACC = ("checkpoints counted: {}; PQ ahead on both at {}; Q(λ) ahead on one at none; at 1,000: optimal: "
+       "PQ 80.0% [75.0, 85.0] (n=5) vs Q(λ) {}; semi-optimal: PQ 90.0% [85.0, 95.0] (n=5) vs Q(λ) {}")
+DIRECTED = ("accuracy (semi-optimal) 95.0% [94.0, 96.0] (n=5), >= 90%: met, 5.0 points above; "
+            "value error {}, <= 20%: {}")
 NAN = math.nan
 # reading, claim, options, episode, statistic, low, high, steps, measured, verdict, consistent, default
 EXPECTED = [
@@ -95,18 +123,23 @@ EXPECTED = [
      False, False),
     *[(k, 3, tuple(FULL[k].values()), None, NAN, NAN, NAN, NAN, "", "not measured", k == 0, k == 0)
       for k in range(4)],
-    # optimal accuracy 0.8 - 0.5, [0.75 - 0.6, 0.85 - 0.4]; both CIs apart
+    # optimal accuracy 0.8 - 0.5, [0.75 - 0.6, 0.85 - 0.4]; both CIs apart, at 100 too
     (0, 4, ("watkins", ""), 1000, 0.3, 0.15, 0.45, 50000.0,
-     ACC.format("50.0% [40.0, 60.0] (n=5)", "60.0% [50.0, 70.0] (n=5)"), "holds", True, True),
-    # 0.8 - 0.82, [0.75 - 0.84, 0.85 - 0.8]: the optimal accuracies' CIs overlap
-    (2, 4, ("naive", ""), 1000, -0.02, -0.09, 0.05, 50000.0,
-     ACC.format("82.0% [80.0, 84.0] (n=5)", "60.0% [50.0, 70.0] (n=5)"), "partly", False, False),
-    (0, 5, ("", "q"), 100, 0.1, 0.09, 0.11, 700.0, SEMI.format("10.0% [9.0, 11.0] (n=5)"), "holds", True, True),
-    (1, 5, ("", "v"), 100, 0.3, 0.29, 0.31, 700.0, SEMI.format("30.0% [29.0, 31.0] (n=5)"), "partly", False,
-     False),
-    # 2 + 0 decreases in 1000 + 3000 backups: fewer than 1%
-    (0, 6, ("", ""), 1000, 2 / 4000, NAN, NAN, 50000.0, "mean 2 decreases in 4,000 backups (0.050%)", "partly",
+     ACC.format("100, 1,000", "100, 1,000", "50.0% [40.0, 60.0] (n=5)", "60.0% [50.0, 70.0] (n=5)"), "holds",
      True, True),
+    # 0.8 - 0.82, [0.75 - 0.84, 0.85 - 0.8]: the optimal accuracies' CIs overlap; the semi-optimal
+    # led at the one checkpoint counted (naive runs have no Q(λ) rows at 100)
+    (2, 4, ("naive", ""), 1000, -0.02, -0.09, 0.05, 50000.0,
+     ACC.format("1,000", "none", "82.0% [80.0, 84.0] (n=5)", "60.0% [50.0, 70.0] (n=5)"), "partly", False, False),
+    (0, 5, ("", "q"), 100, 0.1, 0.09, 0.11, 700.0,
+     DIRECTED.format("10.0% [9.0, 11.0] (n=5)", "met, 10.0 points below"), "holds", True, True),
+    (1, 5, ("", "v"), 100, 0.3, 0.29, 0.31, 700.0,
+     DIRECTED.format("30.0% [29.0, 31.0] (n=5)", "missed by 10.0 points, 1.5 times the bound"), "partly", False,
+     False),
+    # 2 + 0 lowering writes in 1000 + 3000 backups, no overshooting one: partly
+    (0, 6, ("", ""), 1000, 2 / 4000, NAN, NAN, 50000.0,
+     "mean over seeds, both regimes: 2 writes lowered a value with Q* > 0 and 0 lifted one above its optimum, "
+     "of 4,000 backups (0.050% and 0.000%)", "partly", True, True),
 ]
 
 
@@ -271,6 +304,18 @@ def test_why_another_claim_holds_under_no_reading():
     assert readings.why_none(4, claim_rows(4, [0.1, -0.05]), 10_000) == (
         "its statistic (PQ's optimal accuracy less Q(λ)'s (points of %)) ranges from -5.0 to 10.0 over its "
         "readings")
+
+
+def test_why_claim_6_holds_under_no_reading():
+    """Its statistic counts the lowering writes per backup: above 0 under every
+    reading, the fewest are named; 0 under some, an overshooting write broke
+    those (the rule asks for neither)."""
+    assert readings.why_none(6, claim_rows(6, [0.004, 0.002, NAN]), 10_000) == (
+        "under every reading some write lowers a value whose Q* > 0: at least 0.200% of PQ's backups "
+        "(the rule holds only at none)")
+    assert readings.why_none(6, claim_rows(6, [0.004, 0.0]), 10_000) == (
+        "under every reading without a lowering write some write lifts a value whose Q* > 0 above its optimum "
+        "(the rule holds only at neither)")
 
 
 @pytest.mark.parametrize("cid", [1, 2, 6])

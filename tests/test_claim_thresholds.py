@@ -18,12 +18,13 @@ def judged(claim, values):
     return episode, verdict
 
 
-# --- claim 1: PQ's share of learned states >= MOST at the first checkpoint >= 100 ---------
+# --- claim 1: PQ's share of learned states > MOST at the first checkpoint >= 100 ---------
 
 @pytest.mark.parametrize("share, expected", [
-    (below(paper.MOST), FAILS), (paper.MOST, HOLDS), (above(paper.MOST), HOLDS)])
+    (below(paper.MOST), FAILS), (paper.MOST, FAILS), (above(paper.MOST), HOLDS)])
 def test_claim_1_at_its_threshold(share, expected):
-    # a checkpoint at exactly 100 episodes, and a later one that would hold
+    """'Most' is more than half: exactly half is not most."""
+    # a checkpoint at exactly 100 episodes, and one past 4 x 100 that would hold
     values = {("self", "pq", "pct_learned"): {50: 0.9, AFTER_100: share, 5 * AFTER_100: 1.0}}
     assert judged(paper.claim_1, values) == (AFTER_100, expected)
 
@@ -38,16 +39,16 @@ def test_claim_1_is_read_at_the_first_checkpoint_from_100_on():
 
 
 @pytest.mark.parametrize("later, share, expected", [
-    (paper.LATER * AFTER_100, paper.MOST, PARTLY),  # reached by 4x the episodes, exactly
-    (paper.LATER * AFTER_100, below(paper.MOST), FAILS),
-    (paper.LATER * AFTER_100 + 1, paper.MOST, FAILS),  # reached, but past 4x
+    (paper.LATER * AFTER_100, above(paper.MOST), PARTLY),  # reached by 4x the episodes, exactly
+    (paper.LATER * AFTER_100, paper.MOST, FAILS),  # half, not more
+    (paper.LATER * AFTER_100 + 1, above(paper.MOST), FAILS),  # reached, but past 4x
     (AFTER_100 + 1, above(paper.MOST), PARTLY),
 ])
 def test_claim_1_partly_when_reached_by_four_times_the_episodes(later, share, expected):
     values = {("self", "pq", "pct_learned"): {AFTER_100: below(paper.MOST), later: share}}
     episode, measured, verdict, _ = paper.claim_1(summary(values), 10_000, {})
     assert (episode, verdict) == (AFTER_100, expected)
-    assert measured.endswith(f"; >= {paper.percent(paper.MOST)} at {later}") == (expected == PARTLY)
+    assert measured.endswith(f"; more than {paper.percent(paper.MOST)} at {later}") == (expected == PARTLY)
 
 
 # --- claim 2: Q(λ)'s share within HALF (holds) or HALF_PARTLY (partly) at >= 1000 ------
@@ -71,6 +72,7 @@ def test_claim_2_at_its_thresholds(share, expected):
 
 QL_LOW, QL_HIGH = paper.QLAMBDA_ERROR
 QL_INSIDE = (QL_LOW + QL_HIGH) / 2
+MIN = paper.MIN_LEARNED
 
 
 @pytest.mark.parametrize("pq, ql, expected", [
@@ -90,29 +92,109 @@ def test_claim_3_at_its_thresholds(pq, ql, expected):
 def test_claim_3_needs_both_learners():
     values = {("self", "pq", "value_error"): {AFTER_5000: 0.0}}
     assert judged(paper.claim_3, values) == (AFTER_5000, UNMEASURED)
+    assert paper.claim_3(summary(values), 10_000, {})[1] == ""
     assert judged(paper.claim_3, {("self", "pq", "value_error"): {AFTER_5000 - 1: 0.0}})[1] == UNMEASURED
 
 
-# --- claim 4: PQ's interval above Q(λ)'s, optimal and semi-optimal, at the last checkpoint
+def learned_errors(pq_learned, ql_learned, pq=0.0, ql=QL_INSIDE):
+    """Both errors at 5000, each learner with its share of learned states."""
+    return {("self", "pq", "value_error"): {AFTER_5000: pq}, ("self", "qlambda", "value_error"): {AFTER_5000: ql},
+            ("self", "pq", "pct_learned"): {AFTER_5000: pq_learned},
+            ("self", "qlambda", "pct_learned"): {AFTER_5000: ql_learned}}
 
-def accuracy_values(optimal_low, semi_low, ql_high=0.5):
-    """PQ's lower bounds against Q(λ)'s upper bound `ql_high`, at 100 and
-    (the last checkpoint) 200; at 100 every order is reversed."""
+
+@pytest.mark.parametrize("pq_learned, ql_learned, expected, text", [
+    # PQ has learned 0.5% of the states: its 0% error is not counted, Q(λ)'s 40% is
+    (0.005, 0.5, PARTLY, "PQ not counted (too few states learned); Q(λ) 40.0% [39.0, 41.0] (n=5)"),
+    (0.5, below(MIN), PARTLY, "PQ 0.0% [-1.0, 1.0] (n=5); Q(λ) not counted (too few states learned)"),
+    (MIN, MIN, HOLDS, "PQ 0.0% [-1.0, 1.0] (n=5); Q(λ) 40.0% [39.0, 41.0] (n=5)"),  # 1% exactly counts
+    (0.005, 0.005, UNMEASURED, ""),  # neither counted
+])
+def test_claim_3_counts_an_error_only_where_its_learner_learned_enough(pq_learned, ql_learned, expected, text):
+    episode, measured, verdict, _ = paper.claim_3(summary(learned_errors(pq_learned, ql_learned)), 10_000, {})
+    assert (episode, measured, verdict) == (AFTER_5000, text, expected)
+
+
+def test_claim_3_a_learner_not_counted_fails_its_part():
+    """Q(λ)'s 90% is outside the band and PQ's error is not counted: neither part holds."""
+    values = learned_errors(0.005, 0.5, ql=0.9)
+    assert judged(paper.claim_3, values) == (AFTER_5000, FAILS)
+
+
+# --- claim 4: at every checkpoint where both have learned >= MIN_LEARNED, PQ's interval
+# above Q(λ)'s on both accuracies; two such checkpoints at least
+
+LEAD, TIE, BEHIND = 0.6, 0.5, 0.4  # PQ's lower bounds against Q(λ)'s upper bound, 0.5
+
+
+def accuracies(at, learned=0.5):
+    """at[episode] = (PQ's optimal lower bound, its semi-optimal lower bound),
+    Q(λ)'s upper bound 0.5 on both; `learned`: both learners' share of learned
+    states at every checkpoint, or {episode: share}."""
     values = {}
-    for metric, low in (("acc_optimal", optimal_low), ("acc_semi", semi_low)):
-        values[("self", "pq", metric)] = {100: (0.1, 0.0, 0.2), 200: (low + 0.05, low, low + 0.1)}
-        values[("self", "qlambda", metric)] = {100: (0.9, 0.8, 1.0), 200: (ql_high - 0.1, ql_high - 0.2, ql_high)}
+    for k, metric in enumerate(("acc_optimal", "acc_semi")):
+        values[("self", "pq", metric)] = {e: (lows[k] + 0.05, lows[k], lows[k] + 0.1) for e, lows in at.items()}
+        values[("self", "qlambda", metric)] = {e: (0.4, 0.3, 0.5) for e in at}
+    for algo in ("pq", "qlambda"):
+        values[("self", algo, "pct_learned")] = {e: learned.get(e, 0.5) if isinstance(learned, dict) else learned
+                                                 for e in at}
     return values
 
 
 @pytest.mark.parametrize("optimal_low, semi_low, expected", [
-    (above(0.5), above(0.5), HOLDS), (0.5, above(0.5), PARTLY), (above(0.5), 0.5, PARTLY),
-    (0.5, 0.5, FAILS), (below(0.5), below(0.5), FAILS),
+    (above(0.5), above(0.5), HOLDS),
+    (0.5, above(0.5), PARTLY),  # touching is not above; the semi-optimal accuracy led at both
+    (above(0.5), 0.5, PARTLY),  # the optimal accuracy led at both
+    (0.5, 0.5, FAILS),  # led on both at 100 alone, neither at the last
+    (below(0.5), below(0.5), FAILS),
 ])
 def test_claim_4_at_its_threshold(optimal_low, semi_low, expected):
     # THRESHOLDS[4]: the gap between PQ's lower bound and Q(λ)'s upper bound must exceed 0
     assert paper.THRESHOLDS[4] == [0.0]
-    assert judged(paper.claim_4, accuracy_values(optimal_low, semi_low)) == (200, expected)
+    values = accuracies({100: (LEAD, LEAD), 200: (optimal_low, semi_low)})
+    assert judged(paper.claim_4, values) == (200, expected)
+
+
+@pytest.mark.parametrize("at, expected", [
+    ({100: (BEHIND, BEHIND), 200: (LEAD, LEAD)}, PARTLY),  # led on both at the last only
+    ({100: (LEAD, TIE), 200: (TIE, LEAD)}, FAILS),  # each accuracy led once: neither at every one
+    ({100: (LEAD, BEHIND), 200: (LEAD, TIE)}, PARTLY),  # the optimal accuracy led at every one
+    ({100: (LEAD, LEAD), 200: (LEAD, LEAD), 400: (LEAD, LEAD)}, HOLDS),
+    ({100: (LEAD, LEAD), 200: (BEHIND, LEAD), 400: (LEAD, LEAD)}, PARTLY),  # the last on both, not every one
+])
+def test_claim_4_over_the_learning_curve(at, expected):
+    assert judged(paper.claim_4, accuracies(at)) == (max(at), expected)
+
+
+@pytest.mark.parametrize("learned, expected", [
+    (MIN, HOLDS),  # 1% exactly: 100 counts, two checkpoints led on both
+    (below(MIN), PARTLY),  # 100 not counted: 200 alone, at most partly
+])
+def test_claim_4_counts_a_checkpoint_where_both_learned_min_learned(learned, expected):
+    values = accuracies({100: (LEAD, LEAD), 200: (LEAD, LEAD)}, learned={100: learned})
+    assert judged(paper.claim_4, values) == (200, expected)
+
+
+def test_claim_4_a_checkpoint_below_min_learned_is_not_counted_whatever_it_shows():
+    """At 100 Q(λ) has learned 0.5% and leads on both: not counted, so PQ's
+    lead at 200 and 400 holds; at 100 with PQ at 0.5% and Q(λ) at 50% alike."""
+    for learner in ("qlambda", "pq"):
+        values = accuracies({100: (BEHIND, BEHIND), 200: (LEAD, LEAD), 400: (LEAD, LEAD)})
+        values[("self", "qlambda", "acc_optimal")][100] = values[("self", "qlambda", "acc_semi")][100] = \
+            (0.9, 0.85, 0.95)
+        values[("self", learner, "pct_learned")][100] = 0.005
+        episode, measured, verdict, _ = paper.claim_4(summary(values), 10_000, {})
+        assert (episode, verdict) == (400, HOLDS)
+        assert measured.startswith("checkpoints counted: 200, 400; PQ ahead on both at 200, 400; "
+                                   "Q(λ) ahead on one at none; at 400: ")
+
+
+def test_claim_4_unmeasured_without_a_counted_checkpoint():
+    values = accuracies({100: (LEAD, LEAD), 200: (LEAD, LEAD)}, learned=below(MIN))
+    assert judged(paper.claim_4, values) == (None, UNMEASURED)
+    values = accuracies({100: (LEAD, LEAD)})
+    del values[("self", "qlambda", "pct_learned")]  # Q(λ)'s learned share not measured: nothing counts
+    assert judged(paper.claim_4, values) == (None, UNMEASURED)
 
 
 # --- claim 5: directed, last checkpoint <= 100: accuracy >= DIRECTED_ACCURACY, error <= DIRECTED_ERROR
@@ -130,6 +212,26 @@ def test_claim_5_at_its_thresholds(acc, err, expected):
     assert judged(paper.claim_5, values) == (TENS, expected)
 
 
+def test_claim_5_unmeasured_where_pq_learned_too_few():
+    values = {("directed", "pq", "acc_semi"): {TENS: 1.0}, ("directed", "pq", "value_error"): {TENS: 0.0},
+              ("directed", "pq", "pct_learned"): {TENS: below(MIN)}}
+    assert judged(paper.claim_5, values) == (TENS, UNMEASURED)
+    values[("directed", "pq", "pct_learned")] = {TENS: MIN}
+    assert judged(paper.claim_5, values) == (TENS, HOLDS)
+
+
+@pytest.mark.parametrize("value, bound, at_least, words", [
+    (0.946, 0.9, True, "met, 4.6 points above"),
+    (0.9, 0.9, True, "met, 0.0 points above"),
+    (0.5, 0.9, True, "missed by 40.0 points"),  # a floor: no ratio
+    (0.1, 0.2, False, "met, 10.0 points below"),
+    (0.889, 0.2, False, "missed by 68.9 points, 4.4 times the bound"),
+    (0.3, 0.0, False, "missed by 30.0 points"),  # no ratio to a bound of 0
+])
+def test_margin_says_how_far_a_mean_is_from_its_bound(value, bound, at_least, words):
+    assert paper.margin(value, bound, at_least) == words
+
+
 def test_claim_5_reads_the_last_checkpoint_up_to_100():
     values = {("directed", "pq", "acc_semi"): {TENS - 1: 1.0, TENS + 1: 0.0},
               ("directed", "pq", "value_error"): {TENS - 1: 0.0, TENS + 1: 1.0}}
@@ -138,27 +240,29 @@ def test_claim_5_reads_the_last_checkpoint_up_to_100():
     assert judged(paper.claim_5, only_later)[1] == UNMEASURED
 
 
-# --- claim 6: decreases over both regimes: 0 holds, < DECREASE_SHARE of backups partly ---------
+# --- claim 6: no lowering write and no overshooting write, both regimes summed -------
 
-@pytest.mark.parametrize("self_dec, directed_dec, expected", [
-    (0.0, 0.0, HOLDS), (0.0, 1.0, PARTLY),
-    # 100,000 backups in all: the share's threshold is DECREASE_SHARE x 100,000 decreases
-    # (a sum just below it: the mean decreases of the seeds are fifths of a count)
-    (0.5 * paper.DECREASE_SHARE * 1e5, 0.5 * paper.DECREASE_SHARE * 1e5 - 0.2, PARTLY),
-    (0.5 * paper.DECREASE_SHARE * 1e5, 0.5 * paper.DECREASE_SHARE * 1e5, FAILS),
-    (paper.DECREASE_SHARE * 1e5, 0.0, FAILS),
+@pytest.mark.parametrize("decreases, overshoots, expected", [
+    ((0.0, 0.0), (0.0, 0.0), HOLDS),
+    ((0.0, 0.0), (0.0, 0.2), PARTLY),  # one overshoot in five seeds, directed
+    ((0.2, 0.0), (0.0, 0.0), PARTLY),  # one lowering write in five seeds, self
+    ((0.2, 3.0), (1.0, 0.0), FAILS),
 ])
-def test_claim_6_at_its_thresholds(self_dec, directed_dec, expected):
+def test_claim_6_holds_only_without_either_write(decreases, overshoots, expected):
     values = {}
-    for regime, dec in (("self", self_dec), ("directed", directed_dec)):
-        values[(regime, "pq", "decreases")] = {100: 0.0, 200: dec}
-        values[(regime, "pq", "backups")] = {100: 1e5, 200: 5e4}  # summed over the regimes: 100,000
+    for k, regime in enumerate(("self", "directed")):
+        values[(regime, "pq", "decreases")] = {100: 5.0, 200: decreases[k]}  # 100 is not the last checkpoint
+        values[(regime, "pq", "overshoots")] = {100: 5.0, 200: overshoots[k]}
+        values[(regime, "pq", "backups")] = {100: 1e5, 200: 5e4}
     assert judged(paper.claim_6, values) == (200, expected)
 
 
 def test_claim_6_measured_text():
-    values = {(r, "pq", m): {200: v} for r in ("self", "directed") for m, v in (("decreases", 3.0), ("backups", 2e4))}
-    assert paper.claim_6(summary(values), 10_000, {})[1] == "mean 6 decreases in 40,000 backups (0.015%)"
+    values = {(r, "pq", m): {200: v} for r in ("self", "directed")
+              for m, v in (("decreases", 3.0), ("overshoots", 1.0), ("backups", 2e4))}
+    assert paper.claim_6(summary(values), 10_000, {})[1] == (
+        "mean over seeds, both regimes: 6 writes lowered a value with Q* > 0 and 2 lifted one above its optimum, "
+        "of 40,000 backups (0.015% and 0.005%)")
 
 
 # --- the checkpoints a claim is read at ----------------------------------------------
@@ -195,35 +299,41 @@ def test_claim_1_counts_only_checkpoints_where_pq_was_measured():
 
 @pytest.mark.parametrize("missing", [("self", "pq", "acc_semi"), ("self", "qlambda", "acc_optimal")])
 def test_claim_4_unmeasured_without_one_learner(missing):
-    values = {k: v for k, v in accuracy_values(0.6, 0.6).items() if k != missing}
-    assert judged(paper.claim_4, values) == (200, UNMEASURED)
+    values = {k: v for k, v in accuracies({100: (LEAD, LEAD), 200: (LEAD, LEAD)}).items() if k != missing}
+    assert judged(paper.claim_4, values) == (None, UNMEASURED)
 
 
-@pytest.mark.parametrize("kept", ["decreases", "backups"])
-def test_claim_6_unmeasured_without_decreases_or_backups(kept):
-    values = {(r, "pq", kept): {200: 5.0} for r in ("self", "directed")}
+@pytest.mark.parametrize("kept", [("decreases", "backups"), ("overshoots", "backups"), ("decreases", "overshoots")])
+def test_claim_6_unmeasured_without_one_of_its_counters(kept):
+    values = {(r, "pq", m): {200: 5.0} for r in ("self", "directed") for m in kept}
     assert judged(paper.claim_6, values) == (200, UNMEASURED)
 
 
 MEASURED = {
     1: ({("self", "pq", "pct_learned"): {AFTER_100: (0.3, 0.25, 0.35), 300: (0.6, 0.5, 0.7)}},
-        "PQ 30.0% [25.0, 35.0] (n=5); >= 50% at 300"),
+        "PQ 30.0% [25.0, 35.0] (n=5); more than 50% at 300"),
     2: ({("self", "qlambda", "pct_learned"): {AFTER_1000: (0.45, 0.4, 0.5)}},
         "Q(λ) 45.0% [40.0, 50.0] (n=5)"),
     3: ({("self", "pq", "value_error"): {AFTER_5000: (0.05, 0.04, 0.06)},
          ("self", "qlambda", "value_error"): {AFTER_5000: (0.4, 0.35, 0.45)}},
         "PQ 5.0% [4.0, 6.0] (n=5); Q(λ) 40.0% [35.0, 45.0] (n=5)"),
-    4: (accuracy_values(0.6, 0.4),
-        "acc_optimal: PQ 65.0% [60.0, 70.0] (n=5) vs Q(λ) 40.0% [30.0, 50.0] (n=5); "
-        "acc_semi: PQ 45.0% [40.0, 50.0] (n=5) vs Q(λ) 40.0% [30.0, 50.0] (n=5)"),
+    # at 100 PQ leads on the optimal accuracy alone, Q(λ) on the semi-optimal; at 200 PQ on both
+    4: ({**accuracies({100: (LEAD, BEHIND), 200: (LEAD, LEAD)}),
+         ("self", "qlambda", "acc_semi"): {100: (0.8, 0.75, 0.85), 200: (0.4, 0.3, 0.5)}},
+        "checkpoints counted: 100, 200; PQ ahead on both at 200; Q(λ) ahead on one at 100; at 200: "
+        "optimal: PQ 65.0% [60.0, 70.0] (n=5) vs Q(λ) 40.0% [30.0, 50.0] (n=5); "
+        "semi-optimal: PQ 65.0% [60.0, 70.0] (n=5) vs Q(λ) 40.0% [30.0, 50.0] (n=5)"),
     5: ({("directed", "pq", "acc_semi"): {TENS: (0.95, 0.9, 1.0)},
-         ("directed", "pq", "value_error"): {TENS: (0.1, 0.05, 0.15)}},
-        "semi-optimal accuracy 95.0% [90.0, 100.0] (n=5); value error 10.0% [5.0, 15.0] (n=5)"),
-    # the backups' mean, not their interval: 100 decreases in 1,000 backups is 10%
+         ("directed", "pq", "value_error"): {TENS: (0.3, 0.25, 0.35)}},
+        "accuracy (semi-optimal) 95.0% [90.0, 100.0] (n=5), >= 90%: met, 5.0 points above; "
+        "value error 30.0% [25.0, 35.0] (n=5), <= 20%: missed by 10.0 points, 1.5 times the bound"),
+    # the backups' mean, not their interval: 100 lowering writes in 1,000 backups is 10%
     6: ({("self", "pq", "decreases"): {200: 40.0}, ("directed", "pq", "decreases"): {200: 60.0},
+         ("self", "pq", "overshoots"): {200: 0.0}, ("directed", "pq", "overshoots"): {200: 0.0},
          ("self", "pq", "backups"): {200: (400.0, 1.0, 900.0)},
          ("directed", "pq", "backups"): {200: (600.0, 2.0, 999.0)}},
-        "mean 100 decreases in 1,000 backups (10.000%)"),
+        "mean over seeds, both regimes: 100 writes lowered a value with Q* > 0 and 0 lifted one above its "
+        "optimum, of 1,000 backups (10.000% and 0.000%)"),
 }
 
 
@@ -235,14 +345,14 @@ def test_what_each_claim_reports(cid):
 
 
 # the numbers each rule's prose must state, as it writes them (judge.paper.percent)
-STATED = {1: [paper.percent(paper.MOST), f">= {AFTER_100} episodes", f"{paper.LATER}x"],
+STATED = {1: [f"more than {paper.percent(paper.MOST)}", f">= {AFTER_100} episodes", f"{paper.LATER}x"],
           2: [f"{paper.percent(LOW)}-{paper.percent(HIGH)}", f"{paper.percent(PARTLY_LOW)}-{paper.percent(PARTLY_HIGH)}",
               f">= {AFTER_1000} episodes"],
           3: [f"< {paper.percent(paper.PQ_ERROR)}", f"{paper.percent(QL_LOW)}-{paper.percent(QL_HIGH)}",
               f">= {AFTER_5000} episodes"],
-          4: ["95% CI lies above"],
+          4: ["95% CI lies above", f">= {paper.percent(MIN)} of the states", "at least two count"],
           5: [f">= {paper.percent(ACC)}", f"<= {paper.percent(ERR)}", f"<= {TENS} episodes"],
-          6: [f"< {paper.percent(paper.DECREASE_SHARE)} of all backups"]}
+          6: ["no write lowered a value with Q* > 0", "none lifted one above its optimum", "partly if one of the two"]}
 
 
 def test_percent():

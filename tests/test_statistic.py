@@ -24,6 +24,8 @@ VALUES = {
     ("directed", "pq", "pct_learned"): {100: (0.99, 0.98, 1.0)},
     ("self", "pq", "acc_optimal"): {100: (0.8, 0.75, 0.86)},
     ("self", "qlambda", "acc_optimal"): {100: (0.3, 0.2, 0.45)},
+    ("self", "pq", "acc_semi"): {100: (0.9, 0.85, 0.95)},
+    ("self", "qlambda", "acc_semi"): {100: (0.6, 0.5, 0.7)},
     ("self", "pq", "decreases"): {100: (2.0, 1.0, 3.0)},
     ("directed", "pq", "decreases"): {100: (6.0, 5.0, 7.0)},
     ("self", "pq", "backups"): {100: (1000.0, 900.0, 1100.0)},
@@ -70,11 +72,14 @@ def test_statistic_is_nan_when_one_of_its_rows_is_missing(missing, cid):
 
 def test_statistic_at_the_episode_each_claim_is_read_at():
     """At the episode its judge returns: claims 1 (first checkpoint from 100
-    on) and 5 (last up to 100) read 100; 4 and 6 the last checkpoint, 200;
-    2 and 3 have no checkpoint from 1000 or 5000 on, so no statistic."""
+    on) and 5 (last up to 100) read 100; 4 the last checkpoint it counts (both
+    learners' accuracies at 100 alone); 6 the last checkpoint, 200 (where
+    none of its counters is); 2 and 3 have no checkpoint
+    from 1000 or 5000 on, so no statistic."""
     s = summary(VALUES)
     episodes = {cid: claim(s, 10_000, {})[0] for cid, _, _, claim in readings.PAPER_CLAIMS}
-    assert episodes == {1: 100, 2: None, 3: None, 4: 200, 5: 100, 6: 200}
+    assert episodes == {1: 100, 2: None, 3: None, 4: 100, 5: 100, 6: 200}
     assert same(readings.statistic(1, s, episodes[1]), (0.61, 0.55, 0.67))
     assert same(readings.statistic(2, s, episodes[2]), NAN3)
-    assert same(readings.statistic(4, s, episodes[4]), NAN3)  # no accuracy rows at 200
+    assert same(readings.statistic(4, s, episodes[4]), (0.5, 0.75 - 0.45, 0.86 - 0.2))
+    assert same(readings.statistic(4, s, 200), NAN3)  # no accuracy rows at 200
