@@ -178,3 +178,51 @@ def test_the_long_table_has_a_row_per_run_metric_and_episode_in_sorted_order():
     long = aggregate.long_table(tables)
     assert list(long.columns) == list(aggregate.LONG_COLUMNS) and list(long.index) == list(range(len(expected)))
     assert [tuple(r) for r in long.itertuples(index=False)] == expected
+
+
+def learned_long(pq_learned, ql_learned, metrics=("value_error", "acc_optimal", "acc_semi", "return_gap")):
+    """Two seeds of PQ and Q(λ) at episodes 10 and 20: at 10 each learner's
+    share of learned states is `pq_learned` / `ql_learned` (its two seeds
+    about it), at 20 both 0.5; every other metric 0.25."""
+    rows = []
+    for algo, share in (("pq", pq_learned), ("qlambda", ql_learned)):
+        for seed, offset in enumerate((-0.001, 0.001)):
+            for episode, learned in ((10, share + offset), (20, 0.5)):
+                for metric in ("pct_learned", *metrics):
+                    rows.append(("paper", "self", algo, seed, episode, 1, 1, 1.0, 1, metric,
+                                 learned if metric == "pct_learned" else 0.25))
+    return pd.DataFrame(rows, columns=list(aggregate.LONG_COLUMNS))
+
+
+def test_a_measure_over_learned_states_is_marked_where_too_few_were_learned():
+    """PQ has learned 0.5% of the states at episode 10 (mean of 0.4% and
+    0.6%): its value error and accuracies there are marked few_learned; its
+    learned share itself, its return gap (a measure of the policy, not of the
+    learned states), its counters, its rows at 20 and Q(λ)'s (50%) are not."""
+    s = aggregate.summary(learned_long(0.005, 0.5), resamples=100)
+    assert s.few_learned.dtype == bool
+    marked = s[s.few_learned]
+    assert sorted(zip(marked.algo, marked.episode, marked.metric)) == [
+        ("pq", 10, "acc_optimal"), ("pq", 10, "acc_semi"), ("pq", 10, "value_error")]
+    row = s.set_index(["algo", "episode", "metric"]).loc[("pq", 10, "pct_learned")]
+    assert row["mean"] == pytest.approx(0.005) and not row.few_learned
+
+
+@pytest.mark.parametrize("share, marked", [
+    (aggregate.MIN_LEARNED, False), (float(np.nextafter(aggregate.MIN_LEARNED, 0)), True), (0.0, True)])
+def test_few_learned_is_below_min_learned(share, marked):
+    """On a summary built by hand: 1% exactly counts, the float below it does not."""
+    rows = [("paper", "self", "pq", 10, m, 5, mean, 0.0, mean, mean, False)
+            for m, mean in (("pct_learned", share), ("value_error", 0.25), ("value_error_v", 0.5),
+                            ("acc_semi_at_least", 0.75), ("steps", 100.0))]
+    summary = pd.DataFrame(rows, columns=list(aggregate.SUMMARY_COLUMNS))
+    assert aggregate.few_learned(summary).tolist() == [False, marked, marked, marked, False]
+
+
+def test_few_learned_without_a_learned_share_marks_nothing():
+    """A learner (or checkpoint) with no pct_learned row: nothing to read, nothing marked."""
+    rows = [("paper", "self", "pq", 10, "value_error", 5, 0.25, 0.0, 0.25, 0.25, False),
+            ("paper", "self", "qlambda", 10, "pct_learned", 5, 0.0, 0.0, 0.0, 0.0, False),
+            ("paper", "self", "qlambda", 20, "value_error", 5, 0.25, 0.0, 0.25, 0.25, False)]
+    summary = pd.DataFrame(rows, columns=list(aggregate.SUMMARY_COLUMNS))
+    assert aggregate.few_learned(summary).tolist() == [False, False, False]

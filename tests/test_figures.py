@@ -213,6 +213,10 @@ def box(patch):
     return math.sqrt(x0 * (x0 + patch.get_width())), y0, y0 + patch.get_height()
 
 
+# "most" has no number in the paper: its band is labelled as this replication's reading
+MOST_LABEL = "the paper: PQ, 'most states' after 100 episodes (more than 50%: this replication's reading of 'most')"
+
+
 def test_figure_4_marks_the_paper_s_words_at_100_and_1000_episodes_and_the_rules_where_they_read():
     from pqrep.judge import paper
     summary, long = distinct_summary()
@@ -220,11 +224,11 @@ def test_figure_4_marks_the_paper_s_words_at_100_and_1000_episodes_and_the_rules
     said, rules = marks(fig)
     # the paper: "most states were learned after 100 episodes while only half
     # states were learned with Q(λ)-learning in 1000 episodes"
-    most, half = said["the paper: PQ, most states after 100 episodes"], said["the paper: Q(λ), half the states in 1,000 episodes"]
+    most, half = said[MOST_LABEL], said["the paper: Q(λ), half the states in 1,000 episodes"]
     assert most.get_xdata().tolist() == [100, 100] and most.get_ydata().tolist() == [50, 100]
     assert half.get_xdata().tolist() == [1000] and half.get_ydata().tolist() == [50]
     # the rules read the first checkpoint at or after 100 and 1000 episodes: 160 and 1280
-    assert sorted(rules) == ["this replication's rule (claim 1): PQ ≥ 50% at 160 episodes",
+    assert sorted(rules) == ["this replication's rule (claim 1): PQ > 50% at 160 episodes",
                              "this replication's rule (claim 2): Q(λ) within 35% to 65% at 1,280 episodes"]
     one, two = (box(rules[k]) for k in sorted(rules))
     assert one == pytest.approx((160, 100 * paper.MOST, 100))
@@ -485,8 +489,8 @@ def test_the_paper_s_numbers_are_drawn_only_where_the_runs_reach_their_episodes(
     short = summary[summary.episode <= 640], long[long.episode <= 640]
     said, rules = marks(paper_figure("fig4", *short))
     # 100 episodes within the runs, 1,000 not; claim 2's rule reads no checkpoint at or after 1,000
-    assert list(said) == ["the paper: PQ, most states after 100 episodes"]
-    assert list(rules) == ["this replication's rule (claim 1): PQ ≥ 50% at 160 episodes"]
+    assert list(said) == [MOST_LABEL]
+    assert list(rules) == ["this replication's rule (claim 1): PQ > 50% at 160 episodes"]
     assert marks(paper_figure("fig5", *short)) == ({}, {})
     assert max(paper_figure("fig5", *short).axes[0].get_xlim()) < 1000  # no axis stretched to 5,000
 

@@ -37,14 +37,42 @@ def diagnostics_by_loop(truth, coords, beta):
                     over += rho * Q[u, b] > Q[n, b] + 1e-12
                     worse |= b != policy[n] and rho * Q[u, b] > V[n] + 1e-12
             misled += worse
-    return {"positive_share": float(np.mean([V[s] > 0 for s in range(len(V)) if live[s]])),
-            "stochastic": truth["outcome_prob"].size > 0,
-            "overshoot_share": over / total if total else NAN, "misleading_share": misled / pairs if pairs else NAN}
+    positive_share = float(np.mean([V[s] > 0 for s in range(len(V)) if live[s]]))
+    stochastic = truth["outcome_prob"].size > 0
+    return {"positive_share": positive_share, "stochastic": stochastic,
+            "overshoot_share": over / total if total else NAN, "misleading_share": misled / pairs if pairs else NAN,
+            "assumptions": negative_only_by_loop(truth) and positive_share == 1 and not stochastic}
 
 
-def truth_of(Q, terminal, stochastic=False):
+def negative_only_by_loop(truth):
+    """Assumption 1, one (state, action, outcome) at a time: a negative reward
+    of a live state's action (an outcome drawn with probability > 0) ends the
+    episode (a negative code, or a terminal state)."""
+    terminal = truth["terminal"]
+    stochastic = truth["outcome_prob"].size > 0
+    for s in np.flatnonzero(~terminal):
+        for a in range(truth["Q"].shape[1]):
+            outcomes = (zip(truth["outcome_next"][s, a], truth["outcome_reward"][s, a], truth["outcome_prob"][s, a])
+                        if stochastic else [(truth["next"][s, a], truth["reward"][s, a], 1.0)])
+            for nxt, reward, prob in outcomes:
+                if prob > 0 and reward < 0 and not (nxt < 0 or terminal[nxt]):
+                    return False
+    return True
+
+
+def truth_of(Q, terminal, stochastic=False, nxt=None, reward=None):
+    """A ground truth of Q's shape; by default every action ends the episode
+    (next -1) with reward 0; stochastic: two outcomes of probability 0.5 each,
+    `nxt` and `reward` (per state, action and outcome) or alike."""
+    S, A = Q.shape
+    shape = (S, A, 2) if stochastic else (S, A)
+    nxt = np.full(shape, -1) if nxt is None else np.asarray(nxt)
+    reward = np.zeros(shape) if reward is None else np.asarray(reward, dtype=float)
+    empty = np.zeros((0, 0, 0))
     return {"terminal": terminal, "Q": Q, "V": Q.max(axis=1), "policy": Q.argmax(axis=1),
-            "outcome_prob": np.full((len(Q), Q.shape[1], 2), 0.5) if stochastic else np.zeros((0, 0, 0))}
+            "next": np.full((S, A), -1) if stochastic else nxt, "reward": np.zeros((S, A)) if stochastic else reward,
+            "outcome_next": nxt if stochastic else empty.astype(int), "outcome_reward": reward if stochastic else empty,
+            "outcome_prob": np.full((S, A, 2), 0.5) if stochastic else empty}
 
 
 @pytest.mark.parametrize("beta", [0.3, 0.5, 0.75])
@@ -57,10 +85,12 @@ def test_diagnostics_equal_a_plain_loop_on_a_random_two_layer_grid(beta):
     Q = np.round(rng.normal(0.5, 1.0, (len(coords), 3)), 1)
     Q[rng.random(len(coords)) < 0.2] = 0.0
     terminal = rng.random(len(coords)) < 0.15
-    truth = truth_of(Q, terminal, stochastic=True)
+    # outcomes to random states with rewards of either sign: some negative reward leads on
+    nxt = rng.integers(-1, len(coords), (len(coords), 3, 2))
+    truth = truth_of(Q, terminal, stochastic=True, nxt=nxt, reward=np.round(rng.normal(0.0, 1.0, nxt.shape), 1))
     got = task_judge.diagnostics(truth, coords, beta)
     expected = diagnostics_by_loop(truth, coords, beta)
-    assert got == pytest.approx(expected) and got["stochastic"] is True
+    assert got == pytest.approx(expected) and got["stochastic"] is True and got["assumptions"] is False
     assert 0 < got["overshoot_share"] < 1 and 0 < got["misleading_share"] < 1  # neither count trivial
 
 
@@ -88,6 +118,53 @@ def test_a_task_with_no_positive_value_has_no_shares():
     assert math.isnan(d["overshoot_share"]) and math.isnan(d["misleading_share"])
 
 
+# --- the paper's three assumptions ---------------------------------------
+
+LIVE3 = np.array([False, False, True])  # states 0 and 1 live, 2 terminal
+POSITIVE = np.array([[1.0, 2.0], [3.0, 1.0], [0.0, 0.0]])
+
+
+@pytest.mark.parametrize("nxt, reward, expected", [
+    ([[1, 0], [0, 1], [0, 0]], [[1.0, 0.0], [2.0, 0.0], [0.0, 0.0]], True),  # no negative reward
+    ([[-1, 2], [0, 1], [0, 0]], [[-5.0, -5.0], [0.0, 0.0], [0.0, 0.0]], True),  # ends: a code, a terminal state
+    ([[1, 0], [0, 1], [0, 0]], [[-5.0, 0.0], [0.0, 0.0], [0.0, 0.0]], False),  # -5 on the way to live state 1
+    ([[1, 0], [0, 1], [0, 1]], [[0.0, 0.0], [0.0, 0.0], [-5.0, -5.0]], True),  # a terminal state's: never taken
+])
+def test_negative_rewards_only_at_failure_deterministic(nxt, reward, expected):
+    truth = truth_of(POSITIVE, LIVE3, nxt=np.array(nxt), reward=reward)
+    assert task_judge.negative_only_at_failure(truth) is expected
+    assert negative_only_by_loop(truth) is expected
+
+
+@pytest.mark.parametrize("prob, expected", [(0.0, True), (0.25, False)])
+def test_negative_rewards_only_at_failure_stochastic(prob, expected):
+    """State 0, action 0: one outcome ends (-1, reward -5), the other goes on
+    to live state 1 with reward -5 and probability `prob` (0: never drawn)."""
+    nxt = np.full((3, 2, 2), -1)
+    reward = np.zeros((3, 2, 2))
+    nxt[0, 0] = (-1, 1)
+    reward[0, 0] = (-5.0, -5.0)
+    truth = truth_of(POSITIVE, LIVE3, stochastic=True, nxt=nxt, reward=reward)
+    truth["outcome_prob"][0, 0] = (1 - prob, prob)
+    assert task_judge.negative_only_at_failure(truth) is expected
+    assert negative_only_by_loop(truth) is expected
+
+
+COORDS3 = np.array([[0, 0, 0], [0, 0, 1], [0, 0, 2]])
+
+
+@pytest.mark.parametrize("Q, stochastic, reward, expected", [
+    (POSITIVE, False, None, True),
+    (POSITIVE, True, None, False),  # stochastic: the third assumption fails
+    (np.array([[1.0, 2.0], [0.0, -1.0], [0.0, 0.0]]), False, None, False),  # V*(1) = 0: not every V* > 0
+    (POSITIVE, False, [[-1.0, 0.0], [0.0, 0.0], [0.0, 0.0]], False),  # -1 on the way (next 1)
+])
+def test_the_three_assumptions_together(Q, stochastic, reward, expected):
+    nxt = None if reward is None else np.array([[1, 0], [0, 1], [0, 0]])
+    truth = truth_of(Q, LIVE3, stochastic=stochastic, nxt=nxt, reward=reward)
+    assert task_judge.diagnostics(truth, COORDS3, 0.5)["assumptions"] is expected
+
+
 # --- the table -----------------------------------------------------------
 
 def summary(gaps, backups=None, ci=0.01):
@@ -103,7 +180,8 @@ def summary(gaps, backups=None, ci=0.01):
     return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
 
 
-DIAG = {"positive_share": 0.75, "stochastic": True, "overshoot_share": 0.25, "misleading_share": 0.125}
+DIAG = {"positive_share": 0.75, "stochastic": True, "overshoot_share": 0.25, "misleading_share": 0.125,
+        "assumptions": False}
 
 
 def test_the_table_row_of_each_learner_by_hand():
@@ -148,7 +226,7 @@ def test_the_table_skips_a_checkpoint_a_learner_lacks_and_keeps_nan_where_none_a
 
 def row(task, algo, episode, backups, regime="self", **diag):
     return {"task": task, "regime": regime, "algo": algo, "episode_within": episode, "backups_within": backups,
-            **{"positive_share": 1.0, "stochastic": False, "misleading_share": 0.0, **diag}}
+            **{"positive_share": 1.0, "stochastic": False, "misleading_share": 0.0, "assumptions": True, **diag}}
 
 
 def test_claims_pick_the_best_baseline_and_count_a_tie_as_no_win():
@@ -165,7 +243,7 @@ def test_claims_pick_the_best_baseline_and_count_a_tie_as_no_win():
     first = v.iloc[0].to_dict()
     assert first == {"task": "b", "regime": "self", "pq_episode": 20, "best_by_episode": "q", "best_episode": 20,
                      "per_episode": False, "pq_backups": 2000.0, "best_by_backups": "dyna_q",
-                     "best_backups": 1000.0, "per_backup": False, "why": ""}
+                     "best_backups": 1000.0, "per_backup": False, "why": "", "assumptions": True}
     assert v.per_episode.tolist() == [False, True, False] and v.per_backup.tolist() == [False, True, False]
     assert task_judge.claims(frame[frame.task.isin(["c", "d", "e"])]).columns.tolist() == list(task_judge.CLAIM_COLUMNS)
 
@@ -220,34 +298,63 @@ def test_markdown_of_both_tables():
 VERDICTS = pd.DataFrame([
     {"task": "a", "regime": "self", "pq_episode": 20.0, "best_by_episode": "q", "best_episode": 40.0,
      "per_episode": True, "pq_backups": 2000.0, "best_by_backups": "q", "best_backups": 1500.0,
-     "per_backup": False, "why": "slippery (stochastic) transitions"},
+     "per_backup": False, "why": "slippery (stochastic) transitions", "assumptions": False},
     {"task": "b", "regime": "directed", "pq_episode": NAN, "best_by_episode": "dyna_q", "best_episode": 1280.0,
      "per_episode": False, "pq_backups": NAN, "best_by_backups": "dyna_q", "best_backups": 25000.0,
-     "per_backup": False, "why": "only 3% of the states have V* > 0"},
+     "per_backup": False, "why": "only 3% of the states have V* > 0", "assumptions": False},
     {"task": "c", "regime": "self", "pq_episode": 80.0, "best_by_episode": "q", "best_episode": 40.0,
      "per_episode": False, "pq_backups": 100.0, "best_by_backups": "q", "best_backups": 200.0,
-     "per_backup": True, "why": NAN}])  # nothing against PQ: "" reads back from the CSV as NaN
+     "per_backup": True, "why": NAN, "assumptions": True}])  # nothing against PQ: "" reads back from the CSV as NaN
+ROBOT = {"task": task_judge.ROBOT, "regime": "self", "pq_episode": 10.0, "best_by_episode": "q",
+         "best_episode": 640.0, "per_episode": True, "pq_backups": 100.0, "best_by_backups": "q",
+         "best_backups": 900.0, "per_backup": True, "why": NAN, "assumptions": True}
 
 
 def test_claims_12_and_13_by_hand():
-    """A win names no reason; a loss names the task's, when it has one."""
+    """A win names no reason; a loss names the task's, when it has one; the
+    count over the tasks that keep the paper's assumptions (c alone) beside."""
     episode, measured, verdict, rule = task_judge.claim_12(VERDICTS)
     assert (episode, verdict, rule) == (None, PARTLY, task_judge.CLAIMS[12].rule)
-    assert measured == ("PQ wins 1 of 3: a self: PQ 20 vs q 40; b directed: PQ never vs dyna_q 1,280 "
+    assert measured == ("PQ wins 1 of 3 (task, regime) cases of the standard tasks; 0 of 1 of those that satisfy "
+                        "the paper's three assumptions: a self: PQ 20 vs q 40; b directed: PQ never vs dyna_q 1,280 "
                         "(only 3% of the states have V* > 0); c self: PQ 80 vs q 40")
     episode, measured, verdict, rule = task_judge.claim_13(VERDICTS)
     assert (episode, verdict, rule) == (None, PARTLY, task_judge.CLAIMS[13].rule)
-    assert measured == ("PQ wins 1 of 3: a self: PQ 2,000 vs q 1,500 (slippery (stochastic) transitions); "
-                        "b directed: PQ never vs dyna_q 25,000 (only 3% of the states have V* > 0); "
+    assert measured == ("PQ wins 1 of 3 (task, regime) cases of the standard tasks; 1 of 1 of those that satisfy "
+                        "the paper's three assumptions: a self: PQ 2,000 vs q 1,500 (slippery (stochastic) "
+                        "transitions); b directed: PQ never vs dyna_q 25,000 (only 3% of the states have V* > 0); "
                         "c self: PQ 100 vs q 200")
     assert task_judge.claim_12(VERDICTS.iloc[:1])[2] == HOLDS and task_judge.claim_13(VERDICTS.iloc[:2])[2] == FAILS
+
+
+def test_the_paper_s_robot_is_reported_beside_the_standard_tasks_not_counted():
+    """PQ wins on the robot and loses on every standard task: does not hold;
+    with the robot alone, nothing to judge."""
+    lost = pd.DataFrame([ROBOT, *VERDICTS.iloc[1:2].to_dict("records")])
+    for judge, column in ((task_judge.claim_12, "per_episode"), (task_judge.claim_13, "per_backup")):
+        episode, measured, verdict, _ = judge(lost)
+        assert verdict == FAILS
+        assert measured.startswith("PQ wins 0 of 1 (task, regime) cases of the standard tasks; 0 of 0 of those "
+                                   "that satisfy the paper's three assumptions; on the paper's robot, beside them, "
+                                   "1 of 1: robot (paper) self: PQ ")
+        assert judge(pd.DataFrame([ROBOT]))[:3] == (None, "", UNMEASURED)
+    # the robot does not make a standard task's loss a partly, nor its win a holds
+    won = pd.DataFrame([{**ROBOT, "per_episode": False}, *VERDICTS.iloc[:1].to_dict("records")])
+    assert task_judge.claim_12(won)[2] == HOLDS
+
+
+def test_a_tasks_table_without_the_assumptions_column_counts_none():
+    """tasks_claims.csv written before the column: nothing counted as keeping them."""
+    episode, measured, verdict, _ = task_judge.claim_12(VERDICTS.drop(columns="assumptions"))
+    assert verdict == PARTLY and "; 0 of 0 of those that satisfy the paper's three assumptions: " in measured
 
 
 def test_claims_12_and_13_unmeasured_without_tasks_and_their_rules():
     for judge, cid, what in ((task_judge.claim_12, 12, "episodes"), (task_judge.claim_13, 13, "backups")):
         assert judge(None) == judge(VERDICTS.iloc[:0]) == (None, "", UNMEASURED, task_judge.CLAIMS[cid].rule)
         assert task_judge._rule(what) == (
-            f"every standard task and regime: PQ wins if its greedy return comes within 5% of the optimum in "
-            f"fewer {what} than the best of the other learners (mean over seeds, first checkpoint); holds if it "
-            "wins everywhere, partly somewhere, else does not hold")
+            f"every standard task and regime (the paper's robot reported beside, not counted): PQ wins if its "
+            f"greedy return comes within 5% of the optimum in fewer {what} than the best of the other learners "
+            "(mean over seeds, first checkpoint); holds if it wins everywhere, partly somewhere, else does not "
+            "hold; the same count over the tasks that satisfy the paper's three assumptions is reported")
     assert task_judge.CLAIMS[12].rule != task_judge.CLAIMS[13].rule

@@ -8,8 +8,10 @@ from pqrep.judge import paper, targets
 BOTH = ["pq", "qlambda"]
 # the paper's words, on figure 4: "most states were learned after 100 episodes
 # while only half states were learned with Q(λ)-learning in 1000 episodes"
+# "most" has no number in the paper: more than half is this replication's reading, labelled so
 MOST = {"kind": "paper", "learner": "pq", "metric": "pct_learned", "episode": 100, "band": [0.5, 1.0],
-        "label": "the paper: PQ, most states after 100 episodes"}
+        "label": "the paper: PQ, 'most states' after 100 episodes (more than 50%: this replication's reading "
+                 "of 'most')"}
 HALF = {"kind": "paper", "learner": "qlambda", "metric": "pct_learned", "episode": 1000, "band": [0.5, 0.5],
         "label": "the paper: Q(λ), half the states in 1,000 episodes"}
 
@@ -25,7 +27,7 @@ def test_figure_4_gets_the_paper_s_two_numbers_and_claims_1_and_2_at_the_checkpo
     checkpoints = [10, 20, 40, 80, 160, 320, 640, 1280]
     assert targets.marks("fig4", "self", BOTH, ["pct_learned"], checkpoints) == [
         MOST, HALF,
-        rule("pq", "pct_learned", 160, (paper.MOST, 1.0), "PQ ≥ 50%", 1),
+        rule("pq", "pct_learned", 160, (paper.MOST, 1.0), "PQ > 50%", 1),
         rule("qlambda", "pct_learned", 1280, paper.HALF, "Q(λ) within 35% to 65%", 2)]
 
 
@@ -59,8 +61,8 @@ def test_claim_1_and_2_are_read_at_the_first_checkpoint_in_any_order():
 
 @pytest.mark.parametrize("checkpoints, drawn", [
     ([10, 99], []),  # neither the paper's 100 episodes nor a checkpoint at or after them
-    ([10, 100], [MOST["label"], "this replication's rule (claim 1): PQ ≥ 50% at 100 episodes"]),
-    ([10, 999], [MOST["label"], "this replication's rule (claim 1): PQ ≥ 50% at 999 episodes"]),
+    ([10, 100], [MOST["label"], "this replication's rule (claim 1): PQ > 50% at 100 episodes"]),
+    ([10, 999], [MOST["label"], "this replication's rule (claim 1): PQ > 50% at 999 episodes"]),
     ([], []),
 ])
 def test_a_number_is_drawn_only_where_the_runs_reach_its_episode(checkpoints, drawn):

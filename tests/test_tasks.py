@@ -253,8 +253,10 @@ def test_tasks_table_and_claims_by_hand():
                              "metric": metric, "n": 5, "mean": mean, "std": 0.0, "ci_low": mean,
                              "ci_high": mean})
     summary = pd.DataFrame(rows)
-    diag = {"positive_share": 1.0, "stochastic": False, "overshoot_share": 0.1, "misleading_share": 0.0}
-    frame = tasks_table.table(summary, {"a": ("a", 10, 4, diag), "b": ("b", 10, 4, {**diag, "positive_share": 0.0})})
+    diag = {"positive_share": 1.0, "stochastic": False, "overshoot_share": 0.1, "misleading_share": 0.0,
+            "assumptions": True}
+    frame = tasks_table.table(summary, {"a": ("a", 10, 4, diag),
+                                        "b": ("b", 10, 4, {**diag, "positive_share": 0.0, "assumptions": False})})
     pq_a = frame[(frame.task == "a") & (frame.algo == "pq")].iloc[0]
     assert (pq_a.episode_within, pq_a.backups_within) == (20, 2000)
     verdicts = tasks_table.claims(frame)
@@ -265,7 +267,9 @@ def test_tasks_table_and_claims_by_hand():
     declared = {12: {"family": "tasks"}, 13: {"family": "tasks"}}
     table = claims.table(summary, {}, declared, verdicts)
     c12 = table[table.id == 12].iloc[0]
-    assert c12.verdict == PARTLY and c12.measured.startswith("PQ wins 1 of 2: a self: PQ 20 vs q 40")
+    assert c12.verdict == PARTLY and c12.measured.startswith(
+        "PQ wins 1 of 2 (task, regime) cases of the standard tasks; 1 of 1 of those that satisfy the paper's three "
+        "assumptions: a self: PQ 20 vs q 40")
     assert claims.table(summary, {}, declared).set_index("id").loc[13, "verdict"] == UNMEASURED
 
 
@@ -277,7 +281,9 @@ def test_smoothness_diagnostics_by_hand():
     from pqrep.judge import tasks as tasks_table
     Q = np.array([[10.0, 0.0], [4.0, 3.0], [1.0, 0.0]])
     truth = {"terminal": np.zeros(3, dtype=bool), "Q": Q, "V": Q.max(axis=1),
-             "policy": Q.argmax(axis=1), "outcome_prob": np.zeros((0, 0, 0))}
+             "policy": Q.argmax(axis=1), "next": np.array([[1, 0], [2, 0], [-1, 1]]), "reward": np.zeros((3, 2)),
+             "outcome_prob": np.zeros((0, 0, 0))}
     d = tasks_table.diagnostics(truth, np.array([[0, 0, 0], [0, 0, 1], [0, 0, 2]]), 0.5)
+    # no negative reward, every V* > 0, deterministic: the paper's three assumptions hold
     assert d == {"positive_share": 1.0, "stochastic": False, "overshoot_share": 4 / 6,
-                 "misleading_share": 1 / 4}
+                 "misleading_share": 1 / 4, "assumptions": True}
