@@ -32,9 +32,14 @@ DECLARED = {7: {"variant": "baselines", "family": "baselines"}, 8: {"variant": "
             12: {"family": "tasks"}, 13: {"family": "tasks"}}
 
 
+# the claims every config judges (they read the paper variant alone) and those DECLARED
+ALWAYS = [1, 2, 3, 4, 5, 6, 14, 18, 19]
+IDS = [*range(1, 15), 18, 19]
+
+
 def verdict(cid, values):
     t = claims.table(summary(values), STATES, DECLARED)
-    assert t.id.tolist() == list(range(1, 14))
+    assert t.id.tolist() == IDS
     return t.set_index("id").loc[cid, "verdict"]
 
 
@@ -61,10 +66,15 @@ def test_claim_3(pq, ql, expected):
                                                  ((0.9, 0.7), (0.85, 0.85), verdicts.PARTLY),
                                                  ((0.7, 0.7), (0.8, 0.85), verdicts.FAILS)])
 def test_claim_4(opt, semi, expected):
-    assert verdict(4, {("self", "pq", "acc_optimal"): {5120: opt[0]},
-                       ("self", "qlambda", "acc_optimal"): {5120: opt[1]},
-                       ("self", "pq", "acc_semi"): {5120: semi[0]},
-                       ("self", "qlambda", "acc_semi"): {5120: semi[1]}}) == expected
+    """The same accuracies at 2560 and 5120, both learners 50% learned: two checkpoints counted."""
+    at = (2560, 5120)
+    values = {("self", a, "pct_learned"): {"all": 0.5} for a in ("pq", "qlambda")}
+    for metric, (pq, ql) in (("acc_optimal", opt), ("acc_semi", semi)):
+        values[("self", "pq", metric)] = {e: pq for e in at}
+        values[("self", "qlambda", metric)] = {e: ql for e in at}
+    assert verdict(4, values) == expected
+    values = {k: ({5120: v[5120]} if 5120 in v else v) for k, v in values.items()}
+    assert verdict(4, values) == (verdicts.PARTLY if expected == verdicts.HOLDS else expected)  # one counted
 
 
 @pytest.mark.parametrize("acc, err, expected", [(0.95, 0.1, verdicts.HOLDS), (0.95, 0.5, verdicts.PARTLY),
@@ -74,10 +84,11 @@ def test_claim_5(acc, err, expected):
                        ("directed", "pq", "value_error"): {80: err}}) == expected
 
 
-@pytest.mark.parametrize("dec, expected", [(0.0, verdicts.HOLDS), (50.0, verdicts.PARTLY), (5000.0, verdicts.FAILS)])
-def test_claim_6(dec, expected):
+@pytest.mark.parametrize("dec, over, expected", [(0.0, 0.0, verdicts.HOLDS), (50.0, 0.0, verdicts.PARTLY),
+                                                (0.0, 3.0, verdicts.PARTLY), (5000.0, 3.0, verdicts.FAILS)])
+def test_claim_6(dec, over, expected):
     values = {(r, "pq", m): {5120: v} for r in ("self", "directed")
-              for m, v in (("decreases", dec), ("backups", 100_000.0))}
+              for m, v in (("decreases", dec), ("overshoots", over), ("backups", 100_000.0))}
     assert verdict(6, values) == expected
 
 
@@ -87,9 +98,9 @@ def test_unmeasured_when_the_run_is_missing():
 
 def test_the_table_holds_the_paper_claims_and_those_declared():
     values = summary({("self", "pq", "value_error"): {5120: 0.05}})
-    assert claims.table(values, STATES, {}).id.tolist() == [1, 2, 3, 4, 5, 6]
+    assert claims.table(values, STATES, {}).id.tolist() == ALWAYS
     t = claims.table(values, STATES, {9: DECLARED[9]}).set_index("id")
-    assert t.index.tolist() == [1, 2, 3, 4, 5, 6, 9]
+    assert t.index.tolist() == [1, 2, 3, 4, 5, 6, 9, 14, 18, 19]
     # the figure column and the rule name the variant and family the config gave
     assert t.loc[9, "figure"] == "sweep_noise" and "variant slip_0.1" in t.loc[9, "rule"]
     assert t.loc[3, "verdict"] == verdicts.UNMEASURED and t.loc[3, "measured"] == ""
@@ -97,9 +108,12 @@ def test_the_table_holds_the_paper_claims_and_those_declared():
 
 def test_a_claim_reads_the_variant_its_config_names():
     """Renaming a variant keeps its claim measured: the claim is told the new name."""
-    values = {("directed", "pq", "value_error"): {5120: 0.1}, ("slip_x", "directed", "pq", "value_error"): {5120: 0.15}}
+    values = {("directed", "pq", "value_error"): {5120: 0.1}, ("slip_x", "directed", "pq", "value_error"): {5120: 0.25}}
     t = claims.table(summary(values), STATES, {9: {"variant": "slip_x", "family": "noise"}}).set_index("id")
-    assert t.loc[9, "verdict"] == verdicts.HOLDS and "PQ in slip_x 15.0%" in t.loc[9, "measured"]
+    assert t.loc[9, "verdict"] == verdicts.HOLDS and "PQ in slip_x 25.0%" in t.loc[9, "measured"]
+    # its sentence quotes the paper and its fairness names the variant, as its rule does
+    assert t.loc[9, "sentence"] == claims.RECORDS[9].sentence
+    assert "(variant slip_x)" in t.loc[9, "fair"] and "{" not in t.loc[9, "fair"]
 
 
 def test_measured_text_and_markdown():
@@ -107,7 +121,7 @@ def test_measured_text_and_markdown():
     row = t.set_index("id").loc[1]
     assert row.episode == 160 and row.measured == "PQ 90.0% [89.0, 91.0] (n=5)"
     md = claims.markdown(t)
-    assert md.count("\n") == 15 and "**holds**" in md
+    assert md.count("\n") == 2 + len(IDS) and "**holds**" in md
 
 
 def test_renaming_a_variant_stops_validation_naming_the_claim(tmp_path):
@@ -129,10 +143,10 @@ def test_renaming_a_variant_stops_validation_naming_the_claim(tmp_path):
 
 def test_claims_of_the_test_run(done):
     t = pd.read_csv(done / "results/tables/claims.csv")
-    # the paper's six and the four config/test.yaml declares (its continuous family has
-    # no Q(lambda) for claim 10); each declared one measured
-    assert t.id.tolist() == [1, 2, 3, 4, 5, 6, 7, 8, 9, 11]
-    assert (t.set_index("id").loc[[7, 8, 9, 11], "verdict"] != verdicts.UNMEASURED).all()
+    # the paper's six and its statements 14, 18, 19, and the five config/test.yaml declares (its
+    # continuous family has no Q(lambda) for claim 10); each declared one measured
+    assert t.id.tolist() == [1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 14, 17, 18, 19]
+    assert (t.set_index("id").loc[[7, 8, 9, 11, 17], "verdict"] != verdicts.UNMEASURED).all()
     assert set(t.verdict) <= {verdicts.HOLDS, verdicts.PARTLY, verdicts.FAILS, verdicts.UNMEASURED}
     assert (done / "results/tables/claims.md").read_text().startswith("| # |")
 
@@ -147,16 +161,19 @@ def test_claim_7(pq, ps, expected):
     assert verdict(7, values) == expected
 
 
-@pytest.mark.parametrize("err, backups, expected", [(0.1, 100.0, verdicts.HOLDS), (0.1, 1e6, verdicts.PARTLY),
-                                                    (0.5, 100.0, verdicts.FAILS)])
-def test_claim_8(err, backups, expected):
-    assert verdict(8, {("directed", "pq", "value_error"): {5120: err},
-                       ("directed", "pq", "backups"): {5120: backups},
-                       ("baselines", "directed", "psweep", "value_error"): {5120: 0.3},
-                       ("baselines", "directed", "psweep", "backups"): {5120: 1000.0}}) == expected
+@pytest.mark.parametrize("errors, expected", [((0.3, 0.2), verdicts.HOLDS), ((0.5, 0.2), verdicts.PARTLY),
+                                              ((0.5, 0.4), verdicts.FAILS)])
+def test_claim_8(errors, expected):
+    """PQ at 1,000 and 2,000 backups; prioritized sweeping's 40% at 1,000 and
+    20% at 4,000, so 30% at 2,000 (linear in log backups)."""
+    assert verdict(8, {("directed", "pq", "value_error"): dict(zip((2560, 5120), errors)),
+                       ("directed", "pq", "backups"): {2560: 1000.0, 5120: 2000.0},
+                       ("baselines", "directed", "psweep", "value_error"): {2560: 0.4, 5120: 0.2},
+                       ("baselines", "directed", "psweep", "backups"): {2560: 1000.0, 5120: 4000.0}}) == expected
 
 
-@pytest.mark.parametrize("noisy, ql, expected", [(0.15, 0.9, verdicts.HOLDS), (0.5, 0.9, verdicts.PARTLY), (0.95, 0.9, verdicts.FAILS)])
+@pytest.mark.parametrize("noisy, ql, expected", [(0.25, 0.9, verdicts.HOLDS), (0.15, 0.9, verdicts.PARTLY),
+                                                (0.1, 0.05, verdicts.FAILS)])
 def test_claim_9(noisy, ql, expected):
     assert verdict(9, {("directed", "pq", "value_error"): {5120: 0.1},
                        ("slip_0.1", "directed", "pq", "value_error"): {5120: noisy},
@@ -195,7 +212,8 @@ def test_claim_11_fits_the_exponents_over_the_states():
     t = claims.table(summary(values), STATES, DECLARED).set_index("id")
     # 2x the backups and 4x the memory for 4x the states
     assert t.loc[11, "measured"] == ("PQ at 10,000, 40,000 states: backups k = 0.50 (1,000, 2,000), "
-                                     "memory k = 1.00 (1.0 MB, 4.0 MB); 90% learned at episode 5120, 5120")
+                                     "memory k = 1.00 (1.0 MB, 4.0 MB), CPU k = nan (not judged); 90% learned at "
+                                     "episode 5,120, 5,120 (backups by then: 1,000, 2,000)")
     assert t.loc[11, "verdict"] == verdicts.HOLDS
 
 
@@ -208,8 +226,9 @@ def test_a_reading_search_adds_its_counts_to_the_paper_s_claims():
     readings they hold under and the closest; every other row is empty."""
     t = claims.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES, {9: DECLARED[9]}, None, READINGS)
     assert t.columns.tolist() == [*claims.COLUMNS, "readings", "closest reading"]
-    assert t.readings.tolist() == ["holds under 3 of 8 (1 partly)", "", "holds under 0 of 4 (4 partly)", "", "", "", ""]
-    assert t["closest reading"].tolist() == ["rho 0.9", "", "beta 0.5", "", "", "", ""]
+    assert t.id.tolist() == [1, 2, 3, 4, 5, 6, 9, 14, 18, 19]
+    assert t.readings.tolist() == ["holds under 3 of 8 (1 partly)", "", "holds under 0 of 4 (4 partly)", *[""] * 7]
+    assert t["closest reading"].tolist() == ["rho 0.9", "", "beta 0.5", *[""] * 7]
     md = claims.markdown(t).splitlines()
     assert md[0].endswith("| verdict | rule | readings | closest reading |")
     assert md[1] == "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
@@ -223,15 +242,14 @@ def test_markdown_without_a_reading_search_and_an_episode_never_read():
     t = claims.table(summary({("self", "pq", "pct_learned"): {160: 0.9}}), STATES, {9: DECLARED[9]})
     assert t.columns.tolist() == list(claims.COLUMNS)
     row = t.set_index("id").loc[9]
-    assert (row.claim, row.episode) == ("Beyond the paper: PQ survives noisy transitions (slip 0.1), the paper's "
-                                        "named limit", 160)
+    assert (row.claim, row.episode) == ("The paper's named limit: PQ's learning might be noise sensitive", 160)
     assert claims.table(summary({}), STATES, {9: DECLARED[9]}).set_index("id").loc[9, "episode"] == ""
     md = claims.markdown(t)
     lines = md.split("\n")
     assert lines[0] == "| # | figure | the paper claims | episode | we measured (mean [95% CI]) | verdict | rule |"
     assert lines[1] == "| --- | --- | --- | --- | --- | --- | --- |"
-    assert lines[-2] == (f"| 9 | sweep_noise | {row.claim} | 160 |  | **not measured** | {row.rule} |")
-    assert md.endswith(" |\n") and len(lines) == 2 + 7 + 1
+    assert lines[2 + 6] == (f"| 9 | sweep_noise | {row.claim} | 160 |  | **not measured** | {row.rule} |")
+    assert md.endswith(" |\n") and len(lines) == 2 + 10 + 1
 
 
 CELL = 'style="border-bottom:1px solid #d0d7de;padding:4px 6px;vertical-align:top;text-align:left"'
@@ -241,9 +259,10 @@ def test_html_escapes_each_cell_and_badges_each_verdict():
     """Written out by hand: the head names, a verdict's colour (grey for one
     not among the four), and &, < escaped."""
     frame = pd.DataFrame([{"id": 3, "figure": "fig5", "claim": "PQ < Q(λ) & more", "episode": 5120,
-                           "measured": "PQ 5.0%", "verdict": verdicts.HOLDS, "rule": "r"},
+                           "measured": "PQ 5.0%", "verdict": verdicts.HOLDS, "rule": "r",
+                           "sentence": '"less than 8%" (section 3.2)', "fair": "8% is the paper's"},
                           {"id": 9, "figure": "sweep", "claim": "c", "episode": "", "measured": "",
-                           "verdict": "<odd>", "rule": "s"}])
+                           "verdict": "<odd>", "rule": "s", "sentence": "", "fair": "ours"}])
 
     def badge(colour, text):
         return (f'<span class="verdict" style="background:{colour};color:#fff;border-radius:4px;padding:1px 6px;'
@@ -253,13 +272,15 @@ def test_html_escapes_each_cell_and_badges_each_verdict():
         return "".join(f"<td {CELL}>{t}</td>" for t in texts)
 
     head = "".join(f"<th {CELL}>{h}</th>" for h in ("#", "figure", "the paper claims", "episode",
-                                                     "we measured (mean [95% CI])", "verdict", "rule"))
+                                                     "we measured (mean [95% CI])", "verdict", "rule",
+                                                     "the paper's sentence", "why the rule is fair to it"))
     assert claims.html(frame) == (
         f'<table class="claims" style="border-collapse:collapse;font-size:13px"><thead><tr>{head}</tr></thead><tbody>'
         f'<tr class="claim" data-verdict="holds">'
-        + cells("3", "fig5", "PQ &lt; Q(λ) &amp; more", "5120", "PQ 5.0%", badge("#1a7f37", "holds"), "r")
+        + cells("3", "fig5", "PQ &lt; Q(λ) &amp; more", "5120", "PQ 5.0%", badge("#1a7f37", "holds"), "r",
+                "&quot;less than 8%&quot; (section 3.2)", "8% is the paper&#x27;s")
         + '</tr><tr class="claim" data-verdict="&lt;odd&gt;">'
-        + cells("9", "sweep", "c", "", "", badge("#57606a", "&lt;odd&gt;"), "s")
+        + cells("9", "sweep", "c", "", "", badge("#57606a", "&lt;odd&gt;"), "s", "", "ours")
         + "</tr></tbody></table>\n")
     assert claims.html(frame, ("id", "verdict")).count("<td ") == 4
 
@@ -271,5 +292,65 @@ def test_html_page_holds_every_column_under_its_title():
                            '</head><body style="font-family:sans-serif;background:#fff;color:#1f2328;margin:16px">'
                            "<h1 style='font-size:18px'>Claims &amp; more</h1><table ")
     assert page.endswith("</tbody></table>\n</body></html>\n")
-    assert f"<th {CELL}>rule</th><th {CELL}>readings</th><th {CELL}>the reading closest to the paper</th>" in page
-    assert page.count('<tr class="claim"') == 6 and "holds under 3 of 8 (1 partly)" in page
+    assert (f"<th {CELL}>rule</th><th {CELL}>the paper's sentence</th><th {CELL}>why the rule is fair to it</th>"
+            f"<th {CELL}>readings</th><th {CELL}>the reading closest to the paper</th>") in page
+    assert page.count('<tr class="claim"') == len(ALWAYS) and "holds under 3 of 8 (1 partly)" in page
+
+
+def test_what_each_claim_is_told_to_compare():
+    """Claims 7 to 11 and 15 to 17 name the variants the config tells them;
+    12 and 13 read the standard tasks; the others the paper variant alone."""
+    assert claims.TOLD == {7: "variant", 8: "variant", 9: "variant", 10: "variant", 11: "variants",
+                           15: "variant", 16: "variants", 17: "variants"}
+    assert claims.PAPER_IDS == set(ALWAYS) and claims.TASK_IDS == {12, 13}
+    assert not claims.PAPER_IDS & set(claims.TOLD) and not claims.TASK_IDS & set(claims.TOLD)
+
+
+def test_the_statements_told_their_variants_in_the_table():
+    """Claims 15 to 17 declared: their figure, rule and fairness name the
+    family and the variants the config gave; measured on their rows."""
+    values = {("long", r, "pq", "value_error"): {e: err for e, err in zip(EPISODES[-4:], (0.4, 0.2, 0.1, 0.05))}
+              for r in ("self", "directed")}
+    values[("directed", "pq", "value_error")] = {5120: 0.1}
+    values[("blind", "directed", "pq", "value_error")] = {5120: 0.15}
+    for v, o in (("paper", 3.0), ("beta_0.5", 0.0)):
+        for r in ("self", "directed"):
+            values[(v, r, "pq", "overshoots")] = {5120: o}
+            values[(v, r, "pq", "backups")] = {5120: 1000.0}
+    declared = {15: {"variant": "long", "family": "horizon"}, 16: {"variants": ["blind"], "family": "teacher"},
+                17: {"variants": ["beta_0.5"], "family": "beta"}}
+    t = claims.table(summary(values), STATES, declared).set_index("id")
+    assert t.index.tolist() == [1, 2, 3, 4, 5, 6, 14, 15, 16, 17, 18, 19]
+    assert t.loc[[15, 16, 17], "figure"].tolist() == ["ablation_horizon", "ablation_teacher", "ablation_beta"]
+    assert t.loc[[15, 16, 17], "verdict"].tolist() == [verdicts.HOLDS] * 3
+    assert t.loc[15, "rule"].startswith("variant long, at its last checkpoint")
+    assert "(variant long)" in t.loc[15, "fair"] and "variants beta_0.5)" in t.loc[17, "fair"]
+    assert t.loc[16, "measured"] == ("PQ with the optimal teacher 10.0% [9.0, 11.0] (n=5); "
+                                     "blind 15.0% [14.0, 16.0] (n=5)")
+    assert not any("{" in t.loc[cid, c] for cid in (15, 16, 17) for c in ("figure", "rule", "sentence", "fair"))
+
+
+def test_the_paper_s_claims_over_more_seeds():
+    """Variant seeds30's rows judged as the paper variant's: claim 1 holds
+    over them (60%) where it did not over the paper's five seeds (40%);
+    claim 14 reads seeds30's own number of states."""
+    values = {("self", "pq", "pct_learned"): {160: 0.4},
+              ("seeds30", "self", "pq", "pct_learned"): {160: 0.6},
+              ("seeds30", "self", "pq", "strayed_states"): {160: 100.0}}
+    frame = summary(values)
+    frame.loc[frame.variant == "seeds30", "n"] = 30
+    before = claims.table(frame, STATES, {})
+    seeds = claims.more_seeds(frame, before, "seeds30", {"seeds30": 1000})
+    assert seeds.columns.tolist() == list(claims.SEEDS_COLUMNS)
+    assert seeds.id.tolist() == ALWAYS
+    row = seeds.set_index("id").loc[1]
+    assert (row.seeds, row["paper's seeds"], row.verdict, row["verdict over them"], row.changed) == (
+        30, 5, verdicts.HOLDS, verdicts.FAILS, True)
+    assert row.measured == "PQ 60.0% [59.0, 61.0] (n=30)"
+    one_four = seeds.set_index("id").loc[14]
+    assert one_four.verdict == verdicts.HOLDS and "(100 of 1,000)" in one_four.measured
+    assert not seeds.set_index("id").loc[2, "changed"]  # not measured over either: no change
+    md = claims.seeds_markdown(seeds).splitlines()
+    assert md[2] == f"| 1 | {claims.RECORDS[1].words} | does not hold | **holds** | 30 | {row.measured} | yes |"
+    with pytest.raises(ValueError, match="summary.csv has no rows of variant 'seeds5' \\(more_seeds\\)"):
+        claims.more_seeds(frame, before, "seeds5", {})

@@ -101,6 +101,8 @@ def test_claims_are_named_by_their_number():
 
 
 FROZEN = {"tasks": {"variants": {"frozen": {"task.name": "frozenlake"}}}}
+# the claims told in the config what they compare (judge.claims.TOLD), then the standard tasks'
+COMPARING = "that compares variants (they are 7, 8, 9, 10, 11, 15, 16, 17, 12 and 13)"
 BETA = {"beta": {"variants": {"b1": {"learners.pq.beta": 0.1}, "b2": {"learners.pq.beta": 0.5}}}}
 
 
@@ -108,8 +110,13 @@ BETA = {"beta": {"variants": {"b1": {"learners.pq.beta": 0.1}, "b2": {"learners.
     ({}, {12: {}}, "claims.12: judges the standard tasks, and the config runs none"),
     ({}, {13: {}}, "claims.13: judges the standard tasks, and the config runs none"),
     (FROZEN, {12: {}, 9: {"variant": "nope"}}, f"claims.9.variant: 'nope' {UNKNOWN}"),
-    ({}, {6: {"variant": "paper"}}, "claims.6: no claim 6 beyond the paper (they are 7 to 13)"),
-    ({}, {14: {}}, "claims.14: no claim 14 beyond the paper (they are 7 to 13)"),
+    ({}, {6: {"variant": "paper"}}, f"claims.6: no claim 6 {COMPARING}"),
+    ({}, {14: {}}, f"claims.14: no claim 14 {COMPARING}"),  # the paper's hedge reads the paper variant alone
+    ({}, {20: {}}, f"claims.20: no claim 20 {COMPARING}"),
+    (BETA, {15: {"variants": ["b1", "b2"]}}, "claims.15.variant: missing (the variant the claim compares)"),
+    (BETA, {17: {"variant": "b1"}}, "claims.17.variants: missing (the variants the claim compares)"),
+    (BETA, {16: {"variants": ["b1", "b3"]}}, f"claims.16.variants: 'b3' {UNKNOWN}"),
+    (BETA, {15: {"variant": "paper"}}, f"claims.15.variant: 'paper' {UNKNOWN}"),
     (BETA, {9: {}}, "claims.9.variant: missing (the variant the claim compares)"),
     (BETA, {11: {"variant": "b1"}}, "claims.11.variants: missing (the variants the claim compares)"),
     (BETA, {9: {"variant": "paper"}}, f"claims.9.variant: 'paper' {UNKNOWN}"),
@@ -122,7 +129,8 @@ def test_a_claim_naming_no_variant_of_the_config_stops_naming_the_claim(ablation
 
 
 def test_claims_naming_variants_of_the_config_pass():
-    claims = {9: {"variant": "b1"}, 11: {"variants": ["b1", "b2"]}}
+    claims = {9: {"variant": "b1"}, 11: {"variants": ["b1", "b2"]}, 15: {"variant": "b2"},
+              16: {"variants": ["b1", "b2"]}, 17: {"variants": ["b2", "b1"]}}
     assert config.validate({"ablations": BETA, "claims": claims})["claims"] == claims
     assert config.validate({"ablations": FROZEN, "claims": {12: {}, 13: {}}})["claims"] == {12: {}, 13: {}}
 
