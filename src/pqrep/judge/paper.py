@@ -53,8 +53,8 @@ def _flags(summary):
     return flags if flags.dtype == bool else flags.astype(str).eq("True")
 
 
-def checkpoints(summary: pd.DataFrame) -> list[int]:
-    return sorted(summary[summary.variant == PAPER].episode.unique())
+def checkpoints(summary: pd.DataFrame, variant: str = PAPER) -> list[int]:
+    return sorted(summary[summary.variant == variant].episode.unique())
 
 
 def first_of(episodes: list[int], episode: int) -> int | None:
@@ -146,8 +146,10 @@ def statistic_2(summary: pd.DataFrame, episode: int) -> tuple[float, float, floa
 def claim_3(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = CLAIMS[3].rule
     e = first_at_least(summary, ERROR_EPISODE)
-    pq = stat(summary, "self", "pq", "value_error", e, counted=True) if e else None
-    ql = stat(summary, "self", "qlambda", "value_error", e, counted=True) if e else None
+    # both learners measured; a learner's error counted only where it has learned enough
+    if not e or not all(stat(summary, "self", a, "value_error", e) for a in ("pq", "qlambda")):
+        return e, "", UNMEASURED, rule
+    pq, ql = (stat(summary, "self", a, "value_error", e, counted=True) for a in ("pq", "qlambda"))
     if pq is None and ql is None:
         return e, "", UNMEASURED, rule
     parts = [pct(pq, "PQ ") if pq else "PQ not counted (too few states learned)",
@@ -194,7 +196,8 @@ def claim_4(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     last = max(leads)
     both = [e for e, m in leads.items() if all(x[0] for x in m.values())]
     behind = [e for e, m in leads.items() if any(x[1] for x in m.values())]
-    some = all(any(x[0] for x in m.values()) for m in leads.values())
+    # one accuracy (the same one) led by PQ at every counted checkpoint
+    some = any(all(m[metric][0] for m in leads.values()) for metric in ACCURACIES)
     verdict = (HOLDS if len(leads) >= 2 and len(both) == len(leads) else
                PARTLY if last in both or some else FAILS)
     at_last = "; ".join(f"{ACCURACIES[k]}: " + pct(v[2], "PQ ") + " vs " + pct(v[3], "Q(λ) ")
