@@ -66,6 +66,3 @@ ablations:
     algos: [pq_sp, pq_tp]
     variants:
       switches: {}
-# claim 17 (docs/method.md, Claims): PQ's overshooting writes at each beta of the family above
-claims:
-  17: {variants: [beta_0.1, beta_0.33, beta_0.5]}

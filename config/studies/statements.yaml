@@ -1,9 +1,9 @@
 # The paper's other testable statements (docs/method.md, "Claims", 14 to 19),
 # the diagnosis of claim 2, and every claim of the paper again over 30 seeds.
 # Every parameter not named here is config/config.yaml's (the paper's
-# reading).  Claims 14, 18 and 19 read the paper variant's runs; 15 and 16
-# compare the variants named under `claims:` below; 17 the beta family of
-# config/config.yaml.
+# reading).  Claims 14, 18 and 19 read the paper variant's runs; 15, 16
+# and 17 compare the variants named under `claims:` below (17: the beta
+# family of config/config.yaml).
 study: statements
 ablations:
   convergence:      # claim 15, "guaranteed to converge to the optimum": 16 times the paper's 5,120 episodes
@@ -41,4 +41,5 @@ ablations:
 more_seeds: seeds_30  # results/tables/claims_seeds.csv: claims 1-6, 14, 18, 19 over its seeds
 claims:
   15: {variant: long}
+  17: {variants: [beta_0.1, beta_0.33, beta_0.5]}  # config/config.yaml's beta family
   16: {variants: [teacher_wrong_0.2, teacher_wrong_0.5, teacher_random]}
