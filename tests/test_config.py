@@ -170,7 +170,7 @@ def test_a_run_setting_is_what_a_run_depends_on():
     v = config.variants(cfg)["paper"]
     assert config._run_setting(v, "pq_tp") == {
         "algo": "pq_tp", "task": {"d_bin": 5, "theta_bin": 1, "max_steps": 1000, "dynamics": "discrete",
-                                  "slip": 0, "start": "states", "failure": "end"},
+                                  "slip": 0, "start": "ground", "failure": "end"},
         "gamma": 0.9, "learners": {"pq": {"alpha": 0.5, "beta": 0.2, "threshold": 0.001,
                                           "spatial": True, "temporal": True}},
         "regimes": {"directed": {"epsilon": 0.4, "explore": "others", "teacher": "optimal", "teacher_error": 0}},

@@ -144,7 +144,8 @@ def planned_after_edit(done, tmp_path, edited):
     # figure's job writes its table too, which the article reads)
     ("plots/style.py", {"manifest", "all", "article", "fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10",
                         "ablation_beta", "ablation_baselines", "ablation_noise", "ablation_continuous",
-                        "ablation_scale", "sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale"}),
+                        "ablation_scale", "sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale",
+                        "diagnosis"}),
     # the claims table's module: the claims, and the article that reads them
     ("judge/claims.py", {"manifest", "all", "claims", "article"}),
 ])
@@ -169,11 +170,13 @@ def test_targets_and_artefacts_are_the_records(test_plan):
     rules = test_plan.rules
     # 8 figures x (png, pdf); 5 drawn families x (png, pdf, table, compute png, compute pdf);
     # 3 sweeps x 2; 1 scale x (png, pdf, table); metrics and summary; claims csv, md, html, landing;
-    # the article's md, html, replication.md and readme.md; the manifest
-    assert len(test_plan.targets()) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 4 + 4 + 1
+    # the diagnosis's png, pdf and four tables; the article's md, html,
+    # replication.md and readme.md; the manifest
+    assert len(test_plan.targets()) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 4 + 6 + 4 + 1
     assert set(test_plan.targets()) == {p for r in rules.values() if r.target for p in r.outputs.values()}
-    # a provenance record per computed run, the tables over runs, each figure rule, the claims, the article
-    assert len(test_plan.artefacts()) == 26 + 1 + 8 + 5 + 3 + 1 + 1 + 1
+    # a provenance record per computed run, the tables over runs, each figure rule, the claims,
+    # the diagnosis, the article
+    assert len(test_plan.artefacts()) == 26 + 1 + 8 + 5 + 3 + 1 + 1 + 1 + 1
     assert rules["manifest"].inputs["prov"] == [layout.provenance_path(p) for p in test_plan.artefacts()]
     assert rules["ablation_beta"].prov == "results/provenance/figures/ablation_beta.png.json"
     assert rules["learn"].prov == "results/provenance/runs/{variant}/{regime}/{algo}/seed{seed}.npz.json"

@@ -25,19 +25,20 @@ def tiny_cfg(**change):
 def test_the_full_space_of_spec_8():
     cfg = config.load(config.workflow_files([ROOT / "config" / "studies" / "readings.yaml"]))
     readings, assignment, families = config.reading_plan(cfg)
-    # gamma, alpha, beta, explore, start, trace, lambda, error
-    assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 2 * 3 == 1152
+    # gamma, alpha, beta, explore, start, trace, lambda, error, semi
+    assert len(readings) == 3 * 2 * 4 * 2 * 2 * 2 * 2 * 3 * 2 == 2304
     # 96 PQ and 96 Q(lambda) run settings, the paper variant's among them
     assert len({a["pq"] for a in assignment}) == 96 and len({a["qlambda"] for a in assignment}) == 96
     assert len(families["pq"]) == 95 and len(families["qlambda"]) == 95
     assert readings[0] == {"gamma": "0.9", "alpha": "0.5", "beta": "0.2", "explore": "others",
-                           "start": "states", "trace": "watkins", "lambda": "0.9", "error": "q"}
+                           "start": "ground", "trace": "watkins", "lambda": "0.9", "error": "q",
+                           "semi": "exceeds"}
     assert assignment[0] == {"pq": "paper", "qlambda": "paper"}  # the spec reading is the paper's runs
     # Q(lambda) ignores beta, PQ the trace: readings that differ only there share runs
     by = {tuple(r.values()): a for r, a in zip(readings, assignment)}
     spec = tuple(readings[0].values())
     assert by[spec[:2] + ("0.02",) + spec[3:]]["qlambda"] == "paper"
-    assert by[spec[:5] + ("naive", "0.9", "q")]["pq"] == "paper"
+    assert by[spec[:5] + ("naive", "0.9", "q", "exceeds")]["pq"] == "paper"
     assert by[spec[:6] + ("1.0", "q")]["pq"] == "paper"  # PQ ignores lambda too
     # 3 ground truths: gamma alone changes the task's values
     variants = config.variants(cfg)
@@ -221,10 +222,11 @@ def test_a_claim_that_holds_under_no_reading_says_why():
 def test_each_claim_is_counted_over_the_decisions_it_reads():
     """SPEC 8's space: claim 1 reads PQ's learned share (gamma, alpha, beta,
     explore, start: 96 readings), claim 2 Q(lambda)'s (no beta; trace and
-    lambda: 96), claim 3 both learners' value errors (all 1,152), claim 4 both
-    accuracies (no error: 384), claim 5 PQ's directed error (288), claim 6 PQ's
-    writes (96); consistent with the text: explore others, start ground, trace
-    watkins, error q or greedy."""
+    lambda: 96), claim 3 both learners' value errors (no semi: 1,152), claim 4
+    both accuracies (no error, with semi: 768), claim 5 PQ's directed error
+    and semi-optimal accuracy (576), claim 6 PQ's writes (96); consistent with
+    the text: explore others, start ground, trace watkins, error q or greedy,
+    semi exceeds."""
     from pqrep.judge import readings as judge_readings
     cfg = config.load(config.workflow_files([ROOT / "config" / "studies" / "readings.yaml"]))
     full, assignment, _ = config.reading_plan(cfg)
@@ -234,15 +236,15 @@ def test_each_claim_is_counted_over_the_decisions_it_reads():
     assert ignores == {"pq": {"trace", "lambda"}, "qlambda": {"beta"}}
     pq = ["gamma", "alpha", "beta", "explore", "start"]
     want = {1: pq, 2: ["gamma", "alpha", "explore", "start", "trace", "lambda"], 3: run + ["error"],
-            4: run, 5: pq + ["error"], 6: pq}
+            4: run + ["semi"], 5: pq + ["error", "semi"], 6: pq}
     for cid, names in want.items():
         assert judge_readings.depends_on(cid, ignores, run, spec["measures"]) == names
     counts = [len(own_readings(full, n)) for n in want.values()]
-    assert counts == [96, 96, 1152, 384, 288, 96]
+    assert counts == [96, 96, 1152, 768, 576, 96]
     stated = spec["stated"]
     text = [sum(judge_readings.consistent(dict(zip(n, r)), stated) for r in own_readings(full, n))
             for n in want.values()]
-    # gamma 3 x alpha 2 x beta 4 (x lambda 2) (x error 2 of 3), the stated options one each
+    # gamma 3 x alpha 2 x beta 4 (x lambda 2) (x error 2 of 3) (x semi 1 of 2), the stated options one each
     assert text == [24, 12, 96, 48, 48, 24]
 
 
