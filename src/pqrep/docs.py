@@ -30,13 +30,16 @@ from pqrep import artefacts, layout
 FIGURES = {f"{f}.png": f"{f}.png" for f in
            ["fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10", "ablation_beta",
             "ablation_switches", "ablation_baselines", "compute_baselines", "sweep_noise",
-            "ablation_continuous", "scale_scale", "tasks", "tasks_why", "readings"]}
+            "ablation_continuous", "scale_scale", "tasks", "tasks_why", "readings", "diagnosis",
+            "ablation_convergence", "ablation_teacher", "ablation_qlambda_diagnosis", "sweep_beta"]}
 FIGURES |= {"best/fig5.png": "best_fig5.png", "best/fig9.png": "best_fig9.png"}
 TABLES = ["claims.csv", "claims.md", "readings_summary.csv", "readings_summary.md", "readings_shares.csv",
-          "tasks.md", "tasks_claims.csv", "reading_variants.csv"]
+          "tasks.md", "tasks_claims.csv", "reading_variants.csv", "readings_best.csv", "claims_seeds.csv",
+          "claims_seeds.md", "diagnosis.csv", "both_learned.csv", "diagnosis_outside.csv", "diagnosis.md",
+          "ablation_beta.csv", "ablation_switches.csv"]
 START, END = "<!-- findings: written by `make all`, copied by `make docs` -->", "<!-- end of findings -->"
 SHIPPED = ["config/config.yaml", "config/studies/beyond.yaml", "config/studies/readings.yaml",
-           "config/studies/tasks.yaml"]  # what `make all` runs
+           "config/studies/statements.yaml", "config/studies/tasks.yaml"]  # what `make all` runs
 
 
 def write_readme(readme: Path, findings: str) -> None:
