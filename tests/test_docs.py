@@ -162,7 +162,8 @@ def test_make_docs_refuses_a_tree_a_shipped_study_did_not_make(tmp_path):
     with pytest.raises(artefacts.ArtefactError) as e:
         make_docs(repo / "results", repo / "docs", repo / "README.md")
     assert str(e.value) == ("results/ was made by config/config.yaml without config/studies/beyond.yaml "
-                            "config/studies/readings.yaml config/studies/tasks.yaml (the last command was "
+                            "config/studies/readings.yaml config/studies/statements.yaml "
+                            "config/studies/tasks.yaml (the last command was "
                             "narrower than `make all`): run `make all`, then `make docs`")
     assert not (repo / "docs").exists()
     # every shipped study: the refusal passes, and the next missing thing is named
