@@ -271,6 +271,9 @@ def context(tables: dict[str, pd.DataFrame], cfg: dict) -> dict:
         "beyond_claims": [c for i, c in sorted(made.items()) if i not in PAPER_CLAIMS and i not in STATEMENT_CLAIMS],
         "diagnosis": Diagnosis(tables.get("diagnosis"), tables.get("both_learned"), tables.get("diagnosis_outside")),
         "more_seeds": _records(tables.get("claims_seeds")),
+        "best_readings": _records(tables.get("readings_best")),
+        "ablations": {name.removeprefix("ablation_"): _records(t) for name, t in tables.items()
+                      if name.startswith("ablation_")},
         "readings": (counted := readings(tables.get("readings_summary"))),
         "consistent": any(r["consistent holds"] is not None for r in counted.values()),
         "search": Readings(tables.get("readings"), tables.get("readings_shares")),

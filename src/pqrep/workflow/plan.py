@@ -38,6 +38,7 @@ MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
 MAP_ALGOS = ("qlambda", "pq")
 ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 ROBOT_TASKS = "tasks_robot"  # the tasks study's family of every learner on the paper's robot
+PAPER_ABLATIONS = ("beta", "switches")  # config/config.yaml's families, which the article reports
 
 
 @dataclass(frozen=True)
@@ -278,6 +279,8 @@ class Plan:
             out += [layout.table_path(n) for n in ("readings.csv", "readings_summary.csv", "readings_shares.csv")]
         if self.task_variants:
             out += [layout.table_path(n) for n in ("tasks.csv", "tasks_claims.csv")]
+        # the paper's own ablations (config/config.yaml's families), when drawn
+        out += [layout.table_path(f"ablation_{f}.csv") for f in PAPER_ABLATIONS if f in self.drawn]
         return out + [layout.table_path(f"scale_{f}.csv") for f in self.scales]
 
     # --- the rules -------------------------------------------------------------
