@@ -236,11 +236,13 @@ def test_the_best_reading_reads_every_assigned_run_at_the_maps_seed(readings):
 
 def test_the_article_reads_the_tables_of_the_studies_it_has(test_run, readings, tasks):
     t = layout.table_path
-    base = [t("claims.csv"), t("summary.csv")]
-    assert test_run.written_tables() == base + [t("scale_scale.csv")]
+    base = [t("claims.csv"), t("summary.csv"), t("diagnosis.csv"), t("both_learned.csv"), t("diagnosis_outside.csv")]
+    # the paper's beta family (the test config has it; the reading search's alone has none)
+    assert test_run.written_tables() == base + [t("ablation_beta.csv"), t("scale_scale.csv")]
     assert readings.written_tables() == base + [t("readings.csv"), t("readings_summary.csv"),
-                                                t("readings_shares.csv")]
-    assert tasks.written_tables() == base + [t("tasks.csv"), t("tasks_claims.csv"), t("scale_scale.csv")]
+                                                t("readings_shares.csv"), t("readings_best.csv")]
+    assert tasks.written_tables() == base + [t("tasks.csv"), t("tasks_claims.csv"), t("ablation_beta.csv"),
+                                             t("scale_scale.csv")]
 
 
 # --- code versions and wildcards ----------------------------------------------

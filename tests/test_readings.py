@@ -39,7 +39,7 @@ def test_the_full_space_of_spec_8():
     spec = tuple(readings[0].values())
     assert by[spec[:2] + ("0.02",) + spec[3:]]["qlambda"] == "paper"
     assert by[spec[:5] + ("naive", "0.9", "q", "exceeds")]["pq"] == "paper"
-    assert by[spec[:6] + ("1.0", "q")]["pq"] == "paper"  # PQ ignores lambda too
+    assert by[spec[:6] + ("1.0", "q", "exceeds")]["pq"] == "paper"  # PQ ignores lambda too
     # 3 ground truths: gamma alone changes the task's values
     variants = config.variants(cfg)
     assert len({(str(v["task"] | {"start": None}), v["gamma"]) for v in variants.values()}) == 3

@@ -156,7 +156,10 @@ def overshoots(by_variant):
     ({"paper": (1.0, 2.0), "beta_0.1": (0.0, 0.0), "beta_0.5": (9.0, 9.0)}, HOLDS),
     ({"paper": (0.0, 0.0), "beta_0.5": (9.0, 9.0)}, HOLDS),  # the paper variant's beta counts too
     ({"paper": (1.0, 2.0), "beta_0.1": (0.0, 0.2), "beta_0.5": (9.0, 9.0)}, FAILS),  # one in five seeds
-    ({"paper": (1.0, 2.0), "beta_0.1": (0.0, None), "beta_0.5": (9.0, 9.0)}, FAILS),  # 0.1 not measured
+    # 0.1 not measured directed: the βs compared over self-learning alone, where 0.1 has none
+    ({"paper": (1.0, 2.0), "beta_0.1": (0.0, None), "beta_0.5": (9.0, 9.0)}, HOLDS),
+    ({"paper": (1.0, 2.0), "beta_0.1": (None, 0.0), "beta_0.5": (9.0, 9.0)}, HOLDS),
+    ({"paper": (1.0, 2.0), "beta_0.1": (0.5, None), "beta_0.5": (9.0, 9.0)}, FAILS),
 ])
 def test_claim_17_a_proper_beta_never_overshoots(by_variant, expected):
     assert judged(17, overshoots(by_variant), BETAS)[2] == expected
@@ -165,7 +168,7 @@ def test_claim_17_a_proper_beta_never_overshoots(by_variant, expected):
 def test_claim_17_measured_text_and_unmeasured():
     episode, measured, verdict, rule = judged(17, overshoots({"paper": (1.0, 2.0), "beta_0.1": (0.0, 0.0)}), BETAS)
     assert (episode, verdict) == (800, HOLDS)
-    assert measured == ("paper: 3 overshooting writes (0.003% of 100,000 backups); "
+    assert measured == ("self and directed: paper: 3 overshooting writes (0.003% of 100,000 backups); "
                         "beta_0.1: 0 overshooting writes (0.000% of 100,000 backups)")
     assert "(the paper variant's and beta_0.1, beta_0.5)" in rule
     # one beta measured: nothing to compare

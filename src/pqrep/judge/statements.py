@@ -104,9 +104,11 @@ def claim_17(summary: pd.DataFrame, states: dict, names: dict) -> Judgement:
     rule = CLAIMS[17].rule.format(variants=", ".join(names["variants"]))
     got = {(v, r, m): stat(summary, r, "pq", m, _last(summary, v), v) if _last(summary, v) else None
            for v in variants for r in REGIMES for m in ("overshoots", "backups")}
-    # the regimes every β runs, so that each sum is over the same runs
+    # the βs measured in some regime, and the regimes every one of them runs:
+    # each sum is over the same runs
+    variants = [v for v in variants if any(got[v, r, "overshoots"] for r in REGIMES)]
     regimes = [r for r in REGIMES if all(got[v, r, m] for v in variants for m in ("overshoots", "backups"))]
-    if not regimes:
+    if len(variants) < 2 or not regimes:
         return None, "", UNMEASURED, rule
     rates = {v: tuple(sum(got[v, r, m][0] for r in regimes) for m in ("overshoots", "backups")) for v in variants}
     measured = (f"{' and '.join(regimes)}: " + "; ".join(

@@ -25,8 +25,9 @@ TASKS = ("frozenlake", "cliffwalking", "taxi", "mountaincar")
 OWN = {"frozenlake": {"slippery": False}, "cliffwalking": {}, "taxi": {},
        "mountaincar": {"position_bin": 0.02, "velocity_bin": 0.002}}
 # the robot's parameters: the config fills them in for every task; here they
-# must keep the robot's defaults (d_bin and theta_bin are not read)
-ROBOT = {"slip": 0, "dynamics": "discrete", "start": "ground", "failure": "end", "d_bin": None,
+# must keep the robot's defaults (None: not read, whatever the value: the
+# grid's bins, and the start, since every task draws its own)
+ROBOT = {"slip": 0, "dynamics": "discrete", "start": None, "failure": "end", "d_bin": None,
          "theta_bin": None}
 POSITION = (-1.2, 0.6)  # MountainCar-v0's range
 SPEED = 0.07
