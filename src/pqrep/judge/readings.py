@@ -147,6 +147,26 @@ def held_by_reading(table: pd.DataFrame, readings: list[dict]) -> pd.Series:
                       for reading in readings], name="holds")
 
 
+BEST_COLUMNS = ("which", "reading", "name", "holds", "claims", "consistent")
+
+
+def best_readings(table: pd.DataFrame, readings: list[dict], stated: dict) -> pd.DataFrame:
+    """The reading that holds the most of claims 1 to 6 (the first such), and
+    the one among those consistent with the paper's text: its index, its
+    options in words, how many claims it holds (only `holds` counts) and
+    whether it is consistent."""
+    held = held_by_reading(table, readings)
+    fits = pd.Series([consistent(r, stated) for r in readings])
+    rows = []
+    for which, pool in (("all readings", held), ("consistent with the text", held[fits])):
+        if pool.empty:
+            continue
+        k = int(pool.idxmax())
+        rows.append({"which": which, "reading": k, "name": ", ".join(f"{d} {o}" for d, o in readings[k].items()),
+                     "holds": int(held[k]), "claims": len(CLAIMS), "consistent": bool(fits[k])})
+    return pd.DataFrame(rows, columns=list(BEST_COLUMNS))
+
+
 def claim_decisions(t: pd.DataFrame, decisions: list[str]) -> list[str]:
     """The decisions a claim's rows take options of (the others are ANY)."""
     return [d for d in decisions if (t[d].astype(str) != ANY).any()]

@@ -276,7 +276,8 @@ class Plan:
         if self.more_seeds:
             out.append(layout.table_path("claims_seeds.csv"))
         if self.reading_plan:
-            out += [layout.table_path(n) for n in ("readings.csv", "readings_summary.csv", "readings_shares.csv")]
+            out += [layout.table_path(n) for n in ("readings.csv", "readings_summary.csv", "readings_shares.csv",
+                                                   "readings_best.csv")]
         if self.task_variants:
             out += [layout.table_path(n) for n in ("tasks.csv", "tasks_claims.csv")]
         # the paper's own ablations (config/config.yaml's families), when drawn

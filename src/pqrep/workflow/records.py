@@ -214,7 +214,8 @@ def of(plan: object) -> dict[str, Record]:
         readings = Record("readings", "readings.readings",
                           {"table": tables("readings.csv"), "summary": tables("readings_summary.csv"),
                            "md": tables("readings_summary.md"), "landing": tables("readings_landing.html"),
-                           "shares": tables("readings_shares.csv"), "variants": tables("reading_variants.csv")},
+                           "shares": tables("readings_shares.csv"), "variants": tables("reading_variants.csv"),
+                           "best": tables("readings_best.csv")},
                           {"summary": summary}, anchor="table",
                           shown={"summary": _shown("readings.rst", "Study readings", {"shows": "per claim: readings that hold"})})
         best = plan.best_reading_spec()

@@ -43,3 +43,4 @@ def readings(summary_path: str, plan: dict, out: SimpleNamespace) -> None:
     artefacts.save_text(out.md, readings_judge.markdown(brief))
     artefacts.save_text(out.landing, brief.drop(columns=["the paper claims"]).to_html(index=False, border=0))
     artefacts.save_csv(out.variants, reading_variants(plan))
+    artefacts.save_csv(out.best, readings_judge.best_readings(table, plan["readings"], plan["stated"]))
