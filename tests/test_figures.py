@@ -115,8 +115,9 @@ def rows_of(summary, regime, algo, metric, variant="paper"):
 
 
 def mean_lines(ax):
-    """label -> the line of a curve's means (drawn with markers)."""
-    return {ln.get_label(): ln for ln in ax.lines if ln.get_marker() == "o"}
+    """label -> the line of a curve's means (drawn with markers and named in
+    the legend; the hollow rings over its too-few-learned checkpoints are not)."""
+    return {ln.get_label(): ln for ln in ax.lines if ln.get_marker() == "o" and not ln.get_label().startswith("_")}
 
 
 def paper_figure(fig, summary, long):

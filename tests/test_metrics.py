@@ -310,19 +310,20 @@ def test_run_rows_one_per_checkpoint_counters_then_metrics():
     from pqrep.measure.metrics import COUNTERS, METRICS, RUN_COLUMNS, run_rows
     Qh, Q_true, V_true, terminal = hand_case()
     counts = {"steps": [5, 9], "backups": [7, 11], "decreases": [0, 1], "overshoots": [2, 3],
-              "successes": [1, 4], "failures": [6, 12], "cuts": [3, 4], "trace_cuts": [0, 5], "visited": [8, 13]}
+              "successes": [1, 4], "failures": [6, 12], "cuts": [3, 4], "trace_cuts": [0, 5], "visited": [8, 13],
+              "strayed_states": [2, 6], "negatives_raised": [0, 1]}
     run = {"episodes": np.array([10, 20]), "Q": np.stack([np.zeros_like(Qh), Qh]),
            **{name: np.array(values) for name, values in counts.items()},
            "cpu_seconds": np.array([0.25, 0.5]), "memory_bytes": np.array([64, 128])}
     rows = run_rows(run, Q_true, V_true, terminal)
     assert RUN_COLUMNS == ("episode", *COUNTERS, *METRICS) and len(rows) == 2
     assert COUNTERS == (*counts, "cpu_seconds", "memory_bytes")
-    assert rows[0][:12] == [10, 5, 7, 0, 2, 1, 6, 3, 0, 8, 0.25, 64]
-    assert rows[1][:12] == [20, 9, 11, 1, 3, 4, 12, 4, 5, 13, 0.5, 128]
-    assert all(type(x) is int for x in rows[1][:10])  # numpy scalars made Python's
+    assert rows[0][:14] == [10, 5, 7, 0, 2, 1, 6, 3, 0, 8, 2, 0, 0.25, 64]
+    assert rows[1][:14] == [20, 9, 11, 1, 3, 4, 12, 4, 5, 13, 6, 1, 0.5, 128]
+    assert all(type(x) is int for x in rows[1][:12])  # numpy scalars made Python's
     for row, Q in zip(rows, run["Q"]):
         expected = {**loop_metrics(Q, Q_true, V_true, terminal), "return_gap": math.nan}
-        assert dict(zip(METRICS, row[12:])) == pytest.approx(expected, abs=1e-12, nan_ok=True)
+        assert dict(zip(METRICS, row[14:])) == pytest.approx(expected, abs=1e-12, nan_ok=True)
     # with a return table, each row's return gap: the two-state task below, greedy fwd30 then fwd60
     from pqrep.measure.metrics import return_table
     two = {"episodes": np.array([10]), "Q": np.array([[[1.0, 0, 0, 0], [0, 1.0, 0, 0]]]),

@@ -173,7 +173,11 @@ def test_claim_17_measured_text_and_unmeasured():
     assert "(the paper variant's and beta_0.1, beta_0.5)" in rule
     # one beta measured: nothing to compare
     assert judged(17, overshoots({"beta_0.1": (0.0, 0.0)}), BETAS)[:3] == (None, "", UNMEASURED)
-    assert judged(17, overshoots({"paper": (0.0, 0.0), "beta_0.1": (None, 0.0)}), BETAS)[:3] == (None, "", UNMEASURED)
+    # two betas measured directed only: compared over the regime they both run
+    episode, measured, verdict, _ = judged(17, overshoots({"paper": (0.0, 0.0), "beta_0.1": (None, 0.0)}), BETAS)
+    assert (episode, verdict) == (800, HOLDS)
+    assert measured == ("directed: paper: 0 overshooting writes (0.000% of 50,000 backups); "
+                        "beta_0.1: 0 overshooting writes (0.000% of 50,000 backups)")
 
 
 # --- claim 18: no write raised a value below 0 ---------------------------------------

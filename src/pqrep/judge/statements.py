@@ -196,7 +196,7 @@ CLAIMS = {c.id: c for c in [
           "completely wrong'), so they are reported, not judged",
           rule="over the whole run, both regimes: holds if no write raised a value below 0; else does not hold "
           "(the shares of failing pairs learned below 0 and promoted above 0 are reported)", judge=claim_18),
-    Claim(19, "fig6a", "Figure 6: PQ's values are a very good approximation to the ground truth",
+    Claim(19, "fig6a", "Self-learning: PQ's value map is a very good approximation to the ground truth",
           ("pq", "qlambda"), ("self",), ("map_error",), (MAP_ERROR,),
           sentence="\"The PQ-learning, as expected, offered a very good approximation to the ground truth.\" "
           "(section 3.2, figure 6(a))",
