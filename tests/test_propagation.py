@@ -7,7 +7,7 @@ import pytest
 
 from pqrep.layout import RUN_COUNTERS
 from pqrep.learners.common import BACKUPS, DECREASES, DIRECTED, N_COUNTERS, OVERSHOOTS, no_script, referee_of
-from pqrep.learners.pq import TILED_FROM, reach, spatial_propagation
+from pqrep.learners.pq_spatial import TILED_FROM, reducing_factors, spatial_propagation
 from pqrep.learners.params import learner_params
 from pqrep.learners.run import make_learner, run
 from pqrep.tasks.task import make_task
@@ -15,8 +15,8 @@ from twins.scripts import run_script
 
 
 def neighbour_offsets(beta, n_d, n_theta):
-    """(di, dj, reducing factor) of the neighbours that `reach` tabulates."""
-    rho = reach(beta, n_d, n_theta)
+    """(di, dj, reducing factor) of the neighbours that `reducing_factors` tabulates."""
+    rho = reducing_factors(beta, n_d, n_theta)
     R = rho.shape[0] // 2
     di, dj = np.nonzero(rho > 0)
     return di - R, dj - R, rho[di, dj]
@@ -88,7 +88,7 @@ def test_offsets_of_beta_0_2():
     assert di.size == 68
     k = np.flatnonzero((di == 3) & (dj == 4))
     assert k.size == 0  # distance 5: reducing factor 0, not a neighbour
-    rho = reach(0.2, 100, 100)
+    rho = reducing_factors(0.2, 100, 100)
     assert rho.shape == (9, 9)  # offsets -4..4: the ring at 5 bins is out of reach
     assert (rho > 0).sum(axis=1).tolist() == [5, 7, 9, 9, 8, 9, 9, 7, 5]
 

@@ -150,7 +150,7 @@ def test_pq_propagates_inside_one_layer_only(tasks):
     states of u's layer (passenger place and destination) within reach, by
     figure 1's factor of their distance on the 5 x 5 grid."""
     from pqrep.learners.common import N_COUNTERS, referee_of
-    from pqrep.learners.pq import spatial_propagation
+    from pqrep.learners.pq_spatial import spatial_propagation
     from pqrep.learners.run import make_learner
     from pqrep.learners.params import learner_params
     t = tasks["taxi"]

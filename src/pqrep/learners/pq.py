@@ -1,9 +1,15 @@
-"""PQ-learning, section 2.2 of the paper (figures 1-3; docs/method.md, "PQ-learning").
+"""PQ-learning, section 2.2 of the paper (figures 1-3; docs/method.md,
+"PQ-learning"), the numba kernel.  To read beside the paper:
+pqrep.learners.pq_figures, the same algorithm in plain Python, line by line
+with the figures, equal to this kernel bit for bit
+(tests/test_learners_vs_twins.py).
 
 At every real step: the one-step Q-learning update (eq. 1), the experience is
 remembered as a predecessor of the next state, then a FIFO queue of
-(state, action) pairs is worked off, each pop doing spatial propagation (fig. 1)
-and temporal propagation (fig. 2) and queueing what temporal propagation changed.
+(state, action) pairs is worked off, each pop doing spatial propagation (fig. 1,
+pqrep.learners.pq_spatial) and temporal propagation (fig. 2) and queueing what
+temporal propagation changed.  Each step is labelled with its figure and line
+(counted as in pq_figures), or `ours:` where it is this replication's choice.
 """
 from typing import NamedTuple
 
@@ -14,9 +20,8 @@ from pqrep.jit import kernel
 from pqrep.learners.common import (Referee, Script, count_end, count_step, episode_start, next_action,
                                    task_inputs, value)
 from pqrep.learners.model import new_predecessors, predecessors_bytes, remember, write
-from pqrep.learners.pq_spatial import (SEGMENT, SHIFT, TILED_FROM, Promotable, Spatial,  # noqa: F401
-                                       promotable_layout, promotable_table, reach, reducing_factor,
-                                       set_promotable, spatial_propagation)
+from pqrep.learners.pq_spatial import (SEGMENT, SHIFT, TILED_FROM, Promotable, Spatial, promotable_layout,
+                                       promotable_table, reducing_factors, set_promotable, spatial_propagation)
 from pqrep.tasks.dynamics import env_step
 
 # What the workflow knows of this learner (pqrep.learners.registry reads it
@@ -50,9 +55,11 @@ class Params(NamedTuple):
 
 
 class Queue(NamedTuple):
-    """The FIFO queue of (state, action, V rose) of one real step, a ring
-    buffer of 2**k slots indexed by ever-growing head and tail counters; the
-    states whose V rose in the current pop; the most slots a step has used."""
+    """The FIFO queue of (state, action, raised) of one real step, raised
+    whether the write that queued the pair raised V(state) by more than
+    threshold: a ring buffer of 2**k slots indexed by ever-growing head and
+    tail counters; the states whose V rose by more than threshold in the
+    current pop; the most slots a step has used."""
     pairs: np.ndarray  # int64 [2**k, 3]
     rose: np.ndarray  # int64 [neighbourhood + 1]
     peak: np.ndarray  # int64 [1]
@@ -61,7 +68,7 @@ class Queue(NamedTuple):
 @njit(cache=True, inline="always")
 def pq_write(Q, sp, s, a, new, referee, counters):
     """A counted write of Q(s, a) (s is never terminal here), mirrored in the
-    promotable table."""
+    promotable table (ours: the counters, and the table of pq_spatial)."""
     write(Q, s, a, new, referee, counters)
     set_promotable(sp.promotable, a, sp.cell[s], new if new >= 0.0 else np.inf, sp.width >> SHIFT)
 
@@ -70,30 +77,32 @@ def pq_write(Q, sp, s, a, new, referee, counters):
 
 @njit(cache=True, inline="always")
 def temporal_propagation(Q, sp, m, params, model, referee, counters, pairs, q_head, q_tail):
-    """Replay every remembered predecessor (p, c, r) of m against the new V(m);
-    queue (p, c) when its value moved by more than threshold."""
+    """Figure 2 for a state m whose V rose by more than threshold (its line 1,
+    tested where m was found): replay every remembered predecessor (p, c, r)
+    of m against the new V(m); queue (p, c) when its value moved by more than
+    threshold."""
     k = model.head[m]
-    while k >= 0:
+    while k >= 0:  # fig. 2, line 2
         p, c = model.s[k], model.a[k]
         old, v_before = Q[p, c], value(Q, p)
         pq_write(Q, sp, p, c, old + params.alpha * (model.r[k] + params.gamma * value(Q, m) - old),
-                 referee, counters)
-        if abs(Q[p, c] - old) > params.threshold:
-            # V(p) rose by Q(p, c) - v_before when that is positive (a lower
-            # Q(p, c) cannot raise it)
+                 referee, counters)  # fig. 2, line 3
+        if abs(Q[p, c] - old) > params.threshold:  # ours: "updated" (fig. 3, line 11) is a change above threshold
+            # ours: queued with whether V(p) rose by more than threshold: by
+            # Q(p, c) - v_before where that is above 0 (a lower Q(p, c) cannot raise it)
             q_tail = push(pairs, q_head, q_tail, p, c, Q[p, c] - v_before > params.threshold)
         k = model.link[k]
     return q_tail
 
 
 @njit(cache=True, inline="always")
-def push(pairs, q_head, q_tail, s, a, v_rose):
-    """Append to the FIFO queue."""
+def push(pairs, q_head, q_tail, s, a, raised):
+    """Append (s, a, raised) to the FIFO queue."""
     mask = pairs.shape[0] - 1
     if q_tail - q_head > mask:
         raise RuntimeError("PQ propagation queue overflowed")
     slot = q_tail & mask
-    pairs[slot, 0], pairs[slot, 1], pairs[slot, 2] = s, a, v_rose
+    pairs[slot, 0], pairs[slot, 1], pairs[slot, 2] = s, a, raised
     return q_tail + 1
 
 
@@ -101,48 +110,49 @@ def push(pairs, q_head, q_tail, s, a, v_rose):
 
 @njit(cache=True, inline="always")
 def pq_update(Q, s, a, r, s2, params, sp, model, referee, counters, queue):
+    """Figure 3, lines 6 to 12, after the real step (s, a, r, s')."""
     pairs, rose = queue.pairs, queue.rose
-    # 1. one-step Q-learning, eq. 1
+    # ours: one step of Q-learning (eq. 1) before the queue, and the experience remembered
     v_before = value(Q, s)
     pq_write(Q, sp, s, a, Q[s, a] + params.alpha * (r + params.gamma * value(Q, s2) - Q[s, a]), referee, counters)
-    # 2. remember the experience
     if s2 >= 0:
         remember(model, s2, s, a, r)
-    # 3. the propagation queue
+    # fig. 3, line 6; ours: the queue holds (state, action, raised)
     q_head, q_tail = 0, push(pairs, 0, 0, s, a, value(Q, s) - v_before > params.threshold)
-    while q_head < q_tail:
+    while q_head < q_tail:  # fig. 3, lines 7 and 12
         slot = q_head & (pairs.shape[0] - 1)
-        u, b, u_rose = pairs[slot, 0], pairs[slot, 1], pairs[slot, 2]
+        u, b, raised = pairs[slot, 0], pairs[slot, 1], pairs[slot, 2]  # fig. 3, line 8
         q_head += 1
         n_rose = 0
-        if u_rose:
+        if raised:  # fig. 3, line 9: u itself
             rose[0] = u
             n_rose = 1
-        if params.spatial:
+        if params.spatial:  # ours: off for pq_tp
             n_rose = spatial_propagation(Q, sp, u, b, params.threshold, referee, counters, rose,
-                                             n_rose)
-        if params.temporal:
-            for k in range(n_rose):
+                                         n_rose)  # fig. 3, line 9
+        if params.temporal:  # ours: off for pq_sp
+            for k in range(n_rose):  # fig. 3, line 10; ours: in the order they rose (u first)
                 q_tail = temporal_propagation(Q, sp, rose[k], params, model, referee, counters, pairs,
-                                              q_head, q_tail)
-    # the queue's slots ever used: its memory in use (each step starts at slot 0)
+                                              q_head, q_tail)  # fig. 3, line 11
+    # ours: the queue's slots ever used, its memory in use (each step starts at slot 0)
     queue.peak[0] = max(queue.peak[0], min(q_tail, pairs.shape[0]))
 
 
 @kernel
 def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, params, sp, model, queue):
-    for ep in range(n_episodes):
-        s, length, d, theta = episode_start(ep, env, rng, script)
+    """Figure 3 (Q = 0 at the run's start: the caller's)."""
+    for ep in range(n_episodes):  # fig. 3, line 1
+        s, length, d, theta = episode_start(ep, env, rng, script)  # fig. 3, line 2
         s2 = s
-        for t in range(length):
-            a = next_action(Q, s, ep, t, policy, rng, script)
-            s2, r, d, theta = env_step(s, a, d, theta, env, rng)
-            count_step(s, referee, counters)
-            pq_update(Q, s, a, r, s2, params, sp, model, referee, counters, queue)
-            if s2 < 0 or env.terminal[s2]:
+        for t in range(length):  # fig. 3, line 3; ours: at most max_steps
+            a = next_action(Q, s, ep, t, policy, rng, script)  # fig. 3, line 4: the regime's policy, or the script's
+            s2, r, d, theta = env_step(s, a, d, theta, env, rng)  # fig. 3, line 5
+            count_step(s, referee, counters)  # ours: the counters
+            pq_update(Q, s, a, r, s2, params, sp, model, referee, counters, queue)  # fig. 3, lines 6 to 12
+            if s2 < 0 or env.terminal[s2]:  # fig. 3, line 14
                 break
-            s = s2
-        count_end(s2, env, counters)
+            s = s2  # fig. 3, line 13
+        count_end(s2, env, counters)  # ours: the counters
 
 
 class Learner:
@@ -152,7 +162,7 @@ class Learner:
         S, A = task.next.shape
         grid = task.grid
         self.task, self.p = task, params
-        self.rho = reach(params["beta"], grid.n_d, grid.n_theta)
+        self.rho = reducing_factors(params["beta"], grid.n_d, grid.n_theta)
         R = self.rho.shape[0] // 2
         self.cell, self.state, self.height, self.width = promotable_layout(task, R)
         # the open segments of one band of tiles (none kept below TILED_FROM)

@@ -139,7 +139,7 @@ def pq_learning(task: Task, p: dict, starts: Sequence[int], actions: Sequence[Se
                 if p["spatial"]:  # ours: off for pq_tp
                     rose += spatial_propagation(u, b)  # fig. 3, line 9
                 if p["temporal"]:  # ours: off for pq_sp
-                    for m in rose:  # fig. 3, line 10
+                    for m in rose:  # fig. 3, line 10; ours: in the order they rose (u first)
                         queue.extend(temporal_propagation(m))  # fig. 3, line 11
             if s2 < 0 or task.terminal[s2]:  # fig. 3, line 14
                 break

@@ -1,7 +1,9 @@
 """PQ-learning's spatial propagation, figure 1 of the paper (section 2.2;
 docs/method.md, "PQ-learning"): a popped (u, b) promotes Q(n, b) to
 rho * Q(u, b) in the neighbourhood of u where that is higher, rho the
-reducing factor 1 - min(1, beta * distance).  pqrep.learners.pq runs it.
+reducing factor 1 - min(1, beta * distance).  pqrep.learners.pq runs it;
+pqrep.learners.pq_figures is the same figure in plain Python, to read beside
+the paper.  Its steps are labelled with the figure's lines as there, or `ours:`.
 """
 import math
 from typing import NamedTuple
@@ -13,10 +15,11 @@ from pqrep.learners.common import BACKUPS, OVERSHOOTS, STRAYED_STATES, value
 from pqrep.tasks.interface import Task
 
 
-def reach(beta: float, n_d: int, n_theta: int) -> np.ndarray:
-    """Reducing factors of the neighbourhood, as a table rho[R + di, R + dj]
-    over offsets in bins: 1 - min(1, beta * dist) where that is > 0, 0 at the
-    centre and out of reach (fig. 1)."""
+def reducing_factors(beta: float, n_d: int, n_theta: int) -> np.ndarray:
+    """Figure 1, lines 2 and 3, at every offset of the neighbourhood: the
+    table rho[R + di, R + dj] of the reducing factors 1 - min(1, beta * dist)
+    where that is > 0, 0 at the centre and out of reach (ours: the offsets
+    and the distance in bins, tabulated once)."""
     R = min(int(math.ceil(1.0 / beta)), max(n_d, n_theta))
     rho = np.zeros((2 * R + 1, 2 * R + 1))
     for di in range(-R, R + 1):
@@ -29,10 +32,11 @@ def reach(beta: float, n_d: int, n_theta: int) -> np.ndarray:
 
 
 def reducing_factor(beta: float, dist: float) -> float:
+    """Figure 1, line 3."""
     return 1.0 - min(1.0, beta * dist)
 
 
-# The values spatial propagation may raise, kept beside Q for its scan: an
+# ours: the values spatial propagation may raise, kept beside Q for its scan: an
 # action-major copy of Q(n, b) where Q(n, b) >= 0 and n is a non-terminal
 # state, +inf elsewhere and on a border at least R bins wide around each layer
 # of the task's grid (so a neighbourhood never reaches into another layer).
@@ -58,7 +62,7 @@ class Promotable(NamedTuple):
 
 class Spatial(NamedTuple):
     """What spatial propagation reads and keeps."""
-    rho: np.ndarray  # float64 [2R + 1, 2R + 1]: the reducing factors by offset (`reach`)
+    rho: np.ndarray  # float64 [2R + 1, 2R + 1]: the reducing factors by offset (`reducing_factors`)
     cell: np.ndarray  # int64 [S]: where state s sits in one action's table
     state: np.ndarray  # int64 [height * width]: the state at a cell, -1 on borders
     width: int  # cells per row of the table
@@ -167,21 +171,21 @@ def gap(lo, hi, x):
 
 @njit(cache=True, inline="always")
 def spatial_propagation(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
-    """Promote Q(n, b) to rho * Q(u, b) where that is higher and Q(n, b) >= 0,
-    neighbours taken row by row.  States whose V rose by more than threshold
-    are appended to rose[n_rose:]; returns the new n_rose.  A promotion
-    always raises Q(n, b): it overshoots where it leaves Q(n, b) above
-    its ceiling, which strays n (learners.common.Referee)."""
-    if Q[u, b] <= 0.0:  # rho * q <= 0 <= Q(n, b): nothing can be promoted
+    """Figure 1 for Q(u, b): promote Q(n, b) to rho * Q(u, b) where that is
+    higher and Q(n, b) >= 0, neighbours taken row by row.  States whose V
+    rose by more than threshold are appended to rose[n_rose:]; returns the
+    new n_rose.  A promotion always raises Q(n, b): it overshoots where it
+    leaves Q(n, b) above its ceiling, which strays n (learners.common.Referee)."""
+    if Q[u, b] <= 0.0:  # ours: a shortcut, rho * q <= 0 <= Q(n, b): nothing can be promoted
         return n_rose
-    if sp.promotable.tiles.shape[1] == 0:
+    if sp.promotable.tiles.shape[1] == 0:  # ours: two scans of the same neighbours in the same order
         return scan_every_row(Q, sp, u, b, threshold, referee, counters, rose, n_rose)
     return scan_by_tiles(Q, sp, u, b, threshold, referee, counters, rose, n_rose)
 
 
 @njit(cache=True, inline="always")
 def overshot(n, b, fq, referee, counters):
-    """A promotion of Q(n, b) to fq above its ceiling: an overshoot, and n strays."""
+    """A promotion of Q(n, b) to fq above its ceiling: an overshoot, and n strays (ours: the counters)."""
     over = fq > referee.ceiling[n, b]
     if over:
         counters[STRAYED_STATES] += not referee.strayed[n]
@@ -197,28 +201,30 @@ def scan_every_row(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
     w = rho.shape[0]
     R = w // 2
     n_promoted, n_over = 0, 0
-    for di in range(w):
+    for di in range(w):  # fig. 1, line 1; ours: row by row
         # the row's (di, -R) neighbour; unsigned indices, free of numba's
         # negative-index wraparound, let the scan below run in vector registers
         first = np.uint64(cell[u] + (di - R) * width - R)
-        # most rows promote nothing: count first
+        # ours: most rows promote nothing: count first
         n_higher = 0
         for k in range(w):
             n_higher += rho[di, k] * q > table[b, first + np.uint64(k)]
         if n_higher == 0:
             continue
-        for k in range(w):
-            fq = rho[di, k] * q
+        for k in range(w):  # fig. 1, line 1
+            fq = rho[di, k] * q  # fig. 1, lines 2 and 3: rho tabulated
+            # fig. 1, line 4: the MAX, and Q(n, b) >= 0 (the table's +inf elsewhere); ours: a MAX
+            # that keeps Q(n, b) is no write
             if fq > table[b, first + np.uint64(k)]:
                 n = state[first + np.uint64(k)]
                 v_before = value(Q, n)
                 # a promotion raises Q(n, b): never a decrease, and V(n) rose
-                # by fq - v_before when that is positive
-                Q[n, b] = fq
+                # by fq - v_before where that is above 0
+                Q[n, b] = fq  # fig. 1, line 4
                 table[b, first + np.uint64(k)] = fq
                 n_promoted += 1
                 n_over += overshot(n, b, fq, referee, counters)
-                if fq - v_before > threshold:
+                if fq - v_before > threshold:  # fig. 2, line 1, tested here
                     rose[n_rose] = n
                     n_rose += 1
     counters[BACKUPS] += n_promoted
@@ -238,6 +244,8 @@ def scan_by_tiles(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
     ur, uc = cell[u] // width, cell[u] % width
     g_lo, g_hi = (uc - R) >> SHIFT, (uc + R) >> SHIFT
     n_promoted, n_over = 0, 0
+    # fig. 1, line 1; ours: band by band of tiles, then row by row, skipping a tile or a segment
+    # whose minimum its largest reducing factor times Q(u, b) cannot beat
     for band in range((ur - R) >> SHIFT, ((ur + R) >> SHIFT) + 1):
         r_lo, r_hi = max(band << SHIFT, ur - R), min((band << SHIFT) + SEGMENT - 1, ur + R)
         dy = gap(r_lo, r_hi, ur)
@@ -267,17 +275,17 @@ def scan_by_tiles(Q, sp, u, b, threshold, referee, counters, rose, n_rose):
                     n_higher += rho[di, np.uint64(k0 + c)] * q > table[b, np.uint64(base + c)]
                 if n_higher == 0:
                     continue
-                for c in range(c_lo, c_hi + 1):
-                    fq = rho[di, c - uc + R] * q
-                    if fq > table[b, r * width + c]:
+                for c in range(c_lo, c_hi + 1):  # fig. 1, line 1
+                    fq = rho[di, c - uc + R] * q  # fig. 1, lines 2 and 3: rho tabulated
+                    if fq > table[b, r * width + c]:  # fig. 1, line 4, as in scan_every_row
                         n = state[r * width + c]
                         v_before = value(Q, n)
-                        Q[n, b] = fq  # as in scan_every_row
+                        Q[n, b] = fq  # fig. 1, line 4
                         table[b, r * width + c] = fq
                         promoted = True
                         n_promoted += 1
                         n_over += overshot(n, b, fq, referee, counters)
-                        if fq - v_before > threshold:
+                        if fq - v_before > threshold:  # fig. 2, line 1, tested here
                             rose[n_rose] = n
                             n_rose += 1
                 if promoted:  # minima only rise here: exact again below
