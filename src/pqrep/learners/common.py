@@ -46,7 +46,7 @@ class Policy(NamedTuple):
 class Referee(NamedTuple):
     """What a run's counters are taken against and keep, never read to learn
     (docs/method.md, "Learners"): Q* enters a kernel only here."""
-    positive: np.ndarray  # bool [S, A], read-only: Q*(s, a) > 0 (decreases)
+    positive_optimum: np.ndarray  # bool [S, A], read-only: Q*(s, a) > 0 (decreases)
     ceiling: np.ndarray  # float64 [S, A], read-only: Q* + OVERSHOOT_TOL max(1, Q*) where Q* > 0, else +inf
     visited: np.ndarray  # bool [S]: the states an action has been taken from in the run
     strayed: np.ndarray  # bool [S]: the states one of whose values with Q* > 0 was lowered or overshot
@@ -54,10 +54,10 @@ class Referee(NamedTuple):
 
 def referee_of(Q_true: np.ndarray) -> Referee:
     """The Referee of a run against the optimum Q_true (Q*, [S, A]); no state visited yet."""
-    positive = Q_true > 0
-    ceiling = np.where(positive, Q_true + OVERSHOOT_TOL * np.maximum(1.0, Q_true), np.inf)
+    positive_optimum = Q_true > 0
+    ceiling = np.where(positive_optimum, Q_true + OVERSHOOT_TOL * np.maximum(1.0, Q_true), np.inf)
     S = Q_true.shape[0]
-    return Referee(read_only(positive), read_only(ceiling), np.zeros(S, dtype=bool), np.zeros(S, dtype=bool))
+    return Referee(read_only(positive_optimum), read_only(ceiling), np.zeros(S, dtype=bool), np.zeros(S, dtype=bool))
 
 
 @njit(cache=True, inline="always")

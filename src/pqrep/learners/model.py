@@ -19,7 +19,7 @@ def write(Q, s, a, new, referee, counters):
     values do not exceed their optimums), and the state's strays and the
     negatives raised (common.count_astray)."""
     old = Q[s, a]
-    lowered = new < old and referee.positive[s, a]
+    lowered = new < old and referee.positive_optimum[s, a]
     over = overshoots(old, new, referee.ceiling[s, a])
     counters[DECREASES] += lowered
     counters[OVERSHOOTS] += over

@@ -63,7 +63,7 @@ def update(Q_pairs, e, referee, p, step, backups, decreases, n_over, counters, A
     old = Q_pairs[p]
     new = old + step * e[p]
     Q_pairs[p] = new
-    lowered = (new < old) & referee.positive[p]
+    lowered = (new < old) & referee.positive_optimum[p]
     over = overshoots(old, new, referee.ceiling[p])
     if lowered or over or old < 0.0:
         count_astray(p // A, old, new, lowered, over, referee, counters)
@@ -74,7 +74,7 @@ def update(Q_pairs, e, referee, p, step, backups, decreases, n_over, counters, A
 def run_episodes(n_episodes, env, policy, script, Q, referee, counters, rng, params, traces, Q_pairs):
     """Figure 7.14 of Sutton & Barto.  The traces and the Q values they update
     are read pair by pair, flat: pair (s, a) is p = s * A + a in the traces,
-    the referee's positive and ceiling, and Q_pairs (a 1-D view of Q).  An
+    the referee's positive_optimum and ceiling, and Q_pairs (a 1-D view of Q).  An
     episode cut at max_steps (docs/method.md, "The task": no terminal reward)
     ends with an update that bootstraps from V(s'), as any other step, and no
     next action."""
@@ -158,7 +158,7 @@ class Learner:
     def episodes(self, n: int, Q: np.ndarray, referee: Referee, counters: np.ndarray, rng: np.ndarray,
                  regime: int, epsilon: float, teacher: np.ndarray, script: tuple) -> None:
         p = self.p
-        flat_referee = Referee(flat(referee.positive), flat(referee.ceiling), referee.visited, referee.strayed)
+        flat_referee = Referee(flat(referee.positive_optimum), flat(referee.ceiling), referee.visited, referee.strayed)
         run_episodes(n, *task_inputs(self.task, regime, epsilon, teacher), Script(*script), Q, flat_referee,
                      counters, rng, Params(float(p["alpha"]), float(p["gamma"]), float(p["lambda"]), self.trace,
                                            bool(p["naive"])),
