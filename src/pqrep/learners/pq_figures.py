@@ -90,20 +90,21 @@ def pq_learning(task: Task, p: dict, starts: Sequence[int], actions: Sequence[Se
     def spatial_propagation(u, b):
         """Figure 1 for Q(u, b); returns the states whose V rose by more than threshold."""
         rose = []
-        if Q[u][b] <= 0:  # ours: a shortcut, alpha_i Q(u, b) <= 0 <= every Q(n, b) it may raise
+        if Q[u][b] <= 0:  # ours: a shortcut, rho Q(u, b) <= 0 <= every Q(n, b) it may raise
             return rose
         for n in in_grid_order:  # fig. 1, line 1
             # ours: a neighbour lies in u's layer and is not terminal; s_i = u changes nothing
-            # (alpha_i = 1): u's own rise comes with its pair from the queue (fig. 3, line 9)
+            # (rho = 1): u's own rise comes with its pair from the queue (fig. 3, line 9)
             if n == u or task.terminal[n] or layer[n] != layer[u]:
                 continue
-            distance = math.sqrt((row[n] - row[u]) ** 2 + (col[n] - col[u]) ** 2)  # fig. 1, line 2; ours: in bins
-            alpha_n = reducing_factor(beta, distance)  # fig. 1, line 3
-            if alpha_n <= 0 or Q[n][b] < 0:  # fig. 1, line 4: a negative Q(n, b) is never promoted
+            # fig. 1, line 2; ours: in bins
+            distance = math.sqrt((row[n] - row[u]) ** 2 + (col[n] - col[u]) ** 2)
+            rho = reducing_factor(beta, distance)  # fig. 1, line 3: alpha_i
+            if rho <= 0 or Q[n][b] < 0:  # fig. 1, line 4: a negative Q(n, b) is never promoted
                 continue
-            if alpha_n * Q[u][b] > Q[n][b]:  # fig. 1, line 4: the MAX; ours: a MAX that keeps Q(n, b) is no write
+            if rho * Q[u][b] > Q[n][b]:  # fig. 1, line 4: the MAX; ours: a MAX that keeps Q(n, b) is no write
                 v_before = V(n)
-                write(n, b, alpha_n * Q[u][b])
+                write(n, b, rho * Q[u][b])
                 if V(n) - v_before > threshold:  # fig. 2, line 1, tested here
                     rose.append(n)
         return rose
@@ -122,7 +123,8 @@ def pq_learning(task: Task, p: dict, starts: Sequence[int], actions: Sequence[Se
 
     for s, episode in zip(starts, actions):  # fig. 3, line 1
         s = world.start(s)  # fig. 3, line 2; ours: the script's start
-        for a in episode[:task.max_steps]:  # fig. 3, lines 3 and 4; ours: the script's actions, cut at max_steps
+        # fig. 3, lines 3 and 4; ours: the script's actions, cut at max_steps
+        for a in episode[:task.max_steps]:
             s2, r = world.step(s, a)  # fig. 3, line 5
             counts.step(s)  # ours: the counters
             # ours: one step of Q-learning (eq. 1) before the queue, and the experience remembered
