@@ -132,8 +132,7 @@ def pq_learning(task: Task, p: dict, starts: Sequence[int], actions: Sequence[Se
             write(s, a, Q[s][a] + alpha * (r + gamma * V(s2) - Q[s][a]))
             if s2 >= 0 and (s, a, r) not in predecessors[s2]:
                 predecessors[s2].append((s, a, r))
-            # fig. 3, line 6; ours: the queue holds (state, action, whether the write that queued it raised
-            # V(state) by more than threshold)
+            # fig. 3, line 6; ours: of (state, action, whether its write raised V(state) by more than threshold)
             queue = deque([(s, a, V(s) - v_before > threshold)])
             while queue:  # fig. 3, lines 7 and 12
                 u, b, raised = queue.popleft()  # fig. 3, line 8
