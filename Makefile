@@ -5,7 +5,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed-$(shell cat pyproject.toml | sha256sum | cut -c1-12)
 CORES ?= all
 
-.PHONY: replicate all docs test test-slow test-slurm setup clean browser _replicate _all
+.PHONY: replicate all docs test lint test-slow test-slurm setup clean browser _replicate _all
 
 setup: $(STAMP)
 
@@ -43,8 +43,12 @@ docs: $(STAMP)
 # the report's and the reading search page's browser tests render them in
 # Debian's Chromium (the page's through its driver, chromium-driver), installed
 # here when missing and this is root (elsewhere the tests say they are skipped)
-test: $(STAMP) browser
+test: $(STAMP) browser lint
 	$(VENV)/bin/python -m pytest -m "not slow and not slurm"
+
+# pyflakes and bugbear over the code and the tests ([tool.ruff] in pyproject.toml)
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
 
 # the tests of over a minute each (two fresh clones, each compiling every kernel)
 test-slow: $(STAMP)

@@ -87,7 +87,7 @@ def main():
                 workdir = Path(scratch) / f"{name}-{k}"
                 runs.append(timed(workdir, config, args.cores)[0])
                 print(f"{name}: run {k + 1}: {runs[-1]:.1f} s", flush=True)
-            for k in range(args.repeats):
+            for _ in range(args.repeats):
                 seconds, out = timed(workdir, config, args.cores, "-n")
                 if "Nothing to be done" not in out:
                     sys.exit(f"bench_workflow: -n on a finished {name} run has work left:\n{out[-2000:]}")

@@ -98,7 +98,7 @@ def test_every_number_of_the_written_replication_is_a_table_s_the_config_s_or_th
     assert max(len(cell) for line in table for cell in line.split("|")) <= 300
 
 
-def test_with_a_reading_search_too(searched):
+def test_with_a_reading_search_too(searched):  # noqa: F811  (the fixture imported above)
     """The reading counts, the deviations table and the search's findings, as
     rendered from the tiny search's tree (tests/test_readings.py)."""
     from pqrep.workflow import config

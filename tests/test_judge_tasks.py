@@ -331,7 +331,7 @@ def test_the_paper_s_robot_is_reported_beside_the_standard_tasks_not_counted():
     """PQ wins on the robot and loses on every standard task: does not hold;
     with the robot alone, nothing to judge."""
     lost = pd.DataFrame([ROBOT, *VERDICTS.iloc[1:2].to_dict("records")])
-    for judge, column in ((task_judge.claim_12, "per_episode"), (task_judge.claim_13, "per_backup")):
+    for judge in (task_judge.claim_12, task_judge.claim_13):
         episode, measured, verdict, _ = judge(lost)
         assert verdict == FAILS
         assert measured.startswith("PQ wins 0 of 1 (task, regime) cases of the standard tasks; 0 of 0 of those "

@@ -103,7 +103,7 @@ def test_continuous_step_follows_the_dynamics():
     from pqrep.tasks import dynamics
     from pqrep.tasks.dynamics import env_step, start_situation
     task = make_task(5, 1, dynamics="continuous")
-    world, env = dynamics.world(task), dynamics.env(task)
+    world = dynamics.world(task)
     rng = np.zeros(1, dtype=np.uint64)
     s = state_id(task.grid, 20, 60)
     d, theta = start_situation(s, world, rng)

@@ -137,7 +137,7 @@ def test_scale_table(done):
     assert list(t.columns) == list(scale.COLUMNS)
     assert sorted(zip(t.algo, t.states)) == [("pq", 400), ("pq", 1600), ("qlambda", 400), ("qlambda", 1600)]
     assert (t.episode == 80).all() and (t.cpu_seconds > 0).all()
-    for algo, rows in t.groupby("algo"):  # each learner's exponent, from its own two points
+    for _, rows in t.groupby("algo"):  # each learner's exponent, from its own two points
         x = rows.sort_values("states")
         k = np.log(x.memory_mb.iloc[1] / x.memory_mb.iloc[0]) / np.log(4)
         assert rows.memory_exponent.nunique() == 1 and rows.memory_exponent.iloc[0] == pytest.approx(k)

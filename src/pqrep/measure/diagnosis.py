@@ -40,7 +40,7 @@ def episodes_table(summary: pd.DataFrame, variant: str, regimes: list[str], algo
             episode = m.index.to_numpy(dtype=float)
             n = np.diff(np.r_[0.0, episode])
 
-            def per_episode(name):
+            def per_episode(name, m=m, n=n):
                 return np.diff(np.r_[0.0, _column(m, name)]) / n
 
             frame = pd.DataFrame({"regime": regime, "algo": algo, "episode": m.index.astype(int), "episodes": n.astype(int),
@@ -98,7 +98,7 @@ def outside_table(summary: pd.DataFrame, variants: list[str], reference: str, re
         e = later[0]
         at = r[r.episode == e].set_index("metric")
 
-        def mean(name):
+        def mean(name, at=at):
             return float(at.loc[name, "mean"]) if name in at.index else float("nan")
 
         learned = at.loc["pct_learned"] if "pct_learned" in at.index else None

@@ -46,7 +46,7 @@ def both_table(summary: pd.DataFrame, truth: dict, spec: dict) -> pd.DataFrame:
         for row in diag.both_learned(*runs, truth["Q"], truth["terminal"]):
             e = row["episode"]
 
-            def mean(algo, metric):
+            def mean(algo, metric, regime=regime, e=e):
                 got = stat(summary, regime, algo, metric, e)
                 return got[0] if got else float("nan")
 
