@@ -231,8 +231,8 @@ MB = 2.0**20
 
 def test_claim_11_fits_the_means_and_names_the_episodes():
     """Backups 1,000 / 2,000 / 4,000 over 1x, 4x, 16x the states: k = 0.5 (the
-    lower bounds, 10 each, would give 0); memory 1, 4, 16 MB: k = 1; CPU 1, 2, 8
-    seconds: k = 0.75, reported; 90% learned at 5120 for two resolutions, never
+    lower bounds, 10 each, would give 0); memory 1, 4, 16 MB: k = 1; CPU time
+    is not part of the verdict's text (it differs from run to run); 90% learned at 5120 for two resolutions, never
     for the third."""
     summary = scale_summary([(1000.0, 10.0, 2000.0), (2000.0, 10.0, 3000.0), (4000.0, 10.0, 5000.0)],
                             [(MB, 1.0, 2 * MB), (4 * MB, 1.0, 5 * MB), (16 * MB, 1.0, 17 * MB)],
@@ -240,7 +240,7 @@ def test_claim_11_fits_the_means_and_names_the_episodes():
     episode, measured, verdict, rule = judge(11, summary)
     assert (episode, verdict) == (LAST, PARTLY)
     assert measured == ("PQ at 10,000, 40,000, 160,000 states: backups k = 0.50 (1,000, 2,000, 4,000), "
-                        "memory k = 1.00 (1.0 MB, 4.0 MB, 16.0 MB), CPU k = 0.75 (not judged); 90% learned at "
+                        "memory k = 1.00 (1.0 MB, 4.0 MB, 16.0 MB); 90% learned at "
                         "episode 5,120, 5,120, never (backups by then: 1,000, 2,000, -)")
     assert rule.startswith("variants scale_x1, scale_x2, scale_x4, directed, last checkpoint: ")
 
@@ -258,7 +258,7 @@ def test_claim_11_judges_without_cpu_seconds():
     summary = scale_summary(growth(0.5), growth(0.5))
     summary = summary[summary.metric != "cpu_seconds"]
     episode, measured, verdict, _ = judge(11, summary)
-    assert verdict == HOLDS and "CPU k = nan (not judged)" in measured
+    assert verdict == HOLDS and "CPU" not in measured
 
 
 def growth(k):

@@ -212,7 +212,7 @@ def test_claim_11_fits_the_exponents_over_the_states():
     t = claims.table(summary(values), STATES, DECLARED).set_index("id")
     # 2x the backups and 4x the memory for 4x the states
     assert t.loc[11, "measured"] == ("PQ at 10,000, 40,000 states: backups k = 0.50 (1,000, 2,000), "
-                                     "memory k = 1.00 (1.0 MB, 4.0 MB), CPU k = nan (not judged); 90% learned at "
+                                     "memory k = 1.00 (1.0 MB, 4.0 MB); 90% learned at "
                                      "episode 5,120, 5,120 (backups by then: 1,000, 2,000)")
     assert t.loc[11, "verdict"] == verdicts.HOLDS
 

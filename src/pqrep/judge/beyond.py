@@ -122,20 +122,20 @@ def claim_10(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
 
 def claim_11(summary: pd.DataFrame, states: int, names: dict) -> Judgement:
     rule = CLAIMS[11].rule.format(variants=", ".join(names["variants"]))
-    metrics = ("backups", "memory_bytes", "cpu_seconds")
+    # CPU time is not here: its exponent changes from run to run, and a verdict
+    # table is bytes for bytes the same on every run (the scale table has it)
+    metrics = ("backups", "memory_bytes")
     got = {v: [stat(summary, "directed", "pq", m, _last(summary, v), v) for m in metrics]
            for v in names["variants"] if v in states and _last(summary, v) is not None}
-    if len(got) < 2 or any(None in s[:2] for s in got.values()):
+    if len(got) < 2 or any(None in s for s in got.values()):
         return None, "", UNMEASURED, rule
     n = [states[v] for v in got]
-    k_backups, k_memory, k_cpu = (scale.exponent(n, [s[i][0] if s[i] else math.nan for s in got.values()])
-                                  for i in range(3))
+    k_backups, k_memory = (scale.exponent(n, [s[i][0] for s in got.values()]) for i in range(2))
     reach = [scale.episodes_to(summary, v, "directed", "pq") for v in got]
     cost = [_backups_at(summary, v, x) for v, x in zip(got, reach)]
     measured = (f"PQ at {', '.join(f'{x:,}' for x in n)} states: backups k = {k_backups:.2f} ("
                 + ", ".join(f"{s[0][0]:,.0f}" for s in got.values()) + f"), memory k = {k_memory:.2f} ("
-                + ", ".join(f"{s[1][0] / 2**20:.1f} MB" for s in got.values()) + f"), CPU k = {k_cpu:.2f} "
-                "(not judged); 90% learned at episode "
+                + ", ".join(f"{s[1][0] / 2**20:.1f} MB" for s in got.values()) + "); 90% learned at episode "
                 + ", ".join("never" if math.isnan(x) else f"{x:,.0f}" for x in reach)
                 + " (backups by then: " + ", ".join("-" if math.isnan(c) else f"{c:,.0f}" for c in cost) + ")")
     ok = [round(k_backups, 2) <= GROWTH and round(k_memory, 2) <= GROWTH, not any(math.isnan(x) for x in reach)]
@@ -200,7 +200,7 @@ CLAIMS = {c.id: c for c in [
           "convergence in large state spaces.\" (abstract)",
           fair=f"not a claim of the paper's: 'large state spaces' read as finer grids of the same task; linear "
           f"growth (k <= {GROWTH}) is ours; CPU seconds vary between machines and runs, so their exponent is "
-          "reported, not judged",
+          "reported in the scale table and figure, not judged",
           rule=f"variants {{variants}}, directed, last checkpoint: holds if PQ's backups and memory in use grow "
           f"at most linearly with the number of states (fitted exponents k <= {GROWTH}, to two decimals) "
           f"and its mean share of learned states reaches {100 * scale.LEARNED:g}% at every resolution; partly if only "
