@@ -193,6 +193,10 @@ def test_the_page_is_one_file_that_opens_offline_without_errors(searched, chrome
     # a bar per claim and decision it depends on (a decision its rows take options of)
     assert drawn["shares"] == sum((rows[d] != "").any() for _, rows in table.groupby("claim") for d in DECISIONS)
     assert drawn["lines"] >= 2
+    # it fits a window 1,280 pixels wide: its widest view ends inside it
+    right = chrome.execute_script("return Math.max(...Array.from(document.querySelectorAll('#vis svg'))"
+                                  ".map(s => s.getBoundingClientRect().right))")
+    assert 0 < right <= 1280
 
 
 def test_the_counts_follow_the_filters(searched, chrome):  # noqa: F811

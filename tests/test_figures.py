@@ -620,3 +620,23 @@ def test_a_saved_png_keeps_the_picture_in_a_palette_and_the_maps_every_level(tmp
     off = np.abs(a - b).max(axis=2)
     assert off.mean() < 1 and (off > 16).mean() < 1e-3
     assert (tmp_path / "line.png").stat().st_size < (tmp_path / "full.png").stat().st_size
+
+
+def test_a_long_title_wraps_inside_the_figure_and_dashes_show_in_the_legend():
+    """A one-regime family's title of 120 characters on a 5-inch figure: every
+    line of it inside the figure; the legend's two curves of one colour, solid
+    and dashed, drawn long enough that the dashed one shows a gap."""
+    from pqrep.plots.style import legend_below
+    fig = Figure(figsize=(5, 3.3))
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1], color="C0", ls="-", label="PQ, paper")
+    ax.plot([0, 1], [1, 0], color="C0", ls="--", label="PQ, beta_0.1")
+    title = "Ablation a_family_with_a_long_name: " + ", ".join(f"variant_{k}" for k in range(8))
+    assert len(title) > 100
+    legend_below(fig, np.array([[ax]]), title)
+    fig.canvas.draw()
+    box = fig._suptitle.get_window_extent()
+    assert 0 <= box.x0 and box.x1 <= fig.bbox.x1 and "\n" in fig._suptitle.get_text()
+    dashed = fig.legends[0].get_lines()[1]
+    on, off = dashed._dash_pattern[1][:2]  # points of ink, then of gap
+    assert off > 0 and fig.legends[0].handlelength * 7 > 2 * (on + off)  # at least two dashes in the handle

@@ -29,7 +29,7 @@ OPEN = "(the claim does not depend on it)"  # a decision a claim's row leaves em
 # the one control over which readings are shown: its option -> the rows it keeps
 SHOWN = {"every reading": "true", "consistent with the paper's text": "datum.consistent == 1",
          "the default reading": "datum.default == 1"}
-WIDTH, HEIGHT = 420, 170
+WIDTH, HEIGHT = 300, 170  # two claims a row, each with its shares: the page fits 1,280 px
 PAPER_GREY = "#6e7781"  # the paper's own numbers; this replication's rules are black and dashed
 # the shipped search's decisions in words (config/studies/readings.yaml); another is shown by its name
 DECISION_WORDS = {"gamma": "discount (gamma)", "alpha": "learning rate (alpha)", "beta": "PQ's distance factor (beta)",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import math
+import textwrap
 import threading
 from collections.abc import Sequence
 from pathlib import Path
@@ -23,6 +24,7 @@ if TYPE_CHECKING:
 # workflow's figure jobs share one process, so one job draws at a time:
 # `with DRAWING:` around building and saving a figure.
 DRAWING = threading.Lock()
+TITLE_CHARS_PER_INCH = 13  # characters of a 10-point title that fit an inch of figure
 
 
 def learner_label(algo: str) -> str:
@@ -96,8 +98,11 @@ def legend_below(fig: Figure, axes: np.ndarray, title: str, handles: list | None
     ncol = min(len(labels), 3)
     rows = -(-len(labels) // ncol)
     bottom = (0.2 * rows + 0.15) / fig.get_figheight()
-    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
-    fig.suptitle(title, fontsize=10)
+    # handles long enough to show a dash's pattern: two curves of one colour
+    # told apart by their dashes must not look alike in the legend
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False, handlelength=4)
+    # a title wider than the figure wraps instead of being cut at both edges
+    fig.suptitle(textwrap.fill(title, width=int(TITLE_CHARS_PER_INCH * fig.get_figwidth())), fontsize=10)
     fig.tight_layout(rect=(0, bottom, 1, 1))
 
 
