@@ -64,5 +64,6 @@ ablations:
       beta_0.5: {learners.pq.beta: 0.5}
   switches:
     algos: [pq_sp, pq_tp]
+    reference: [pq]  # PQ with both propagations, beside each alone
     variants:
       switches: {}

@@ -30,7 +30,7 @@ TINY = {
     "ablations": {
         "gammas": {"algos": ["q", "pq_sp"], "regimes": ["self", "directed"],
                    "variants": {f"g{k}": {"gamma": g} for k, g in enumerate([0.5, 0.6, 0.7, 0.75, 0.8, 0.85, 0.95], 1)}},
-        "res": {"algos": ["pq"], "reference": ["dyna_q", "pq"], "metrics": ["value_error"],
+        "res": {"algos": ["pq"], "reference": ["pq"], "metrics": ["value_error"],
                 "compute_metric": "return_gap", "variants": {"r1": {"task.d_bin": 50}, "r2": {"task.d_bin": 100}}},
         "quiet": {"algos": ["pq"], "reference": [], "figures": False, "variants": {"q1": {"task.theta_bin": 5}}},
     },
@@ -118,17 +118,16 @@ def test_a_title_lists_six_variants_at_most():
 
 
 def test_an_ablation_draws_the_paper_s_runs_of_the_learners_it_varies(tiny):
-    """No reference given: each learner the paper runs itself, else its family's
-    (q is the paper's; pq_sp's family is pq), in the family's order."""
+    """No reference given: each of its learners the paper runs (q), never
+    another in its place (pq_sp is not pq), in the family's order."""
     assert tiny.ablation_spec("gammas") == {
         "family": "gammas", "regimes": ["directed"],  # the family's self is not the paper's
-        "curves": [("paper", "q"), ("paper", "pq")] + [(f"g{k}", a) for k in range(1, 8) for a in ("q", "pq_sp")],
+        "curves": [("paper", "q")] + [(f"g{k}", a) for k in range(1, 8) for a in ("q", "pq_sp")],
         "metrics": ["pct_learned", "value_error", "acc_semi"], "compute_metric": "value_error",
         "title": "Ablation gammas: 7 variants, g1, g2 ... g7 beside the paper's settings"}
 
 
 def test_an_ablation_s_given_reference_keeps_the_paper_s_learners(tiny, test_run):
-    # dyna_q is not the paper's
     assert tiny.ablation_spec("res") == {
         "family": "res", "curves": [("paper", "pq"), ("r1", "pq"), ("r2", "pq")], "regimes": ["directed"],
         "metrics": ["value_error"], "compute_metric": "return_gap",
@@ -146,11 +145,33 @@ def test_a_sweep_reads_the_swept_value_of_each_curve_s_variant(tiny, test_run):
     gammas = [0.5, 0.6, 0.7, 0.75, 0.8, 0.85, 0.95]
     assert tiny.sweep_spec("gammas") == {
         "family": "gammas", "parameter": "gamma", "regimes": ["directed"],
-        "points": [(0.9, "paper", "q"), (0.9, "paper", "pq")]
+        "points": [(0.9, "paper", "q")]
                   + [(g, f"g{k}", a) for k, g in enumerate(gammas, 1) for a in ("q", "pq_sp")]}
     assert test_run.sweep_spec("noise") == {
         "family": "noise", "parameter": "task.slip", "regimes": ["directed"],
         "points": [(0, "paper", "pq"), (0, "paper", "qlambda"), (0.1, "slip_0.1", "pq"), (0.1, "slip_0.1", "qlambda")]}
+
+
+def test_a_sweep_never_joins_two_learners(tmp_path):
+    """A family of PQ with spatial propagation alone over beta, PQ its
+    reference: the figure draws PQ beside it, the sweep takes pq_sp's points alone."""
+    sp = {**TINY, "ablations": {"sp": {"algos": ["pq_sp"], "reference": ["pq"], "variants": {
+        "b1": {"learners.pq.beta": 0.1}, "b2": {"learners.pq.beta": 0.5}}}}}
+    path = tmp_path / "sp.yaml"
+    path.write_text(yaml.safe_dump(sp))
+    built = plan.build(config.load([config.DEFAULT_FILE, path]))
+    assert built.ablation_spec("sp")["curves"] == [("paper", "pq"), ("b1", "pq_sp"), ("b2", "pq_sp")]
+    assert built.sweep_spec("sp")["points"] == [(0.1, "b1", "pq_sp"), (0.5, "b2", "pq_sp")]
+
+
+def test_a_reference_the_paper_does_not_run_is_refused_in_one_line(tmp_path):
+    bad = {**TINY, "ablations": {"res": {**TINY["ablations"]["res"], "reference": ["dyna_q", "pq"]}}}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(bad))
+    with pytest.raises(config.ConfigError) as e:
+        config.load([config.DEFAULT_FILE, path])
+    assert str(e.value) == ("ablations.res.reference: 'dyna_q' is not run by the paper variant "
+                            "(run.algos: pq, q, qlambda); add it to run.algos or leave it out")
 
 
 def test_a_scale_family_counts_each_variant_s_states(tiny):

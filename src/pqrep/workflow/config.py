@@ -76,7 +76,19 @@ def validate(raw: dict) -> dict:
     if "readings" in cfg:
         _add_reading_families(cfg)
     _check_claims(cfg, variants(cfg))  # variants() checks every ablation
+    _check_references(cfg)
     return cfg
+
+
+def _check_references(cfg):
+    """A family's `reference` names learners the paper variant runs: the paper's
+    own runs are what it draws beside the family."""
+    paper = cfg["run"]["algos"]
+    for name, fam in cfg["ablations"].items():
+        missing = [a for a in fam.get("reference") or [] if a not in paper]
+        if missing:
+            raise ConfigError(f"ablations.{name}.reference: {missing[0]!r} is not run by the paper variant "
+                              f"(run.algos: {', '.join(paper)}); add it to run.algos or leave it out")
 
 
 def _check_claims(cfg, variants_):

@@ -142,15 +142,16 @@ class Plan:
         return self.cfg["ablations"][name]
 
     def ablation_spec(self, name: str) -> dict:
-        """A family's curves: the paper's own runs of the learners it varies (the
-        reference), then every (variant, algo) of the family."""
+        """A family's curves: the paper's own runs of its learners (the reference:
+        `reference:` if given, else those of its learners the paper variant
+        runs, never another learner in their place), then every (variant, algo)
+        of the family."""
         fam, spec = self.families[name], self.family_spec(name)
         run = self.variants[fam.variants[0]]["run"]
         paper_algos = self.paper_run["algos"]
         reference = spec.get("reference")
         if reference is None:
-            reference = dict.fromkeys(a if a in paper_algos else registry.family(a) for a in run["algos"])
-        reference = [a for a in reference if a in paper_algos]
+            reference = [a for a in run["algos"] if a in paper_algos]
         curves = [(PAPER, a) for a in reference] + [(n, a) for n in fam.variants for a in run["algos"]]
         regimes = [r for r in run["regimes"] if r in self.paper_run["regimes"]]
         return {"family": name, "curves": curves, "regimes": regimes,
@@ -160,11 +161,13 @@ class Plan:
                          + (" beside the paper's settings" if reference else "")}
 
     def sweep_spec(self, name: str) -> dict:
-        """(value, variant, algo) of the family's runs and of its paper reference."""
+        """(value, variant, algo) of the family's runs and of the paper's runs of
+        the same learners: a sweep never joins two learners."""
         key = self.families[name].swept
         spec = self.ablation_spec(name)
+        algos = self.variants[self.families[name].variants[0]]["run"]["algos"]
         points = []
-        for variant, algo in spec["curves"]:
+        for variant, algo in (c for c in spec["curves"] if c[1] in algos):
             node = self.variants[variant]
             for k in key.split("."):
                 node = node[k]

@@ -188,7 +188,7 @@ properties:
           uniqueItems: true
           items: {type: integer, minimum: 0}
         reference:
-          description: "the paper variant's learners drawn beside the family (default: those it varies)"
+          description: "learners of the paper variant (run.algos) whose paper runs are drawn beside the family (default: those of the family's learners it runs)"
           type: array
           uniqueItems: true
           items: {$ref: "#/$defs/algo"}
