@@ -29,7 +29,7 @@ OPEN = "(the claim does not depend on it)"  # a decision a claim's row leaves em
 # the one control over which readings are shown: its option -> the rows it keeps
 SHOWN = {"every reading": "true", "consistent with the paper's text": "datum.consistent == 1",
          "the default reading": "datum.default == 1"}
-WIDTH, HEIGHT = 300, 170  # two claims a row, each with its shares: the page fits 1,280 px
+WIDTH, HEIGHT = 420, 170
 PAPER_GREY = "#6e7781"  # the paper's own numbers; this replication's rules are black and dashed
 # the shipped search's decisions in words (config/studies/readings.yaml); another is shown by its name
 DECISION_WORDS = {"gamma": "discount (gamma)", "alpha": "learning rate (alpha)", "beta": "PQ's distance factor (beta)",
@@ -233,7 +233,7 @@ def explorer_html(table: pd.DataFrame, variants: pd.DataFrame, brief: pd.DataFra
     for cid, said, _ in tables["words"][0].itertuples(index=False):
         cells += [curve_view(ref["readings"], ref["levels"], ref["paper_levels"], chosen, cid, said, list(options)),
                   shares_view(ref["shares"], cid)]
-    grid = alt.concat(*cells, columns=4, spacing=30)
+    grid = alt.concat(*cells, columns=2, spacing=30)  # a claim a row, its curve and its shares: 1,280 px hold it
     # the chosen reading: one selection over every claim's points (named by
     # their place in the grid), the default reading's at first
     pick = alt.TopLevelSelectionParameter(
