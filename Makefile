@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 
 # the paper's replication (config/config.yaml) into results/; `pqrep timed`
 # measures the whole command (results/benchmarks/command_replicate.tsv, cost.md)
-replicate: $(STAMP)
+replicate: $(STAMP) browser
 	$(VENV)/bin/pqrep timed replicate -- $(MAKE) --no-print-directory _replicate
 
 _replicate:
@@ -27,22 +27,23 @@ _replicate:
 # every shipped study in the same results/: the paper, beyond it, the
 # standard tasks and the reading search; a run two studies share is computed once
 STUDIES := config/config.yaml $(wildcard config/studies/*.yaml)
-all: $(STAMP)
+all: $(STAMP) browser
 	$(VENV)/bin/pqrep timed all -- $(MAKE) --no-print-directory _all
 
 _all:
 	$(VENV)/bin/snakemake --cores $(CORES) --configfile $(STUDIES)
 	$(VENV)/bin/snakemake --configfile $(STUDIES) --report results/report.html
 
-# docs/figures/, docs/results/, docs/article.md, docs/replication.md,
-# docs/cost.md and the README's findings from results/ (after make all; a
-# tree some shipped study did not make is refused)
-docs: $(STAMP)
+# docs/figures/, docs/results/, docs/article.md (with the measured cost) and
+# its PDF, docs/replication.md, docs/cost.md and the README's findings from
+# results/ (after make all; a tree some shipped study did not make is refused)
+docs: $(STAMP) browser
 	$(VENV)/bin/pqrep docs results --docs docs --readme README.md
 
-# the report's and the reading search page's browser tests render them in
-# Debian's Chromium (the page's through its driver, chromium-driver), installed
-# here when missing and this is root (elsewhere the tests say they are skipped)
+# the workflow prints results/article.pdf with Debian's Chromium; the report's
+# and the reading search page's browser tests render them in it (the page's
+# through its driver, chromium-driver); installed here when missing and this
+# is root (elsewhere the PDF's rule says how to get it, the tests are skipped)
 test: $(STAMP) browser lint
 	$(VENV)/bin/python -m pytest -m "not slow and not slurm"
 

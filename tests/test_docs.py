@@ -70,6 +70,8 @@ def allowed_numbers(tree, cfg) -> set[str]:
                 out |= shown(v.item() if hasattr(v, "item") else v)
     for _, text in writeup.REFERENCES:
         out |= shown(text)
+    for value in writeup.TASK.values():  # the task as the paper states it, from the code that builds it
+        out |= values(value) if isinstance(value, tuple) else shown(value)
     return out
 
 
@@ -109,7 +111,7 @@ def test_with_a_reading_search_too(searched):  # noqa: F811  (the fixture import
     assert "## Deviations: the choices the paper leaves open" in article
     summary = pd.read_csv(searched / "results" / "tables" / "readings_summary.csv")
     row = summary.iloc[0]
-    assert f"{row['holds']} of {row['readings']} ({row['partly']} partly)" in article
+    assert f"{row['holds']} of {row['readings']} ({row['partly']} more partly)" in article
     for name in writeup.RENDERED:
         assert unexplained((searched / "results" / "docs" / name).read_text(), allowed) == set(), name
 
@@ -236,7 +238,47 @@ def test_pqrep_timed_measures_the_command_and_renders_its_cost(tmp_path):
     assert row["max_rss_mb"] >= 200 and row["cpu_seconds"] >= 0.5 and row["wall_seconds"] >= row["cpu_seconds"] - 0.2
     cost = (tmp_path / "results" / "benchmarks" / "cost.md").read_text()
     assert "| `make demo` |" in cost and "| 3 MB |" in cost
+    inline = (tmp_path / "results" / "benchmarks" / "cost_inline.md").read_text()  # the article's paragraph
+    assert "| `make demo` |" in inline and "| 3 MB |" in inline
     failed = subprocess.run([pqrep, "timed", "x", "--", "no-such-command"], cwd=tmp_path, capture_output=True,
                             text=True)
     assert failed.returncode == 2 and failed.stderr.strip().splitlines() == [
         "pqrep: no-such-command: no such command (pqrep timed NAME -- COMMAND ...)"]
+
+
+def test_the_article_s_cost_section_takes_the_measured_cost():
+    """make docs puts results/benchmarks/cost_inline.md between the article's
+    cost markers, and refuses an article without them."""
+    from pqrep.docs import COST_END, COST_START, with_cost
+    article = f"# A\n\n## Computational cost\n\n{COST_START}\nnot measured here\n{COST_END}\n\n## Code\n"
+    assert with_cost(article, "| `make all` | 12 min |\n") == (
+        "# A\n\n## Computational cost\n\n| `make all` | 12 min |\n\n\n## Code\n")
+    with pytest.raises(artefacts.ArtefactError, match="has no cost markers"):
+        with_cost("# A\n", "x")
+
+
+def test_the_article_s_figures_are_found_by_their_flat_names(tmp_path):
+    """figures/best_fig5.png in the article is results/figures/best/fig5.png;
+    a figure the tree lacks is named in one line."""
+    from pqrep.docs import article_figures
+    (tmp_path / "results" / "figures" / "best").mkdir(parents=True)
+    for name in ("fig4.png", "best/fig5.png"):
+        (tmp_path / "results" / "figures" / name).write_bytes(b"png")
+    text = "![a](figures/fig4.png)\n\n![b](figures/best_fig5.png)\n\n![c](figures/fig4.png)\n"
+    assert article_figures(tmp_path / "results", text) == [
+        (tmp_path / "results" / "figures" / "fig4.png", "fig4.png"),
+        (tmp_path / "results" / "figures" / "best" / "fig5.png", "best_fig5.png")]
+    with pytest.raises(artefacts.ArtefactError, match="the article's figure fig9.png is missing"):
+        article_figures(tmp_path / "results", "![d](figures/fig9.png)\n")
+
+
+def test_the_article_names_the_revision_of_the_code_that_made_its_tree(tmp_path):
+    """make docs fills the article's revision marker from the tree's manifest;
+    a tree made outside a git checkout names none."""
+    from pqrep.docs import REVISION, with_revision
+    text = f"in this repository{REVISION}. Two commands"
+    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
+    named = with_revision(text, {"git": {"revision": head, "dirty": False}}, ROOT)
+    assert re.fullmatch(r"in this repository, revision `[0-9a-f]{12}`\. Two commands", named)
+    assert with_revision(text, {"git": {"revision": None}}, ROOT) == "in this repository. Two commands"
+    assert "uncommitted" in with_revision(text, {"git": {"revision": head, "dirty": True}}, ROOT)

@@ -142,12 +142,12 @@ def planned_after_edit(done, tmp_path, edited):
     (None, {"manifest", "all"}),
     # a plotting module: the figure jobs and what collects them (the scale
     # figure's job writes its table too, which the article reads)
-    ("plots/style.py", {"manifest", "all", "article", "fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10",
+    ("plots/style.py", {"manifest", "all", "article", "article_pdf", "fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10",
                         "ablation_beta", "ablation_baselines", "ablation_noise", "ablation_continuous",
                         "ablation_scale", "sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale",
                         "diagnosis"}),
-    # the claims table's module: the claims, and the article that reads them
-    ("judge/claims.py", {"manifest", "all", "claims", "article"}),
+    # the claims table's module: the claims, and the article that reads them (and its PDF)
+    ("judge/claims.py", {"manifest", "all", "claims", "article", "article_pdf"}),
 ])
 def test_an_edit_replans_only_what_runs_the_edited_code(done, tmp_path, edited, expected):
     assert set(planned_after_edit(done, tmp_path, edited)) == expected
@@ -171,12 +171,13 @@ def test_targets_and_artefacts_are_the_records(test_plan):
     # 8 figures x (png, pdf); 5 drawn families x (png, pdf, table, compute png, compute pdf);
     # 3 sweeps x 2; 1 scale x (png, pdf, table); metrics and summary; claims csv, md, html, landing;
     # the diagnosis's png, pdf and four tables; the article's md, html,
-    # replication.md and readme.md; the manifest
-    assert len(test_plan.targets()) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 4 + 6 + 4 + 1
+    # replication.md, readme.md, readme_figures.md and the summary rows they cite;
+    # the article's PDF; the manifest
+    assert len(test_plan.targets()) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 4 + 6 + 6 + 1 + 1
     assert set(test_plan.targets()) == {p for r in rules.values() if r.target for p in r.outputs.values()}
     # a provenance record per computed run, the tables over runs, each figure rule, the claims,
-    # the diagnosis, the article
-    assert len(test_plan.artefacts()) == 26 + 1 + 8 + 5 + 3 + 1 + 1 + 1 + 1
+    # the diagnosis, the article, its PDF
+    assert len(test_plan.artefacts()) == 26 + 1 + 8 + 5 + 3 + 1 + 1 + 1 + 1 + 1
     assert rules["manifest"].inputs["prov"] == [layout.provenance_path(p) for p in test_plan.artefacts()]
     assert rules["ablation_beta"].prov == "results/provenance/figures/ablation_beta.png.json"
     assert rules["learn"].prov == "results/provenance/runs/{variant}/{regime}/{algo}/seed{seed}.npz.json"

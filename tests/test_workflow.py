@@ -166,9 +166,9 @@ def test_every_computing_job_leaves_a_benchmark_outside_the_manifest(done, cfg):
     ran = [r for name, r in rules.items() if name not in ("ground_truth", "audit")]  # cached; not in `all`
     expected = {r.benchmark.format(**w) for r in ran for w in (r.expand or [{}])}
     found = {str(p.relative_to(done)) for p in (done / layout.BENCHMARKS).rglob("*") if p.is_file()}
-    # each of the 26 computed runs, and each rule of one job (of the 25 records, all but the
+    # each of the 26 computed runs, and each rule of one job (of the 26 records, all but the
     # ground truths, the runs and the audit)
-    assert found == expected and len(found) == 26 + 22
+    assert found == expected and len(found) == 26 + 23
     bench = pd.read_csv(done / rules["learn"].benchmark.format(variant="paper", regime="self", algo="pq", seed=0),
                         sep="\t")
     assert len(bench) == 1 and bench["s"].iloc[0] > 0 and {"cpu_time", "max_rss"} <= set(bench.columns)

@@ -20,6 +20,7 @@ command leave the wider tables alone would make every table depend on which
 studies ran before.
 """
 import json
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -33,23 +34,27 @@ FIGURES = {f"{f}.png": f"{f}.png" for f in
             "ablation_continuous", "scale_scale", "tasks", "tasks_why", "readings", "diagnosis",
             "ablation_convergence", "ablation_teacher", "ablation_qlambda_diagnosis", "sweep_beta"]}
 FIGURES |= {"best/fig5.png": "best_fig5.png", "best/fig9.png": "best_fig9.png"}
-TABLES = ["claims.csv", "claims.md", "readings_summary.csv", "readings_summary.md", "readings_shares.csv",
+TABLES = ["summary_cited.csv", "claims.csv", "claims.md", "readings_summary.csv", "readings_summary.md", "readings_shares.csv",
           "tasks.md", "tasks_claims.csv", "reading_variants.csv", "readings_best.csv", "claims_seeds.csv",
           "claims_seeds.md", "diagnosis.csv", "both_learned.csv", "diagnosis_outside.csv", "diagnosis.md",
           "ablation_beta.csv", "ablation_switches.csv"]
 START, END = "<!-- findings: written by `make all`, copied by `make docs` -->", "<!-- end of findings -->"
+FIGURES_START, FIGURES_END = "<!-- figures: written by `make all`, copied by `make docs` -->", "<!-- end of figures -->"
+# the article's cost section, between these lines, becomes the measured cost (results/benchmarks/cost_inline.md)
+COST_START, COST_END = "<!-- cost: make docs writes the measured cost here -->", "<!-- end of cost -->"
+ARTICLE_FIGURE = re.compile(r"!\[[^\]]*\]\(figures/([^)]+)\)")
 SHIPPED = ["config/config.yaml", "config/studies/beyond.yaml", "config/studies/readings.yaml",
            "config/studies/statements.yaml", "config/studies/tasks.yaml"]  # what `make all` runs
 
 
-def write_readme(readme: Path, findings: str) -> None:
-    """The README with `findings` between its two markers."""
+def write_readme(readme: Path, findings: str, start: str = START, end: str = END, what: str = "findings") -> None:
+    """The README with `findings` between its two markers (`start`, `end`)."""
     text = readme.read_text()
-    if text.count(START) != 1 or text.count(END) != 1:
-        raise artefacts.ArtefactError(f"{readme}: has no findings markers ({START} ... {END})")
-    head, rest = text.split(START, 1)
-    _, tail = rest.split(END, 1)
-    artefacts.save_text(readme, f"{head}{START}\n{findings}{END}{tail}")
+    if text.count(start) != 1 or text.count(end) != 1:
+        raise artefacts.ArtefactError(f"{readme}: has no {what} markers ({start} ... {end})")
+    head, rest = text.split(start, 1)
+    _, tail = rest.split(end, 1)
+    artefacts.save_text(readme, f"{head}{start}\n{findings}{end}{tail}")
 
 
 def config_files(manifest: dict) -> list[str]:
@@ -80,7 +85,8 @@ def source_revision(repo: Path, revision: str | None) -> str:
         return "unknown"
     p = subprocess.run(["git", "-C", str(repo), "log", "-1", "--format=%H", revision, "--", ".",
                         ":(exclude)docs/results", ":(exclude)docs/figures", ":(exclude)docs/article.md",
-                        ":(exclude)docs/replication.md", ":(exclude)docs/cost.md", ":(exclude)README.md"],
+                        ":(exclude)docs/replication.md", ":(exclude)docs/cost.md", ":(exclude)docs/article.pdf",
+                        ":(exclude)README.md"],
                        capture_output=True, text=True)
     return p.stdout.strip() or revision
 
@@ -97,6 +103,39 @@ def stamp(manifest: dict, repo: Path, what: str) -> str:
             f"`{rev}` (the last commit that changed them{dirty}) from the config files\n\n{files}{extra}\n")
 
 
+REVISION = "<!-- revision -->"  # where the article names the code's revision
+
+
+def with_revision(article: str, manifest: dict, repo: Path) -> str:
+    """The article naming the revision of the code that made its tree."""
+    git = manifest.get("git", {})
+    rev = source_revision(repo, git.get("revision"))
+    dirty = " with uncommitted changes" if git.get("dirty") else ""
+    return article.replace(REVISION, f", revision `{rev[:12]}`{dirty}" if rev != "unknown" else "")
+
+
+def with_cost(article: str, cost: str) -> str:
+    """The article with the measured cost in its cost section."""
+    if article.count(COST_START) != 1 or article.count(COST_END) != 1:
+        raise artefacts.ArtefactError(f"docs/article.md: has no cost markers ({COST_START} ... {COST_END})")
+    head, rest = article.split(COST_START, 1)
+    _, tail = rest.split(COST_END, 1)
+    return f"{head}{cost.strip()}\n{tail}"
+
+
+def article_figures(results: Path, article: str) -> list[tuple[Path, str]]:
+    """The figures the article shows: (results/figures/ path, flat name)."""
+    figures = results / "figures"
+    made = {p.relative_to(figures).as_posix().replace("/", "_"): p for p in sorted(figures.rglob("*.png"))}
+    out = []
+    for name in dict.fromkeys(ARTICLE_FIGURE.findall(article)):
+        if name not in made:
+            raise artefacts.ArtefactError(f"{results / 'figures'}: the article's figure {name} is missing "
+                                          "(run `make all` first)")
+        out.append((made[name], name))
+    return out
+
+
 def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     """Check, copy and write; returns the files written."""
     results, docs, readme = Path(results), Path(docs), Path(readme)
@@ -105,14 +144,18 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     refuse_partial(manifest)
     root = results.parent
     written = {root / layout.doc_path(name): docs / name for name in ("article.md", "replication.md")}
-    copies = [(results / "figures" / name, docs / "figures" / flat) for name, flat in FIGURES.items()]
+    article = _read(root / layout.doc_path("article.md"))
+    shown = dict(FIGURES) | {str(p.relative_to(results / "figures")): flat
+                             for p, flat in article_figures(results, article)}
+    copies = [(results / "figures" / name, docs / "figures" / flat) for name, flat in shown.items()]
     copies += [(results / "tables" / name, docs / "results" / name) for name in TABLES]
     copies += list(written.items())
     cost = root / layout.BENCHMARKS / "cost.md"
     if cost.is_file():
         copies.append((cost, docs / "cost.md"))
     findings = root / layout.doc_path("readme.md")
-    for source, _ in [*copies, (findings, None)]:
+    figure_table = root / layout.doc_path("readme_figures.md")
+    for source, _ in [*copies, (findings, None), (figure_table, None)]:
         if not source.is_file():
             raise artefacts.ArtefactError(f"{source}: missing (run `make all` first)")
     for source, target in copies:
@@ -121,8 +164,17 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     for folder, what in (("results", "The tables the docs cite"), ("figures", "The figures the docs show")):
         artefacts.save_text(docs / folder / "README.md", stamp(manifest, repo, what))
     write_readme(readme, findings.read_text())
+    write_readme(readme, figure_table.read_text(), FIGURES_START, FIGURES_END, "figures")
+    cost_inline = root / layout.BENCHMARKS / "cost_inline.md"
+    if cost_inline.is_file():
+        article = with_cost(article, cost_inline.read_text())
+    artefacts.save_text(docs / "article.md", with_revision(article, manifest, repo))
+    from pqrep import printing
+    pdf = docs / "article.pdf"
+    printing.pdf(docs / "article.md", {f"figures/{flat}": str(docs / "figures" / flat)
+                                       for flat in shown.values()}, pdf)
     return [str(t) for _, t in copies] + [str(docs / "results" / "README.md"), str(docs / "figures" / "README.md"),
-                                          str(readme)]
+                                          str(readme), str(pdf)]
 
 
 def _read(path: Path) -> str:

@@ -73,17 +73,36 @@ _INLINE = [(re.compile(r"`([^`]+)`"), r"<code>\1</code>"), (re.compile(r"\*\*([^
            (re.compile(r"\[([^\]]+)\]\(([^)]+)\)"), r'<a href="\2">\1</a>')]
 
 
-def _inline(text: str) -> str:
+_TEXT_ONLY = (re.compile(r"\[([^\]]+)\]\(([^)]+)\)"), r"\1")  # on paper a link is its words
+
+
+def _inline(text: str, links: bool = True) -> str:
     text = html_escape(text, quote=False)
-    for pattern, replacement in _INLINE:
+    for pattern, replacement in _INLINE[:-1] + [_INLINE[-1] if links else _TEXT_ONLY]:
         text = pattern.sub(replacement, text)
     return text
 
 
-def html(markdown: str) -> str:
+IMAGE = re.compile(r"!\[([^\]]*)\]\(([^)]+)\)$")
+
+
+def _figure(line: str, images: dict[str, str], links: bool = True) -> str:
+    """A figure on a line of its own, `![caption](src)`: the image (its data
+    URI or path from `images`, else `src`) over its caption."""
+    alt, src = IMAGE.match(line.strip()).groups()
+    return (f'<figure><img src="{html_escape(images.get(src, src))}" alt="{html_escape(alt)}">'
+            f"<figcaption>{_inline(alt, links)}</figcaption></figure>")
+
+
+def html(markdown: str, images: dict[str, str] | None = None, links: bool = True) -> str:
     """The subset of Markdown the templates write (headings, paragraphs, lists,
-    pipe tables, bold, emphasis, code, links) as HTML; nothing else is meant."""
+    pipe tables, quotes, figures on a line of their own, bold, emphasis, code,
+    links) as HTML; nothing else is meant.  `images` maps a figure's `src` to
+    what the page loads instead (a data URI: the page carries its figures);
+    `links=False` (on paper) shows a link as its words alone."""
     out, block = [], []
+    images = images or {}
+    markdown = re.sub(r"<!--.*?-->\n?", "", markdown)  # markers for `make docs`, not text
 
     def flush():
         if not block:
@@ -91,7 +110,7 @@ def html(markdown: str) -> str:
         if block[0].startswith("|"):
             rows = [[c.strip() for c in line.strip().strip("|").split("|")] for line in block if "---" not in line]
             out.append("<table>" + "".join(
-                "<tr>" + "".join(f"<{t}>{_inline(c)}</{t}>" for c in row) + "</tr>"
+                "<tr>" + "".join(f"<{t}>{_inline(c, links)}</{t}>" for c in row) + "</tr>"
                 for k, row in enumerate(rows) for t in ["th" if k == 0 else "td"]) + "</table>")
         elif block[0].startswith("- "):
             items = []
@@ -100,9 +119,13 @@ def html(markdown: str) -> str:
                     items.append(line[2:])
                 else:
                     items[-1] += " " + line.strip()
-            out.append("<ul>" + "".join(f"<li>{_inline(i)}</li>" for i in items) + "</ul>")
+            out.append("<ul>" + "".join(f"<li>{_inline(i, links)}</li>" for i in items) + "</ul>")
+        elif block[0].startswith("> "):
+            out.append(f"<blockquote>{_inline(' '.join(line[2:] for line in block), links)}</blockquote>")
+        elif IMAGE.match(block[0].strip()):
+            out.extend(_figure(line, images, links) for line in block)
         else:
-            out.append(f"<p>{_inline(' '.join(block))}</p>")
+            out.append(f"<p>{_inline(' '.join(block), links)}</p>")
         block.clear()
 
     for line in markdown.splitlines():
@@ -110,10 +133,33 @@ def html(markdown: str) -> str:
         if heading:
             flush()
             level = len(heading.group(1))
-            out.append(f"<h{level}>{_inline(heading.group(2))}</h{level}>")
+            out.append(f"<h{level}>{_inline(heading.group(2), links)}</h{level}>")
         elif not line.strip():
             flush()
         else:
             block.append(line)
     flush()
     return "\n".join(out) + "\n"
+
+
+# the article on paper (results/article.pdf): A4, a serif text face, figures
+# the width of the text, a table or figure never split across pages
+PRINT_CSS = """
+@page { size: A4; margin: 22mm 20mm; }
+body { font-family: "DejaVu Serif", Georgia, serif; font-size: 10pt; line-height: 1.4; }
+h1 { font-size: 17pt; } h2 { font-size: 13pt; margin-top: 1.4em; } h3 { font-size: 11pt; }
+h2, h3 { break-after: avoid; }
+table { border-collapse: collapse; font-size: 8pt; margin: 0.6em 0; break-inside: avoid; }
+td, th { border-bottom: 0.5pt solid #999; padding: 2pt 4pt; text-align: left; vertical-align: top; }
+code { font-size: 8.5pt; }
+blockquote { margin: 0.5em 2em; font-style: italic; }
+figure { margin: 0.8em 0; break-inside: avoid; text-align: center; }
+figure img { max-width: 100%; max-height: 120mm; }
+figcaption { font-size: 8.5pt; text-align: left; margin-top: 0.3em; }
+"""
+
+
+def page(body: str, title: str) -> str:
+    """A whole HTML document around `body`, typeset for printing."""
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{html_escape(title)}</title>'
+            f"<style>{PRINT_CSS}</style></head><body>\n{body}</body></html>\n")

@@ -13,6 +13,7 @@ RUNS = f"{RESULTS}/runs"
 RUN_PATH = f"{RUNS}/{{variant}}/{{regime}}/{{algo}}/seed{{seed}}.{{ext}}"
 TABLES = f"{RESULTS}/tables"
 FIGURES = f"{RESULTS}/figures"
+ARTICLE_PDF = f"{RESULTS}/article.pdf"  # the article on paper
 PROVENANCE = f"{RESULTS}/provenance"
 # Snakemake's benchmark of each job (wall and CPU time, memory): they differ
 # from run to run, so the manifest, the audit and the fingerprints never read them

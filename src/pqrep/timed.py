@@ -6,13 +6,16 @@ results/benchmarks/command_NAME.tsv, then renders results/benchmarks/cost.md
 from every command_*.tsv and the jobs' own Snakemake benchmark: files under
 results/benchmarks/.  These figures change from run to run, so they live in
 a file of their own (make docs copies it to docs/cost.md)."""
+import math
 import platform
 import resource
 import subprocess
 import time
 from pathlib import Path
 
-from pqrep import layout, writeup
+import pandas as pd
+
+from pqrep import artefacts, layout, writeup
 from pqrep.artefacts import ArtefactError
 
 
@@ -38,9 +41,11 @@ def timed(name: str, command: list[str], templates: Path, root: Path = Path(".")
     row = measure(name, command, root)
     if row["exit"] == 0:
         benchmarks = root / layout.BENCHMARKS
-        writeup.save_command_cost(root / layout.command_cost_path(name), row)
-        ctx = {**writeup.cost_context(benchmarks), "machine": machine()}
+        save_command_cost(root / layout.command_cost_path(name), row)
+        ctx = {**cost_context(benchmarks), "machine": machine()}
         (benchmarks / "cost.md").write_text(writeup.render(templates, "cost.md", ctx))
+        # the same figures as a paragraph of the article (make docs puts it there)
+        (benchmarks / "cost_inline.md").write_text(writeup.render(templates, "cost_inline.md", ctx))
     return row["exit"]
 
 
@@ -48,3 +53,36 @@ def machine() -> dict:
     import os
     return {"cores": os.cpu_count(), "processor": platform.processor() or platform.machine(),
             "system": f"{platform.system()} {platform.release()}", "python": platform.python_version()}
+
+
+# --- the cost of a command, and of the jobs it ran -------------------------
+
+COMMAND_COLUMNS = ("command", "wall_seconds", "cpu_seconds", "max_rss_mb", "results_mb", "exit")
+
+
+def cost_context(benchmarks: Path) -> dict:
+    """The commands' measured cost (command_<name>.tsv) and the jobs' own
+    (Snakemake's benchmark: files, summed per rule)."""
+    benchmarks = Path(benchmarks)
+    commands = [pd.read_csv(p, sep="\t").iloc[0].to_dict() for p in sorted(benchmarks.glob("command_*.tsv"))]
+    jobs = []
+    for p in sorted(benchmarks.rglob("*.tsv")):
+        if p.name.startswith("command_"):
+            continue
+        b = pd.read_csv(p, sep="\t")
+        rule = p.relative_to(benchmarks).parts[0] if len(p.relative_to(benchmarks).parts) > 1 else p.stem
+        jobs.append({"rule": rule, "s": float(b["s"].iloc[0]),
+                     "max_rss": float(b["max_rss"].iloc[0]) if "max_rss" in b else math.nan})
+    rules = {}
+    for j in jobs:
+        r = rules.setdefault(j["rule"], {"rule": j["rule"], "jobs": 0, "s": 0.0, "max_rss": 0.0})
+        r["jobs"] += 1
+        r["s"] += j["s"]
+        if not math.isnan(j["max_rss"]):
+            r["max_rss"] = max(r["max_rss"], j["max_rss"])
+    return {"commands": commands, "rules": sorted(rules.values(), key=lambda r: -r["s"])}
+
+
+def save_command_cost(path: Path, row: dict) -> None:
+    artefacts.save_text(path, "\t".join(COMMAND_COLUMNS) + "\n" + "\t".join(str(row[c]) for c in COMMAND_COLUMNS)
+                        + "\n")

@@ -12,14 +12,15 @@ from pathlib import Path
 import jinja2
 import pandas as pd
 
-from pqrep import artefacts, formats
+from pqrep import artefacts, formats, printing
+from pqrep.tasks import task as robot
 from pqrep.judge import tasks as task_judge
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
 from pqrep.layout import PAPER
 from pqrep.measure.metrics import SEMI_OPTIMAL
 
 RENDERED = {"article.md": "docs/article.md", "replication.md": "docs/replication.md",
-            "readme.md": "README.md"}
+            "readme.md": "README.md", "readme_figures.md": "README.md"}
 COST = "cost.md"  # the commands' cost: rendered by `pqrep timed`, from results/benchmarks/
 
 # the paper's general assumptions (its section 2.2), in its order and words
@@ -33,10 +34,18 @@ ASSUMPTIONS = {
 
 # the works the article cites: the paper, the baselines' sources, the methods of the reading search
 REFERENCES = [
-    ("zhu", "W. Zhu and S. Levinson. PQ-Learning: An Efficient Robot Learning Method for Intelligent "
-            "Behavior Acquisition. Beckman Institute, University of Illinois at Urbana-Champaign."),
+    ("zhu", "W. Zhu and S. E. Levinson. PQ-Learning: An Efficient Robot Learning Method for Intelligent "
+            "Behavior Acquisition. Beckman Institute, University of Illinois at Urbana-Champaign, 2001."),
     ("watkins", "C. J. C. H. Watkins. Learning from Delayed Rewards. PhD thesis, University of "
                 "Cambridge, 1989."),
+    ("watkinsdayan", "C. J. C. H. Watkins and P. Dayan. Q-learning. Machine Learning 8, 279-292, 1992."),
+    ("peng", "J. Peng and R. J. Williams. Incremental multi-step Q-learning. Machine Learning 22, 283-290, 1996."),
+    ("lin", "L.-J. Lin. Self-improving reactive agents based on reinforcement learning, planning and "
+            "teaching. Machine Learning 8, 293-321, 1992."),
+    ("gordon", "G. J. Gordon. Stable function approximation in dynamic programming. Proceedings of the "
+               "Twelfth International Conference on Machine Learning, 261-268, 1995."),
+    ("boyan", "J. A. Boyan and A. W. Moore. Generalization in reinforcement learning: safely approximating "
+              "the value function. Advances in Neural Information Processing Systems 7, 369-376, 1995."),
     ("sutton", "R. S. Sutton and A. G. Barto. Reinforcement Learning: An Introduction. MIT Press, "
                "1998; second edition 2018."),
     ("dyna", "R. S. Sutton. Integrated architectures for learning, planning, and reacting based on "
@@ -55,6 +64,11 @@ REFERENCES = [
                   "Environments. arXiv:2407.17032, 2024."),
     ("snakemake", "F. Mölder et al. Sustainable data analysis with Snakemake. F1000Research 10:33, 2021."),
 ]
+
+# the robot's task as the paper states it (section 3.1), from the code that builds it
+TASK = {"d_max": robot.D_MAX, "theta_max": robot.THETA_MAX, "forward": robot.FORWARD_CM[:2], "turn": robot.TURN_DEG,
+        "success_d": robot.SUCCESS_D, "success_theta": robot.SUCCESS_THETA, "reward": robot.REWARD_SUCCESS,
+        "ground": robot.GROUND, "actions": robot.ACTIONS}
 
 PAPER_CLAIMS = range(1, 7)
 STATEMENT_CLAIMS = range(14, 20)  # the paper's other statements (judge.statements)
@@ -166,12 +180,23 @@ class Summary:
     checkpoints where one learner's mean is at least another's."""
 
     def __init__(self, frame: pd.DataFrame):
+        self.frame = frame
         self.rows = {(r.variant, r.regime, r.algo, r.metric, int(r.episode)): r._asdict()
                      for r in frame.itertuples(index=False)}
         self.checkpoints = sorted({k[4] for k in self.rows if k[0] == PAPER})
+        self.read = set()  # the keys the templates asked for: the rows the prose cites
 
     def stat(self, regime: str, algo: str, metric: str, episode: int, variant: str = PAPER) -> dict | None:
-        return self.rows.get((variant, regime, algo, metric, int(episode)))
+        key = (variant, regime, algo, metric, int(episode))
+        if key in self.rows:
+            self.read.add(key)
+        return self.rows.get(key)
+
+    def cited(self) -> pd.DataFrame:
+        """The rows of summary.csv the templates read, in its order (docs/results/summary_cited.csv)."""
+        keys = list(zip(self.frame.variant, self.frame.regime, self.frame.algo, self.frame.metric,
+                        self.frame.episode.astype(int)))
+        return self.frame[[k in self.read for k in keys]].reset_index(drop=True)
 
     def ahead(self, regime: str, first: str, second: str, metric: str) -> list[int]:
         """The checkpoints where `first`'s mean is above `second`'s."""
@@ -224,6 +249,15 @@ class Readings:
     def __bool__(self):
         return self.table is not None
 
+    def lower_than_default(self, cid: int) -> float | None:
+        """The share of the claim's readings whose statistic is below the
+        default reading's (for claims 3 and 5: a lower value error)."""
+        rows = self.table[self.table.claim == cid]
+        default = rows[rows["default"].astype(bool)].statistic
+        if default.empty or rows.statistic.isna().all():
+            return None
+        return float((rows.statistic.dropna() < default.iloc[0]).mean())
+
     def range(self, cid: int) -> tuple[float, float]:
         """The smallest and largest statistic of the claim over its readings."""
         x = self.table[self.table.claim == cid].statistic
@@ -256,7 +290,7 @@ def load_tables(paths: list[str]) -> dict[str, pd.DataFrame]:
     return {Path(p).stem: artefacts.load_csv(p) for p in paths}
 
 
-def context(tables: dict[str, pd.DataFrame], cfg: dict) -> dict:
+def context(tables: dict[str, pd.DataFrame], cfg: dict, figure_paths: list[str] = ()) -> dict:
     """What the templates read: the claims, the reading counts, the tasks,
     the scale, the deviations, the config, the paper's assumptions and the
     references."""
@@ -285,50 +319,29 @@ def context(tables: dict[str, pd.DataFrame], cfg: dict) -> dict:
         "rule": rule_thresholds(),
         "assumptions": ASSUMPTIONS,
         "references": REFERENCES,
+        "figures": {printing.flat(p).removesuffix(".png") for p in figure_paths},
+        "stated": search.get("stated", {}),
+        "task": TASK,
         "seeds": len(cfg["run"]["seeds"]),
         "semi_optimal": SEMI_OPTIMAL,
         "HOLDS": HOLDS, "PARTLY": PARTLY, "FAILS": FAILS, "UNMEASURED": UNMEASURED,
     }
 
 
-def write(table_paths: list[str], cfg: dict, templates: Path, out: dict[str, Path]) -> None:
-    """Render the templates `out` names (article.md ...) into its paths."""
-    ctx = context(load_tables(table_paths), cfg)
+def write(table_paths: list[str], cfg: dict, templates: Path, out: dict[str, Path],
+          figure_paths: list[str] = ()) -> None:
+    """Render the templates `out` names (article.md ...) into its paths;
+    the article shows the figures of `figure_paths` that it names."""
+    ctx = context(load_tables(table_paths), cfg, figure_paths)
     for name, path in out.items():
-        if name.endswith(".html"):  # the report's front page: the Markdown's HTML
-            artefacts.save_text(path, formats.html(render(templates, name.replace(".html", ".md"), ctx)))
+        if name == "cited.csv":
+            continue
+        if name.endswith(".html"):  # the report's front page: the Markdown's HTML, carrying its figures
+            markdown = render(templates, name.replace(".html", ".md"), ctx)
+            images = {link: printing.data_uri(p) for link, p in printing.figure_sources(figure_paths).items()
+                      if link in markdown}
+            artefacts.save_text(path, formats.html(markdown, images))
         else:
             artefacts.save_text(path, render(templates, name, ctx))
-
-
-# --- the cost of a command (`pqrep timed`) --------------------------------
-
-COMMAND_COLUMNS = ("command", "wall_seconds", "cpu_seconds", "max_rss_mb", "results_mb", "exit")
-
-
-def cost_context(benchmarks: Path) -> dict:
-    """The commands' measured cost (command_<name>.tsv) and the jobs' own
-    (Snakemake's benchmark: files, summed per rule)."""
-    benchmarks = Path(benchmarks)
-    commands = [pd.read_csv(p, sep="\t").iloc[0].to_dict() for p in sorted(benchmarks.glob("command_*.tsv"))]
-    jobs = []
-    for p in sorted(benchmarks.rglob("*.tsv")):
-        if p.name.startswith("command_"):
-            continue
-        b = pd.read_csv(p, sep="\t")
-        rule = p.relative_to(benchmarks).parts[0] if len(p.relative_to(benchmarks).parts) > 1 else p.stem
-        jobs.append({"rule": rule, "s": float(b["s"].iloc[0]),
-                     "max_rss": float(b["max_rss"].iloc[0]) if "max_rss" in b else math.nan})
-    rules = {}
-    for j in jobs:
-        r = rules.setdefault(j["rule"], {"rule": j["rule"], "jobs": 0, "s": 0.0, "max_rss": 0.0})
-        r["jobs"] += 1
-        r["s"] += j["s"]
-        if not math.isnan(j["max_rss"]):
-            r["max_rss"] = max(r["max_rss"], j["max_rss"])
-    return {"commands": commands, "rules": sorted(rules.values(), key=lambda r: -r["s"])}
-
-
-def save_command_cost(path: Path, row: dict) -> None:
-    artefacts.save_text(path, "\t".join(COMMAND_COLUMNS) + "\n" + "\t".join(str(row[c]) for c in COMMAND_COLUMNS)
-                        + "\n")
+    if "cited.csv" in out:  # after every template has read its rows
+        artefacts.save_csv(out["cited.csv"], ctx["summary"].cited())

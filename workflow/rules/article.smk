@@ -7,6 +7,8 @@ from pqrep.workflow.stages.jobs import run_stage
 
 R = PLAN.rules["article"]
 TEMPLATES = BASE / "workflow" / "templates"
+TEMPLATE_DIR = str(TEMPLATES)
+write_article = R.call  # a short run: block (Snakemake lints a long one)
 
 
 rule article:
@@ -25,5 +27,27 @@ rule article:
     benchmark:
         R.benchmark
     run:
-        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, list(input.tables),
-                  params.cfg, str(TEMPLATES), output)
+        run_stage(rule, input, output, params, wildcards, log, write_article, list(input.tables), list(input.figures),
+                  params.cfg, TEMPLATE_DIR, output)
+
+
+R = PLAN.rules["article_pdf"]
+
+
+rule article_pdf:
+    # results/article.pdf: the article printed by headless Chromium (pqrep.printing)
+    localrule: True
+    input:
+        markdown=rules.article.output.article,
+        figures=R.inputs["figures"],
+    output:
+        **record_outputs(R),
+    params:
+        code=R.code,
+    log:
+        R.log,
+    benchmark:
+        R.benchmark
+    run:
+        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.markdown,
+                  list(input.figures), output)

@@ -256,11 +256,18 @@ def of(plan: object) -> dict[str, Record]:
                           {"csv": tables("claims_seeds.csv"), "md": tables("claims_seeds.md")},
                           {"summary": summary, "claims": tables("claims.csv")}, anchor="csv"))
     # the written replication (workflow/rules/article.smk), from the tables it reads
-    out.append(Record("article", "article.article",
-                      {"article": layout.doc_path("article.md"), "html": layout.doc_path("article.html"),
-                       "replication": layout.doc_path("replication.md"), "readme": layout.doc_path("readme.md")},
-                      {"tables": plan.written_tables()}, anchor="article",
-                      shown={"html": _shown("article.rst", "Article", {"shows": "the replication written out"})}))
+    # ... and the figures it shows: every PNG figure the rules above draw
+    drawn = sorted({p for r in out for v in r.outputs.values() for p in ([v] if isinstance(v, str) else v)
+                    if p.endswith(".png") and p.startswith(layout.FIGURES) and "{" not in p})
+    article = Record("article", "article.article",
+                     {"article": layout.doc_path("article.md"), "html": layout.doc_path("article.html"),
+                      "replication": layout.doc_path("replication.md"), "readme": layout.doc_path("readme.md"),
+                      "readme_figures": layout.doc_path("readme_figures.md"),
+                      "cited": layout.table_path("summary_cited.csv")},
+                     {"tables": plan.written_tables(), "figures": drawn}, anchor="article",
+                     shown={"html": _shown("article.rst", "Article", {"shows": "the replication written out"})})
+    out += [article, Record("article_pdf", "article.article_pdf", {"pdf": layout.ARTICLE_PDF},
+                            {"markdown": article.outputs["article"], "figures": drawn}, anchor="pdf")]
     made = [r for r in out if r.anchor]
     manifest = Record("manifest", "manifest.manifest", {"manifest": layout.MANIFEST},
                       {"prov": [layout.provenance_path(p) for r in made for p in r.anchored()],
