@@ -277,6 +277,8 @@ def test_limits_that_are_met_exactly_pass():
     ({"gamma": 2}, "gamma: 2 is greater than or equal to the maximum of 1"),
     ({"task.d_bin": 3}, "task.d_bin = 3 must divide 500 into whole bins"),
     ({"task.slipp": 0.1}, "task.slipp: unknown key"),
+    ({"learners.q.alpha": 0.1},
+     "unknown parameter 'learners.q.alpha' (q is a learner of the family qlambda: set learners.qlambda.alpha)"),
     ({"task.failure": "stay", "task.dynamics": "continuous"},
      "task.failure: stay applies to the discrete dynamics only, not to dynamics: continuous"),
     ({"task.failure": "wait"}, "task.failure: 'wait' is not one of ['end', 'stay']"),
@@ -326,3 +328,12 @@ def test_variants_are_the_paper_s_and_each_family_s_with_their_overrides():
 ])
 def test_a_variant_or_family_name_that_is_no_safe_path_or_is_taken_is_refused(ablations, message):
     assert problem({"ablations": ablations}) == message
+
+
+def test_a_learner_s_parameters_set_under_its_algo_name_point_to_its_family():
+    """learners.q is refused with the block q's parameters live in."""
+    from pqrep.workflow import config
+    with pytest.raises(config.ConfigError) as e:
+        config.load([config.DEFAULT_FILE], {"learners": {"q": {"alpha": 0.3}}})
+    assert str(e.value).startswith(
+        "learners.q: unknown key (q is a learner of the family qlambda: set learners.qlambda.*)")

@@ -201,10 +201,14 @@ def test_nothing_points_outside_the_repository():
 
 
 def test_the_readme_is_a_guide_not_a_notebook():
-    """A guide of at most 220 hand-written lines, and findings of at most 60."""
+    """A guide of at most 220 hand-written lines, and findings of at most 60
+    (its table of figures, written by the workflow too, counts in neither)."""
+    from pqrep.docs import FIGURES_END, FIGURES_START
     text = (ROOT / "README.md").read_text()
     head, rest = text.split(START, 1)
     findings, tail = rest.split(END, 1)
+    before, table = tail.split(FIGURES_START, 1)
+    tail = before + table.split(FIGURES_END, 1)[1]
     assert len((head + tail).splitlines()) <= 220 and len(findings.splitlines()) <= 60
     assert not re.search(r"issue [0-9]+|last round|this round|previous commit|it was [0-9]", text, re.I)
 

@@ -78,15 +78,17 @@ def refuse_partial(manifest: dict) -> None:
             f"(the last command was narrower than `make all`): run `make all`, then `make docs`")
 
 
+# what the results are made from: a commit that changes only tests or docs leaves them as they were
+SOURCES = ["Snakefile", "pyproject.toml", "src", "workflow", "config", "profiles"]
+
+
 def source_revision(repo: Path, revision: str | None) -> str:
-    """The last commit at or before `revision` that changed anything but the
-    copies `make docs` writes: committing the copies does not change it."""
+    """The last commit at or before `revision` that changed what the results
+    are made from (SOURCES): committing the copies `make docs` writes, a test
+    or a hand-written page does not change it."""
     if not revision:
         return "unknown"
-    p = subprocess.run(["git", "-C", str(repo), "log", "-1", "--format=%H", revision, "--", ".",
-                        ":(exclude)docs/results", ":(exclude)docs/figures", ":(exclude)docs/article.md",
-                        ":(exclude)docs/replication.md", ":(exclude)docs/cost.md", ":(exclude)docs/article.pdf",
-                        ":(exclude)README.md"],
+    p = subprocess.run(["git", "-C", str(repo), "log", "-1", "--format=%H", revision, "--", *SOURCES],
                        capture_output=True, text=True)
     return p.stdout.strip() or revision
 

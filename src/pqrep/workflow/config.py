@@ -220,6 +220,18 @@ def _check_maps(cfg):
             raise ConfigError(f"maps.{regime}_episode: {m[f'{regime}_episode']} is not a checkpoint")
 
 
+def _family_hint(keys: list[str]) -> str:
+    """learners.q.alpha: q's parameters are its family's, learners.qlambda."""
+    if len(keys) > 2 and keys[0] == "learners":
+        try:
+            fam = family(keys[1])
+        except KeyError:
+            return ""
+        if fam != keys[1]:
+            return f" ({keys[1]} is a learner of the family {fam}: set learners.{fam}.{'.'.join(keys[2:])})"
+    return ""
+
+
 def _override(base, dotted, value, where):
     keys = dotted.split(".")
     if keys[0] not in VARIANT_KEYS:
@@ -228,7 +240,7 @@ def _override(base, dotted, value, where):
     node = base
     for k in keys[:-1]:
         if not isinstance(node.get(k), dict):
-            raise ConfigError(f"{where}: unknown parameter {dotted!r}")
+            raise ConfigError(f"{where}: unknown parameter {dotted!r}{_family_hint(keys)}")
         node = node[k]
     if keys[-1] not in node and keys[:-1] != ["task"]:  # a task's own: the schema checks them
         raise ConfigError(f"{where}: unknown parameter {dotted!r}")

@@ -80,7 +80,12 @@ def _message(error):
     where = _dotted(error.absolute_path)
     if error.validator == "additionalProperties":
         extra = sorted(set(error.instance) - set(error.schema.get("properties", {})))
-        return f"{_dotted([*error.absolute_path, extra[0]])}: unknown key"
+        key = _dotted([*error.absolute_path, extra[0]])
+        algos = registry.algos()
+        if list(error.absolute_path) == ["learners"] and extra[0] in algos:  # learners.q: q is qlambda's
+            fam = algos[extra[0]][0]
+            return f"{key}: unknown key ({extra[0]} is a learner of the family {fam}: set learners.{fam}.*)"
+        return f"{key}: unknown key"
     return f"{where}: {error.message}"
 
 
