@@ -14,7 +14,7 @@ import pandas as pd
 import yaml
 import pytest
 
-from pqrep import artefacts, writeup
+from pqrep import artefacts, references, writeup
 from pqrep.docs import END, SHIPPED, START, make_docs, stamp, write_readme
 
 from test_readings import TINY, searched  # noqa: F401  (the tiny search's tree)
@@ -68,7 +68,7 @@ def allowed_numbers(tree, cfg) -> set[str]:
         for column in frame.columns:
             for v in frame[column].dropna().unique():
                 out |= shown(v.item() if hasattr(v, "item") else v)
-    for _, text in writeup.REFERENCES:
+    for _, text in references.REFERENCES:
         out |= shown(text)
     for value in writeup.TASK.values():  # the task as the paper states it, from the code that builds it
         out |= values(value) if isinstance(value, tuple) else shown(value)
@@ -286,3 +286,17 @@ def test_the_article_names_the_revision_of_the_code_that_made_its_tree(tmp_path)
     assert re.fullmatch(r"in this repository, revision `[0-9a-f]{12}`\. Two commands", named)
     assert with_revision(text, {"git": {"revision": None}}, ROOT) == "in this repository. Two commands"
     assert "uncommitted" in with_revision(text, {"git": {"revision": head, "dirty": True}}, ROOT)
+
+
+def test_the_task_wins_count_the_standard_tasks_and_name_the_robot_apart():
+    """Claims 12 and 13 count the standard tasks only; the paper's robot,
+    which their rule reports beside, is named apart."""
+    frame = pd.DataFrame({"task": ["robot (paper)", "robot (paper)", "taxi", "cliffwalking"],
+                          "regime": ["directed", "self", "directed", "directed"],
+                          "per_episode": [True, False, True, False], "per_backup": [True, False, False, False],
+                          "best_by_episode": ["dyna_q"] * 4, "best_episode": [10.0] * 4, "pq_episode": [20.0] * 4,
+                          "best_by_backups": ["q"] * 4, "best_backups": [5.0] * 4, "pq_backups": [9.0] * 4})
+    wins = writeup.task_wins(frame)
+    assert (wins[12]["wins"], wins[12]["cases"], wins[12]["won"], wins[12]["robot_won"]) == (
+        1, 2, ["taxi directed"], ["directed"])
+    assert (wins[13]["wins"], wins[13]["cases"], wins[13]["won"], wins[13]["robot_won"]) == (0, 2, [], ["directed"])

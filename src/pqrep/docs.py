@@ -42,7 +42,7 @@ START, END = "<!-- findings: written by `make all`, copied by `make docs` -->", 
 FIGURES_START, FIGURES_END = "<!-- figures: written by `make all`, copied by `make docs` -->", "<!-- end of figures -->"
 # the article's cost section, between these lines, becomes the measured cost (results/benchmarks/cost_inline.md)
 COST_START, COST_END = "<!-- cost: make docs writes the measured cost here -->", "<!-- end of cost -->"
-ARTICLE_FIGURE = re.compile(r"!\[[^\]]*\]\(figures/([^)]+)\)")
+ARTICLE_FIGURE = re.compile(r"\]\(figures/([^)]+\.png)\)")  # shown, or linked
 SHIPPED = ["config/config.yaml", "config/studies/beyond.yaml", "config/studies/readings.yaml",
            "config/studies/statements.yaml", "config/studies/tasks.yaml"]  # what `make all` runs
 

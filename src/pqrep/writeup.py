@@ -12,11 +12,12 @@ from pathlib import Path
 import jinja2
 import pandas as pd
 
-from pqrep import artefacts, formats, printing
+from pqrep import artefacts, formats, printing, references
 from pqrep.tasks import task as robot
 from pqrep.judge import tasks as task_judge
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
 from pqrep.layout import PAPER
+from pqrep.provenance import TIMING_FIGURES
 from pqrep.measure.metrics import SEMI_OPTIMAL
 
 RENDERED = {"article.md": "docs/article.md", "replication.md": "docs/replication.md",
@@ -31,39 +32,6 @@ ASSUMPTIONS = {
     3: "State transitions and action rewarding policies are fixed, although the robot does not know them "
        "in advance.",
 }
-
-# the works the article cites: the paper, the baselines' sources, the methods of the reading search
-REFERENCES = [
-    ("zhu", "W. Zhu and S. E. Levinson. PQ-Learning: An Efficient Robot Learning Method for Intelligent "
-            "Behavior Acquisition. Beckman Institute, University of Illinois at Urbana-Champaign, 2001."),
-    ("watkins", "C. J. C. H. Watkins. Learning from Delayed Rewards. PhD thesis, University of "
-                "Cambridge, 1989."),
-    ("watkinsdayan", "C. J. C. H. Watkins and P. Dayan. Q-learning. Machine Learning 8, 279-292, 1992."),
-    ("peng", "J. Peng and R. J. Williams. Incremental multi-step Q-learning. Machine Learning 22, 283-290, 1996."),
-    ("lin", "L.-J. Lin. Self-improving reactive agents based on reinforcement learning, planning and "
-            "teaching. Machine Learning 8, 293-321, 1992."),
-    ("gordon", "G. J. Gordon. Stable function approximation in dynamic programming. Proceedings of the "
-               "Twelfth International Conference on Machine Learning, 261-268, 1995."),
-    ("boyan", "J. A. Boyan and A. W. Moore. Generalization in reinforcement learning: safely approximating "
-              "the value function. Advances in Neural Information Processing Systems 7, 369-376, 1995."),
-    ("sutton", "R. S. Sutton and A. G. Barto. Reinforcement Learning: An Introduction. MIT Press, "
-               "1998; second edition 2018."),
-    ("dyna", "R. S. Sutton. Integrated architectures for learning, planning, and reacting based on "
-             "approximating dynamic programming. Proceedings of the Seventh International Conference on "
-             "Machine Learning, 216-224, 1990."),
-    ("moore", "A. W. Moore and C. G. Atkeson. Prioritized sweeping: reinforcement learning with less "
-              "data and less time. Machine Learning 13, 103-130, 1993."),
-    ("boba", "Y. Liu, A. Kale, T. Althoff and J. Heer. Boba: Authoring and Visualizing Multiverse "
-             "Analyses. IEEE Transactions on Visualization and Computer Graphics 27(2), 1753-1763, 2020."),
-    ("multiverse", "A. Sarma, A. Kale, M. Moon, N. Taback, F. Chevalier, J. Hullman and M. Kay. "
-                   "multiverse: Multiplexing Alternative Data Analyses in R Notebooks. Proceedings of "
-                   "the ACM CHI Conference on Human Factors in Computing Systems, 2023."),
-    ("speccurve", "U. Simonsohn, J. P. Simmons and L. D. Nelson. Specification curve analysis. Nature "
-                  "Human Behaviour 4, 1208-1214, 2020."),
-    ("gymnasium", "M. Towers et al. Gymnasium: A Standard Interface for Reinforcement Learning "
-                  "Environments. arXiv:2407.17032, 2024."),
-    ("snakemake", "F. Mölder et al. Sustainable data analysis with Snakemake. F1000Research 10:33, 2021."),
-]
 
 # the robot's task as the paper states it (section 3.1), from the code that builds it
 TASK = {"d_max": robot.D_MAX, "theta_max": robot.THETA_MAX, "forward": robot.FORWARD_CM[:2], "turn": robot.TURN_DEG,
@@ -121,15 +89,20 @@ def readings(frame: pd.DataFrame | None) -> dict[int, dict]:
 
 def task_wins(frame: pd.DataFrame | None) -> dict[int, dict]:
     """Claims 12 (per episode) and 13 (per backup): how many of the (task,
-    regime) cases PQ wins, and the best learner of each case."""
+    regime) cases of the standard tasks PQ wins (the paper's robot, which
+    the rule reports beside and does not count, apart), and the best learner
+    of each case."""
     if frame is None or frame.empty:
         return {}
     out = {}
+    robot = frame.task == task_judge.ROBOT
+    standard = frame[~robot]
     for cid, won, best, at, pq_at in ((12, "per_episode", "best_by_episode", "best_episode", "pq_episode"),
                                       (13, "per_backup", "best_by_backups", "best_backups", "pq_backups")):
-        wins = frame[won].astype(bool)
-        out[cid] = {"wins": int(wins.sum()), "cases": len(frame),
-                    "won": [f"{r.task} {r.regime}" for r in frame[wins].itertuples()],
+        wins = standard[won].astype(bool)
+        out[cid] = {"wins": int(wins.sum()), "cases": len(standard),
+                    "won": [f"{r.task} {r.regime}" for r in standard[wins].itertuples()],
+                    "robot_won": [r.regime for r in frame[robot & frame[won].astype(bool)].itertuples()],
                     "best": [{"task": r.task, "regime": r.regime, "best": getattr(r, best),
                               "at": getattr(r, at), "pq": getattr(r, pq_at)} for r in frame.itertuples()]}
     return out
@@ -249,14 +222,15 @@ class Readings:
     def __bool__(self):
         return self.table is not None
 
-    def lower_than_default(self, cid: int) -> float | None:
-        """The share of the claim's readings whose statistic is below the
-        default reading's (for claims 3 and 5: a lower value error)."""
+    def lower_than_default(self, cid: int) -> tuple[int, int] | None:
+        """How many of the claim's readings have a statistic below the default
+        reading's (for claims 3 and 5: a lower value error), of how many."""
         rows = self.table[self.table.claim == cid]
         default = rows[rows["default"].astype(bool)].statistic
         if default.empty or rows.statistic.isna().all():
             return None
-        return float((rows.statistic.dropna() < default.iloc[0]).mean())
+        x = rows.statistic.dropna()
+        return int((x < default.iloc[0]).sum()), len(x)
 
     def range(self, cid: int) -> tuple[float, float]:
         """The smallest and largest statistic of the claim over its readings."""
@@ -318,10 +292,11 @@ def context(tables: dict[str, pd.DataFrame], cfg: dict, figure_paths: list[str] 
         "deviations": deviations(tables.get("readings_shares"), decisions, search.get("stated", {})),
         "rule": rule_thresholds(),
         "assumptions": ASSUMPTIONS,
-        "references": REFERENCES,
+        "references": references.REFERENCES,
         "figures": {printing.flat(p).removesuffix(".png") for p in figure_paths},
         "stated": search.get("stated", {}),
         "task": TASK,
+        "timing_figures": TIMING_FIGURES,
         "seeds": len(cfg["run"]["seeds"]),
         "semi_optimal": SEMI_OPTIMAL,
         "HOLDS": HOLDS, "PARTLY": PARTLY, "FAILS": FAILS, "UNMEASURED": UNMEASURED,
