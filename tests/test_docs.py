@@ -300,3 +300,11 @@ def test_the_task_wins_count_the_standard_tasks_and_name_the_robot_apart():
     assert (wins[12]["wins"], wins[12]["cases"], wins[12]["won"], wins[12]["robot_won"]) == (
         1, 2, ["taxi directed"], ["directed"])
     assert (wins[13]["wins"], wins[13]["cases"], wins[13]["won"], wins[13]["robot_won"]) == (0, 2, [], ["directed"])
+
+
+def test_the_docs_copy_shows_the_figures_drawn_against_cpu_seconds():
+    """The workflow's article links them (its bytes repeat); docs/article.md
+    and its PDF show them."""
+    from pqrep.docs import with_cpu_figures
+    text = f"a\n\n{writeup.CPU_FIGURE} [Claim 8: cost.](figures/compute_baselines.png)\n\n![b](figures/fig4.png)\n"
+    assert with_cpu_figures(text) == "a\n\n![Claim 8: cost.](figures/compute_baselines.png)\n\n![b](figures/fig4.png)\n"

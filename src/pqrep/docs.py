@@ -116,6 +116,13 @@ def with_revision(article: str, manifest: dict, repo: Path) -> str:
     return article.replace(REVISION, f", revision `{rev[:12]}`{dirty}" if rev != "unknown" else "")
 
 
+def with_cpu_figures(article: str) -> str:
+    """The figures drawn against CPU seconds, which the workflow's article
+    links (its bytes repeat), shown in the docs' copy."""
+    from pqrep.writeup import CPU_FIGURE
+    return re.sub(re.escape(CPU_FIGURE) + r" (\[[^\]]*\]\(figures/[^)]+\))", r"!\1", article)
+
+
 def with_cost(article: str, cost: str) -> str:
     """The article with the measured cost in its cost section."""
     if article.count(COST_START) != 1 or article.count(COST_END) != 1:
@@ -170,7 +177,7 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     cost_inline = root / layout.BENCHMARKS / "cost_inline.md"
     if cost_inline.is_file():
         article = with_cost(article, cost_inline.read_text())
-    artefacts.save_text(docs / "article.md", with_revision(article, manifest, repo))
+    artefacts.save_text(docs / "article.md", with_cpu_figures(with_revision(article, manifest, repo)))
     from pqrep import printing
     pdf = docs / "article.pdf"
     printing.pdf(docs / "article.md", {f"figures/{flat}": str(docs / "figures" / flat)

@@ -38,6 +38,10 @@ TASK = {"d_max": robot.D_MAX, "theta_max": robot.THETA_MAX, "forward": robot.FOR
         "success_d": robot.SUCCESS_D, "success_theta": robot.SUCCESS_THETA, "reward": robot.REWARD_SUCCESS,
         "ground": robot.GROUND, "actions": robot.ACTIONS}
 
+# how the workflow's article names a figure drawn against CPU seconds (varying from run to
+# run, so not in its byte-stable HTML and PDF); `make docs` shows it in docs/article.md
+CPU_FIGURE = "*A figure drawn against CPU seconds, linked rather than shown (CPU time varies from run to run):*"
+
 PAPER_CLAIMS = range(1, 7)
 STATEMENT_CLAIMS = range(14, 20)  # the paper's other statements (judge.statements)
 
@@ -296,7 +300,7 @@ def context(tables: dict[str, pd.DataFrame], cfg: dict, figure_paths: list[str] 
         "figures": {printing.flat(p).removesuffix(".png") for p in figure_paths},
         "stated": search.get("stated", {}),
         "task": TASK,
-        "timing_figures": TIMING_FIGURES,
+        "timing_figures": TIMING_FIGURES, "cpu_figure": CPU_FIGURE,
         "seeds": len(cfg["run"]["seeds"]),
         "semi_optimal": SEMI_OPTIMAL,
         "HOLDS": HOLDS, "PARTLY": PARTLY, "FAILS": FAILS, "UNMEASURED": UNMEASURED,
