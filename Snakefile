@@ -24,12 +24,13 @@ BASE = Path(workflow.basedir)
 sys.path.insert(0, str(BASE / "src"))
 os.environ.setdefault("NUMBA_CACHE_DIR", str(BASE / ".numba_cache"))
 os.environ.setdefault("SOURCE_DATE_EPOCH", "0")  # byte-stable figures
-# jobs import pqrep from this checkout, whatever else is installed
-os.environ.update(PYTHONPATH=str(BASE / "src"))
+# jobs import pqrep from this checkout first, whatever else is installed
+os.environ.update(PYTHONPATH=os.pathsep.join(p for p in (str(BASE / "src"), os.environ.get("PYTHONPATH")) if p))
 
 from pqrep import layout  # noqa: E402
 from pqrep.errors import Error  # noqa: E402
 from pqrep.workflow import config as configuration  # noqa: E402
+from pqrep.workflow import config_files  # noqa: E402
 from pqrep.workflow import plan as planning  # noqa: E402
 
 
@@ -56,7 +57,10 @@ if workflow.is_main_process:  # a local run: its stages in as many worker proces
         workers.configure(workflow.resource_settings.cores or 1, setup=(registry.add, (registry.added_files(),)))
     except Error as e:
         sys.exit(f"pqrep: {e}")
-ABOUT = {"repo": str(BASE), "config_files": [str(Path(f).resolve()) for f in CONFIG_FILES],
+# the manifest's parameter: the config files from the checkout's root on
+# (config/...; a file outside it by its absolute path), so that moving the
+# checkout reruns nothing
+ABOUT = {"config_files": [config_files.relative_to_checkout(f, BASE) for f in CONFIG_FILES],
          "config_overrides": CONFIG_OVERRIDES, "config": PLAN.cfg}
 
 

@@ -137,3 +137,6 @@ def test_manifest_entries(done):
     assert m["versions"] == {"python": platform.python_version(), **pins}
     assert len(m["git"]["revision"]) == 40 and isinstance(m["git"]["dirty"], bool)
     assert m["config"]["run"]["seeds"] == [0, 1]
+    # the config files from the checkout's root on: moving the checkout reruns nothing
+    assert m["config_files"] == ["config/config.yaml", "config/test.yaml"]
+    assert str(ROOT) not in json.dumps({k: m[k] for k in ("config_files", "config_overrides", "artefacts")})

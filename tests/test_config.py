@@ -4,6 +4,8 @@ cannot make, the variants, and each problem's one line naming its field.
 The expected values are the schema file's defaults, config/test.yaml's and
 config/test_readings.yaml's values, and the messages as docs/design.md's
 "one line naming the field" asks them."""
+import re
+
 import pytest
 import yaml
 
@@ -337,3 +339,44 @@ def test_a_learner_s_parameters_set_under_its_algo_name_point_to_its_family():
         config.load([config.DEFAULT_FILE], {"learners": {"q": {"alpha": 0.3}}})
     assert str(e.value).startswith(
         "learners.q: unknown key (q is a learner of the family qlambda: set learners.qlambda.*)")
+
+
+def test_yaml_merge_keys_are_read_and_keys_beside_them_win(tmp_path):
+    """`<<: *name` (YAML's merge key) brings an anchored mapping's keys in;
+    a key written beside it overrides the merged one; a key written twice is
+    still refused."""
+    from pqrep.workflow.config_files import read
+    f = tmp_path / "merge.yaml"
+    f.write_text("base: &b {alpha: 0.1, beta: 0.2}\nfamily:\n  <<: *b\n  beta: 0.5\n  gamma: 0.9\n")
+    assert read(f) == {"base": {"alpha": 0.1, "beta": 0.2}, "family": {"alpha": 0.1, "beta": 0.5, "gamma": 0.9}}
+    f.write_text("base: &b {alpha: 0.1}\nfamily:\n  <<: *b\n  beta: 0.5\n  beta: 0.6\n")
+    with pytest.raises(config.ConfigError, match="line 5: the key 'beta' is given twice"):
+        read(f)
+
+
+def test_the_tasks_study_names_its_learners_once():
+    """config/studies/tasks.yaml: every task family takes its learners,
+    metrics and reference from one anchored block."""
+    from pqrep.workflow.config_files import read
+    text = (ROOT / "config" / "studies" / "tasks.yaml").read_text()
+    assert text.count("algos:") == 1 and text.count("<<: *every_learner") == 5
+    families = read(ROOT / "config" / "studies" / "tasks.yaml")["ablations"]
+    assert len(families) == 6
+    for f in families.values():
+        assert f["algos"] == ["pq", "qlambda", "q", "dyna_q", "psweep"] and f["reference"] == []
+        assert f["metrics"] == ["pct_learned", "value_error", "acc_semi", "return_gap"]
+        assert f["compute_metric"] == "return_gap"
+
+
+def test_the_schema_names_modules_that_exist():
+    """Each pqrep.<module> a description of the config schema names imports."""
+    import importlib
+    text = (ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text()
+    names = {n.rstrip(".") for n in re.findall(r"\bpqrep(?:\.\w+)+\.?", text)}
+    assert {"pqrep.tasks.standard", "pqrep.workflow.readings"} <= names
+    for name in names:  # a module, or a module's attribute (pqrep.measure.metrics.METRICS)
+        module, _, attribute = name.rpartition(".")
+        if attribute[:1].isupper():
+            assert hasattr(importlib.import_module(module), attribute), name
+        else:
+            importlib.import_module(name)  # ModuleNotFoundError names a module that moved

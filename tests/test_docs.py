@@ -133,6 +133,27 @@ def test_a_number_typed_into_a_template_is_caught(done, tmp_path):
     assert unexplained(out["article.md"].read_text(), allowed) == set()
 
 
+def test_the_article_s_parameter_is_the_config_its_templates_read(done, tmp_path):
+    """The article rule's `cfg` parameter (writeup.template_config) holds
+    every config key a template reads (cfg.<key>.<family> for ablations), and
+    the written replication from it is the one from the whole config."""
+    read = set()
+    for template in (ROOT / "workflow" / "templates").glob("*.j2"):
+        read |= set(re.findall(r"\bcfg\.(\w+)(?:\.(\w+))?", template.read_text()))
+    assert {key for key, _ in read} <= {*writeup.TEMPLATE_CONFIG, "ablations"}
+    assert {family for key, family in read if key == "ablations"} <= set(writeup.TEMPLATE_FAMILIES)
+    cfg = rendered_config(done)
+    assert set(writeup.template_config(cfg)) < set(cfg)  # not the whole config
+    from pqrep.workflow import plan
+    tables = [str(done / t) for t in plan.build(cfg).written_tables()]
+    whole = {name: tmp_path / "whole" / name for name in writeup.RENDERED}
+    part = {name: tmp_path / "part" / name for name in writeup.RENDERED}
+    writeup.write(tables, cfg, ROOT / "workflow" / "templates", whole)
+    writeup.write(tables, writeup.template_config(cfg), ROOT / "workflow" / "templates", part)
+    for name in writeup.RENDERED:
+        assert part[name].read_bytes() == whole[name].read_bytes(), name
+
+
 def test_prose_numbers_and_their_shown_forms():
     assert prose_numbers("fig4 at slip_0.1: PQ 43.9% [13.2, 74.6] of 1,152 (see [a](b.md#section-31))") == {
         "43.9", "13.2", "74.6", "1,152"}

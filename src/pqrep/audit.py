@@ -22,7 +22,7 @@ import numpy as np
 
 from pqrep import artefacts, layout
 from pqrep.provenance import fingerprint, sha256
-from pqrep.workflow import config, plan
+from pqrep.workflow import config, config_files, plan
 from pqrep.workflow.runs import Run
 
 if TYPE_CHECKING:
@@ -240,7 +240,8 @@ def run_audit(results: str | Path, config_path: str | Path | None = None, rerun:
     if config_path:
         cfg = config.load(config.workflow_files([config_path] if isinstance(config_path, (str, Path)) else config_path))
     else:  # the files and --config values the run was given, read again
-        cfg = config.load(manifest["config_files"], manifest["config_overrides"])
+        cfg = config.load([config_files.from_checkout(f) for f in manifest["config_files"]],
+                          manifest["config_overrides"])
     the_plan = plan.build(cfg)
     say(f"sha256 of {len(manifest['artefacts']):,} artefacts against the manifest")
     check_files(root, manifest, audit)

@@ -263,6 +263,20 @@ def rule_thresholds() -> dict:
             "min_learned": paper.MIN_LEARNED}
 
 
+# the config the templates read (cfg.<key>...): the article's parameter, so
+# that a change elsewhere in the config (a family it does not name) renders
+# nothing again; tests/test_writeup.py checks the templates read no other key
+TEMPLATE_CONFIG = ("gamma", "bootstrap", "learners", "maps", "regimes", "run", "task", "readings", "claims")
+TEMPLATE_FAMILIES = ("beta", "noise", "scale")  # cfg.ablations.<family> the templates name
+
+
+def template_config(cfg: dict) -> dict:
+    """The part of the validated config `cfg` the templates and context() read."""
+    families = cfg.get("ablations") or {}
+    return {**{k: cfg[k] for k in TEMPLATE_CONFIG if k in cfg},
+            "ablations": {f: families[f] for f in TEMPLATE_FAMILIES if f in families}}
+
+
 def load_tables(paths: list[str]) -> dict[str, pd.DataFrame]:
     """The tables the templates read, by file name without .csv."""
     return {Path(p).stem: artefacts.load_csv(p) for p in paths}

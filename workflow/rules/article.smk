@@ -19,7 +19,7 @@ rule article:
     output:
         **record_outputs(R),
     params:
-        cfg=PLAN.cfg,
+        cfg=writeup.template_config(PLAN.cfg),  # the keys the templates read
         code=R.code,
         templates=writeup.templates_version(TEMPLATES),  # an edited template renders again
     log:

@@ -22,7 +22,7 @@ rule manifest:
         R.benchmark
     run:
         with job(rule, input, output, params, wildcards, log):
-            manifest_stage(input.prov, input.truth, output.manifest, params.about)
+            manifest_stage(input.prov, input.truth, output.manifest, params.about, str(BASE))
 
 
 R = PLAN.rules["audit"]

@@ -10,20 +10,28 @@ import yaml
 from pqrep.errors import Error
 
 # the Snakefile's `configfile:`, which every other config file is merged over
-DEFAULT_FILE = Path(__file__).resolve().parents[3] / "config" / "config.yaml"
+CHECKOUT = Path(__file__).resolve().parents[3]  # the checkout this package is installed from
+DEFAULT_FILE = CHECKOUT / "config" / "config.yaml"
 
 
 class ConfigError(Error, ValueError):
     """One line that names the field or the file."""
 
 
+MERGE_TAG = "tag:yaml.org,2002:merge"  # `<<: *name`: a mapping's keys taken from an anchored one
+
+
 class _UniqueKeyLoader(yaml.SafeLoader):
     """yaml.SafeLoader (no tags that build objects or run code) that refuses a
-    key given twice in one mapping, which plain YAML would silently overwrite."""
+    key given twice in one mapping, which plain YAML would silently overwrite.
+    Merge keys (`<<: *name`) are YAML's own: the keys written beside one
+    override those it brings in."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen = set()
         for key_node, _ in node.value:
+            if key_node.tag == MERGE_TAG:
+                continue
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
@@ -124,3 +132,16 @@ def overrides(values: dict) -> dict:
 def workflow_files(paths: list[Path]) -> list[Path]:
     """The files a workflow given `--configfile PATHS` reads: the default, then those."""
     return [DEFAULT_FILE, *paths]
+
+
+def relative_to_checkout(path: Path | str, checkout: Path | str = CHECKOUT) -> str:
+    """A config file's path from the checkout's root on (config/studies/x.yaml),
+    or its absolute path when it lies outside the checkout; from_checkout
+    reads it back."""
+    path, checkout = Path(path).resolve(), Path(checkout).resolve()
+    return path.relative_to(checkout).as_posix() if path.is_relative_to(checkout) else str(path)
+
+
+def from_checkout(path: str, checkout: Path | str = CHECKOUT) -> Path:
+    """A config file named by relative_to_checkout, as a path."""
+    return Path(checkout) / path

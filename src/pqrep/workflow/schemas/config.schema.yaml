@@ -15,7 +15,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      name: {type: string, description: "robot (the default), frozenlake, cliffwalking, taxi or mountaincar (pqrep.gym_tasks)"}
+      name: {type: string, description: "robot (the default), frozenlake, cliffwalking, taxi or mountaincar (pqrep.tasks.standard)"}
       slippery: {type: boolean, description: "frozenlake: its is_slippery"}
       position_bin: {type: number, exclusiveMinimum: 0, description: "mountaincar: position bin; must divide 1.8"}
       velocity_bin: {type: number, exclusiveMinimum: 0, description: "mountaincar: velocity bin; must divide 0.14"}
@@ -117,7 +117,7 @@ properties:
       method: {enum: [percentile, basic, BCa], default: percentile}
       seed: {type: integer, minimum: 0, default: 0}
   readings:
-    description: "a reading search (docs/method.md, Readings): decisions with named options, each option the config paths it sets; see pqrep.readings"
+    description: "a reading search (docs/method.md, Readings): decisions with named options, each option the config paths it sets; see pqrep.workflow.readings"
     type: object
     additionalProperties: false
     required: [decisions]
