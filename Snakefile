@@ -9,9 +9,9 @@
 # them (their studies united: a family declared twice stops with one line),
 # the --config values put on top, and validated against
 # workflow/schemas/config.schema.yaml before any job starts.  The plan
-# (pqrep.workflow.plan) is built once from it; the rules take every input,
-# output, log, benchmark and parameter from the plan, each from its own
-# record (PLAN.rules, pqrep.workflow.records).
+# (pqrep.workflow.plan) is built once from it.  Each rule in workflow/rules/
+# writes its files; the plan says which jobs the config asks for and what
+# each reads (its parameters, the runs a table or figure reads).
 import os
 import sys
 from pathlib import Path
@@ -28,6 +28,7 @@ os.environ.setdefault("SOURCE_DATE_EPOCH", "0")  # byte-stable figures
 os.environ.update(PYTHONPATH=os.pathsep.join(p for p in (str(BASE / "src"), os.environ.get("PYTHONPATH")) if p))
 
 from pqrep import layout  # noqa: E402
+from pqrep.layout import PAPER  # noqa: E402
 from pqrep.errors import Error  # noqa: E402
 from pqrep.workflow import config as configuration  # noqa: E402
 from pqrep.workflow import config_files  # noqa: E402
@@ -42,7 +43,6 @@ CONFIG_FILES = [BASE / "config" / "config.yaml", *workflow.config_settings.confi
 try:
     CONFIG_OVERRIDES = configuration.overrides(workflow.config_settings.config)
     PLAN = planning.build(configuration.load(CONFIG_FILES, CONFIG_OVERRIDES))
-    PLAN.rules  # every rule's record, checked
 except configuration.ConfigError as e:
     sys.exit(f"pqrep: config error: {e}")
 except Error as e:
@@ -95,6 +95,7 @@ onstart:
 
 rule all:
     input:
-        PLAN.targets(),
+        made_files(),  # every job each .smk file names with made()
+        rules.manifest.output.manifest,
     default_target: True
     localrule: True

@@ -48,7 +48,7 @@ def test_the_study_example_plans_its_family(tmp_path):
     # two variants x two algos x the test config's regimes (self, directed) and seeds (0, 1)
     assert len(runs) == 16 and {r.algo for r in runs} == {"pq", "qlambda"}
     assert {built.variants[v]["gamma"] for v in family.variants} == {0.95, 0.99}
-    assert "results/figures/ablation_gamma.png" in built.targets()
+    assert "gamma" in built.drawn and built.ablation_spec("gamma")["family"] == "gamma"
 
 
 
@@ -60,8 +60,9 @@ def test_the_study_example_adds_only_its_own_runs_to_a_finished_tree(done, tmp_p
                        capture_output=True, text=True, timeout=300, env={**os.environ, **ENV})
     assert p.returncode == 0, (p.stdout + p.stderr)[-3000:]
     jobs = planned(p.stdout + p.stderr)
-    # its 16 runs and the ground truths of its two discounts; nothing of the test config again
-    assert jobs["learn"] == 16 and jobs["ground_truth"] == 2 and jobs["ablation_gamma"] == 1
+    # its 16 runs and the ground truths of its two discounts; no run of the test config
+    # again, but every family's figures (they all read the one summary.csv)
+    assert jobs["learn"] == 16 and jobs["ground_truth"] == 2 and jobs["ablation"] == 6
 
 
 METRIC_CHECK = """
@@ -109,7 +110,7 @@ def test_the_figure_example_draws_from_the_tables_alone(done, tmp_path):
     p = subprocess.run([*base, "-n"], capture_output=True, text=True, timeout=300, env=env)
     assert p.returncode == 0, (p.stdout + p.stderr)[-3000:]
     jobs = planned(p.stdout + p.stderr)
-    assert jobs["fig_backups"] == 1 and jobs["manifest"] == 1 and jobs["fig5"] == 1
+    assert jobs["fig_backups"] == 1 and jobs["manifest"] == 1 and jobs["curve_figure"] == 6
     assert not {"learn", "ground_truth", "aggregate", "claims"} & set(jobs)
     p = subprocess.run([*base, "--cores", "2", "results/figures/backups.png"], capture_output=True, text=True,
                        timeout=300, env=env)

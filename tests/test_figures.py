@@ -526,7 +526,7 @@ def test_the_test_tree_s_figures_draw_its_tables(done, tmp_path, monkeypatch):
         assert len(rules) == {"fig9": 1, "fig10": 1}.get(fig, 0)
         same_bytes(drawn, fig)
     for fig, (_, episode, _) in built.maps.items():
-        runs = built.map_runs(fig)
+        runs = [built.source[r].path() for r in built.map_runs(fig)]
         drawn = stage.draw_maps(built.truth_path("paper"), runs, built.map_spec(fig))
         Qs = [np.load(built.truth_path("paper"))["Q"]]
         for path in runs:

@@ -9,7 +9,7 @@ import subprocess
 import pytest
 
 from pqrep import layout
-from pqrep.workflow import code_versions, config, plan, records
+from pqrep.workflow import code_versions, config, plan
 from pqrep.workflow.runs import Run
 
 from workflow_helpers import ENV, ROOT, SNAKEMAKE, TEST_CONFIG
@@ -50,14 +50,13 @@ def test_families_and_their_figures(test_plan):
     # figure 6 reads the paper's seed-0 snapshots at the maps' episodes
     assert test_plan.maps == {"fig6a": ("self", 80, "Figure 6(a). Self-learning"),
                               "fig6b": ("directed", 20, "Figure 6(b). Teacher-directed learning")}
-    assert test_plan.map_runs("fig6b") == ["results/runs/paper/directed/qlambda/seed0.npz",
-                                           "results/runs/paper/directed/pq/seed0.npz"]
+    assert test_plan.map_runs("fig6b") == [Run("paper", "directed", "qlambda", 0), Run("paper", "directed", "pq", 0)]
+    # ... as the learn jobs' wildcards, zipped (expand(rules.learn.output.run, zip, ...))
+    assert test_plan.computing(test_plan.map_runs("fig6b")) == {
+        "variant": ["paper", "paper"], "regime": ["directed", "directed"], "algo": ["qlambda", "pq"], "seed": [0, 0]}
 
 
-def test_targets_and_claims(test_plan):
-    targets = test_plan.targets()
-    assert targets[-1] == "results/manifest.json" and len(targets) == len(set(targets))
-    assert "results/figures/scale_scale.png" in targets and "results/tables/readings.csv" not in targets
+def test_claims_and_their_families(test_plan):
     assert test_plan.claims[9] == {"variant": "slip_0.1", "family": "noise"}
     assert test_plan.claims[11]["family"] == "scale"
 
@@ -87,17 +86,16 @@ def names(modules):
 
 
 def test_a_stage_s_closure_is_what_it_imports(test_plan):
-    rules = test_plan.rules
-    figures = names((rules["fig4"].module,))
+    figures = names(("pqrep.workflow.stages.figures",))
     assert "plots/curves.py" in figures and "measure/aggregate.py" in figures
     # the learners' labels and colours come from the registry, never a kernel file
     assert "learners/registry.py" in figures
     assert not any(f.startswith("judge/") or f in ("learners/pq.py", "learners/common.py") for f in figures)
-    learn = names((rules["learn"].module, "pqrep.learners.pq"))
+    learn = names((plan.LEARN_STAGE, "pqrep.learners.pq"))
     assert {"learners/pq.py", "learners/common.py", "tasks/task.py", "measure/metrics.py"} <= learn
     assert not any(f.startswith(("plots/", "judge/")) or f == "learners/qlambda.py" for f in learn)
-    assert "judge/claims.py" in names((rules["claims"].module,))
-    assert "judge/claims.py" not in names((f"{records.STAGES}.readings",))  # it judges by judge/paper
+    assert "judge/claims.py" in names(("pqrep.workflow.stages.claims",))
+    assert "judge/claims.py" not in names(("pqrep.workflow.stages.readings",))  # it judges by judge/paper
 
 
 def test_imports_inside_functions_count(tmp_path):
@@ -129,23 +127,22 @@ def planned_after_edit(done, tmp_path, edited):
     if edited:
         with open(repo / "src" / "pqrep" / edited, "a") as f:
             f.write("\n_EDITED = True  # a statement that changes no result\n")
+    # the copy's own test config: config files are named from the checkout's root on
     p = subprocess.run([SNAKEMAKE, "-s", str(repo / "Snakefile"), "--directory", str(done), "-n",
-                        "--configfile", str(TEST_CONFIG)], capture_output=True, text=True, timeout=300,
-                       env={**os.environ, **ENV})
+                        "--configfile", str(repo / "config" / "test.yaml")], capture_output=True, text=True,
+                       timeout=300, env={**os.environ, **ENV})
     out = p.stdout + p.stderr
     assert p.returncode == 0, out[-3000:]
     return {m[0]: int(m[1]) for m in re.findall(r"^(\w+)\s+(\d+)$", out, re.M) if m[0] != "total"}
 
 
 @pytest.mark.parametrize("edited, expected", [
-    # the copy's own path is in the manifest's params: the manifest alone replans
-    (None, {"manifest", "all"}),
+    # no edit: nothing (no job's parameter names the checkout's path)
+    (None, set()),
     # a plotting module: the figure jobs and what collects them (the scale
     # figure's job writes its table too, which the article reads)
-    ("plots/style.py", {"manifest", "all", "article", "article_pdf", "fig4", "fig5", "fig6a", "fig6b", "fig7", "fig8", "fig9", "fig10",
-                        "ablation_beta", "ablation_baselines", "ablation_noise", "ablation_continuous",
-                        "ablation_scale", "sweep_beta", "sweep_noise", "sweep_continuous", "scale_scale",
-                        "diagnosis"}),
+    ("plots/style.py", {"manifest", "all", "article", "article_pdf", "curve_figure", "map_figure", "ablation",
+                        "sweep", "scale", "diagnosis"}),
     # the claims table's module: the claims, and the article that reads them (and its PDF)
     ("judge/claims.py", {"manifest", "all", "claims", "article", "article_pdf"}),
 ])
@@ -164,87 +161,66 @@ def test_a_task_edit_replans_everything(done, tmp_path):
     assert planned["ground_truth"] == 4 and planned["learn"] == 26
 
 
-# --- one record per rule ----------------------------------------------------
+# --- the rules and their files ------------------------------------------------
 
-def test_targets_and_artefacts_are_the_records(test_plan):
-    rules = test_plan.rules
-    # 8 figures x (png, pdf); 5 drawn families x (png, pdf, table, compute png, compute pdf);
-    # 3 sweeps x 2; 1 scale x (png, pdf, table); metrics and summary; claims csv, md, html, landing;
-    # the diagnosis's png, pdf and four tables; the article's md, html,
-    # replication.md, readme.md, readme_figures.md and the summary rows they cite;
-    # the article's PDF; the manifest
-    assert len(test_plan.targets()) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 4 + 6 + 6 + 1 + 1
-    assert set(test_plan.targets()) == {p for r in rules.values() if r.target for p in r.outputs.values()}
-    # a provenance record per computed run, the tables over runs, each figure rule, the claims,
-    # the diagnosis, the article, its PDF
-    assert len(test_plan.artefacts()) == 26 + 1 + 8 + 5 + 3 + 1 + 1 + 1 + 1 + 1
-    assert rules["manifest"].inputs["prov"] == [layout.provenance_path(p) for p in test_plan.artefacts()]
-    assert rules["ablation_beta"].prov == "results/provenance/figures/ablation_beta.png.json"
-    assert rules["learn"].prov == "results/provenance/runs/{variant}/{regime}/{algo}/seed{seed}.npz.json"
-    # the stage is named once, in the record: its module gives the code version
-    assert rules["fig4"].module == "pqrep.workflow.stages.figures"
-    assert rules["fig4"].code == code_versions.version("pqrep.workflow.stages.figures")
+def rule_blocks():
+    """rule name -> its text, for every rule of workflow/rules/."""
+    smk = "".join(p.read_text() for p in sorted((ROOT / "workflow" / "rules").glob("*.smk")))
+    parts = re.split(r"^\s*rule (\w+):$", smk, flags=re.M)
+    return dict(zip(parts[1::2], parts[2::2]))
 
 
-def test_every_computing_rule_has_a_benchmark_file(test_plan):
-    rules = test_plan.rules
-    assert rules["learn"].benchmark == "results/benchmarks/learn/{variant}/{regime}/{algo}/seed{seed}.tsv"
-    assert rules["claims"].benchmark == "results/benchmarks/claims/claims.tsv"
-    assert rules["learn"].log == "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log"
-    assert rules["fig4"].log == "logs/figures/fig4.log"
-    # never an artefact: no record names one, so neither the manifest nor the audit reads them
-    assert not any(p.startswith(layout.BENCHMARKS) for r in rules.values() for p in r.files())
+def test_every_rule_shows_its_files():
+    """Each rule writes its outputs, log and benchmark as literal paths; every
+    one that computes has a benchmark under results/benchmarks/<rule>/
+    (ground_truth, cached between workflows, cannot); no rule is generated."""
+    blocks = rule_blocks()
+    assert {"ground_truth", "learn", "aggregate", "curve_figure", "map_figure", "ablation", "sweep", "scale",
+            "claims", "diagnosis", "article", "article_pdf", "manifest", "audit"} <= set(blocks)
     smk = "".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
-    declared = re.findall(r"^\s*rule(?: (\w+))?:$", smk, re.M)
-    benchmarks = re.findall(r"^\s*benchmark:\n\s*R\.benchmark$", smk, re.M)
-    # every rule file's rule declares its record's; ground_truth, cached between workflows, cannot
-    assert {"ground_truth", "explorer", "article", "learn"} <= set(declared)
-    assert len(benchmarks) == len(declared) - 1
+    assert not re.search(r"^\s*rule:$", smk, re.M) and "name:" not in smk  # no rule made in a loop
+    for name, text in blocks.items():
+        assert re.search(r'^\s*output:\n(\s*#.*\n)*\s*\w+=[^"\n]*"(results|logs)/', text, re.M), name
+        benchmark = re.search(r'^\s*benchmark:\n\s*"([^"]+)"', text, re.M)
+        if name == "ground_truth":
+            assert benchmark is None
+        else:
+            assert benchmark and benchmark.group(1).startswith(f"{layout.BENCHMARKS}/{name}/"), name
+        assert re.search(r'^\s*log:\n\s*"logs/', text, re.M), name
 
 
-def record(stage, **outputs):
-    return records.Record("ablation_x", stage, outputs)
+def test_each_provenance_record_is_named_after_an_output_of_its_rule():
+    """The manifest reads a job's record at layout.provenance_path of its first output."""
+    for name, text in rule_blocks().items():
+        prov = re.search(r'prov="([^"]+)"', text)
+        if prov is None:
+            assert name in ("ground_truth", "manifest", "audit"), name  # a truth carries its parameters
+            continue
+        outputs = re.findall(r'"((?:results)/[^"]+)"', text.split("output:", 1)[1].split("prov=", 1)[0])
+        outputs = [o.replace("{f}", "fig5") for o in outputs]  # best_reading's first figure: BEST_SHOWN[0]
+        assert prov.group(1) in {layout.provenance_path(o) for o in outputs}, name
 
 
-def test_a_stage_writing_an_undeclared_output_is_refused():
-    outputs = {"png": "a.png", "pdf": "a.pdf", "table": "a.csv", "compute_png": "b.png"}
-    with pytest.raises(records.PlanError) as e:
-        records.check({"ablation_x": record("figures.ablation", **outputs)})
-    assert str(e.value) == ("rule ablation_x: its stage figures.ablation writes out.compute_pdf, which the rule "
-                            "does not declare (its outputs: png, pdf, table, compute_png)")
-    with pytest.raises(records.PlanError, match="rule ablation_x: its stage figures.ablate: no function ablate"):
-        records.check({"ablation_x": record("figures.ablate", **outputs)})
-    with pytest.raises(records.PlanError, match="its provenance anchor 'png' is none of its outputs"):
-        records.check({"ablation_x": record("figures.sweep", figure="a.png")})
-    records.check({"ablation_x": record("figures.ablation", **outputs, compute_pdf="b.pdf")})
-
-
-def test_two_rules_declaring_one_path_are_refused():
-    a = records.Record("a", "figures.sweep", {"png": "x.png", "pdf": "a.pdf"})
-    b = records.Record("b", "figures.sweep", {"png": "y.png", "pdf": "a.pdf"})
-    with pytest.raises(records.PlanError) as e:
-        records.check({"a": a, "b": b})
-    assert str(e.value) == "a.pdf: an output of rule a and of rule b"
-
-
-def test_a_renamed_output_stops_planning_with_one_line(tmp_path):
-    repo = tmp_path / "repo"
-    repo.mkdir()
-    shutil.copy(ROOT / "Snakefile", repo)
-    for part in ("workflow", "src", "config", "profiles"):
-        shutil.copytree(ROOT / part, repo / part, ignore=shutil.ignore_patterns("__pycache__"))
-    source = repo / "src" / "pqrep" / "workflow" / "records.py"
-    text = source.read_text()
-    assert text.count('"compute_png": figures(') == 1
-    source.write_text(text.replace('"compute_png": figures(', '"compute_figure": figures('))
-    p = subprocess.run([SNAKEMAKE, "-s", str(repo / "Snakefile"), "--directory", str(tmp_path), "-n",
-                        "--configfile", str(TEST_CONFIG)], capture_output=True, text=True, timeout=300,
-                       env={**os.environ, **ENV})
-    out = (p.stdout + p.stderr).strip()
-    assert p.returncode == 1 and "Traceback" not in out
-    assert out.splitlines()[-1] == ("pqrep: plan error: rule ablation_beta: its stage figures.ablation writes "
-                                    "out.compute_png, which the rule does not declare (its outputs: png, pdf, "
-                                    "table, compute_figure, compute_pdf)")
+def test_the_tree_holds_what_the_manifest_covers(done):
+    """Every file the test config's run made (its benchmarks and report aside)
+    is an artefact of the manifest: 8 figures x (png, pdf);
+    5 drawn families x (png, pdf, table, compute png, compute pdf); 3 sweeps x
+    2; 1 scale x (png, pdf, table); metrics and summary; the claims' csv, md,
+    html, landing; the diagnosis's png, pdf and four tables; the article's
+    md, html, replication.md, readme.md, readme_figures.md and the summary
+    rows they cite; the article's PDF; the 26 runs x (npz, csv); 4 ground
+    truths; and a provenance record per job but the ground truths' (26 runs,
+    the tables over runs, 8 figures, 5 ablations, 3 sweeps, 1 scale, the
+    claims, the diagnosis, the article, its PDF)."""
+    import json
+    manifest = json.loads((done / layout.MANIFEST).read_text())
+    skip = (layout.BENCHMARKS, layout.MANIFEST, layout.REPORT)
+    found = {str(p.relative_to(done)) for p in (done / layout.RESULTS).rglob("*")
+             if p.is_file() and not str(p.relative_to(done)).startswith(skip)}
+    assert found == set(manifest["artefacts"])
+    assert len(found) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 4 + 6 + 6 + 1 + 26 * 2 + 4 + (26 + 1 + 8 + 5 + 3 + 1 + 4)
+    assert {layout.run_path("paper", "self", "pq", 0), layout.truth_path("paper"), layout.table_path("summary.csv"),
+            layout.figure_path("fig4.png"), layout.figure_path("ablation_beta.png"), layout.ARTICLE_PDF} <= found
 
 
 # an artefact's path spelled out: "results/..." or the folder "results" itself
@@ -261,13 +237,18 @@ def string_literals(path):
             and id(n) not in docs]
 
 
-def test_no_artefact_path_outside_layout():
+def test_no_artefact_path_outside_layout_and_the_rules():
+    """Python code names an artefact's path through pqrep.layout alone; the
+    rules write theirs (workflow/rules/), the same paths."""
     package = ROOT / "src" / "pqrep"
     spelled = [f"{p}: {s!r}" for p in sorted(package.rglob("*.py")) if p != package / "layout.py"
                for s in string_literals(p) if re.match(r"results/[\w{.]", s)]
-    rules = [ROOT / "Snakefile", *sorted((ROOT / "workflow").rglob("*.smk")),
-             *sorted((ROOT / "workflow").rglob("*.py"))]
-    spelled += [f"{p}: {m.group(0)}" for p in rules for m in PATH_LITERAL.finditer(p.read_text())]
+    scripts = [ROOT / "Snakefile", *sorted((ROOT / "workflow").rglob("*.py"))]
+    spelled += [f"{p}: {m.group(0)}" for p in scripts for m in PATH_LITERAL.finditer(p.read_text())]
     assert not spelled
     # the check sees one
     assert PATH_LITERAL.search('output: "results/tables/x.csv"') and PATH_LITERAL.search('run_audit("results")')
+    learn = rule_blocks()["learn"]
+    for ext in ("npz", "csv"):
+        assert f'"{layout.RUN_PATH.format(variant="{variant}", regime="{regime}", algo="{algo}", seed="{seed}", ext=ext)}"' in learn
+    assert f'"{layout.TRUTH_PATH}"' in rule_blocks()["ground_truth"]

@@ -203,9 +203,9 @@ def test_a_map_figure_names_its_episode_seed_and_grid(tiny, test_run):
     assert tiny.map_spec("fig6b") == {"episode": 1280,
                                       "title": "Figure 6(b). Teacher-directed learning in 1,280 episodes, seed 3",
                                       "labels": ["Q(λ)", "PQ"], "n_d": 20, "n_theta": 10}
-    assert tiny.map_runs("fig6b") == [layout.run_path("paper", "directed", a, 3) for a in ("qlambda", "pq")]
+    assert tiny.map_runs("fig6b") == [Run("paper", "directed", a, 3) for a in ("qlambda", "pq")]
     assert test_run.map_spec("fig6a")["title"] == "Figure 6(a). Self-learning in 80 episodes, seed 0"
-    assert test_run.map_runs("fig6a") == [layout.run_path("paper", "self", a, 0) for a in ("qlambda", "pq")]
+    assert test_run.map_runs("fig6a") == [Run("paper", "self", a, 0) for a in ("qlambda", "pq")]
 
 
 # --- the studies ---------------------------------------------------------------

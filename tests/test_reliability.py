@@ -234,7 +234,7 @@ def test_truncated_npz_fails_its_stage_and_names_the_file(workdir_copy):
     assert (work / "results/tables/metrics.csv").read_bytes() == before  # nothing downstream rewritten
     # its reader, figure 6(a) (the run's metrics were written by its learn
     # job, from memory), failed, and its outputs are removed
-    assert "Error in rule fig6a" in out and not (work / "results/figures/fig6a.png").exists()
+    assert "Error in rule map_figure" in out and not (work / "results/figures/fig6a.png").exists()
 
 
 def test_truncated_csv_fails_aggregation_and_names_the_file(workdir_copy):

@@ -1,5 +1,5 @@
-"""The package's shape (docs/design.md, "The layers"): modules of a readable
-size, public functions typed, no module named like the standard library's
+"""The package's shape (docs/design.md, "The layers"): functions of a readable
+length, public functions typed, no module named like the standard library's
 nor imported under a one-letter alias, and imports that never climb back up
 a layer."""
 import ast
@@ -9,7 +9,9 @@ from workflow_helpers import ROOT
 
 PACKAGE = ROOT / "src" / "pqrep"
 MODULES = sorted(PACKAGE.rglob("*.py"))
-MOST_LINES = 350
+# a function a reader holds in view: the plain PQ of figures 1 to 3
+# (learners/pq_figures.py) is the longest, one function as the paper writes it
+MOST_FUNCTION_LINES = 80
 # numba compiles these from their arguments' types; a Python annotation would be ignored
 JIT = {"njit", "jit", "kernel", "intrinsic"}
 # top down: each may import from those below it (and from itself), never from one above
@@ -38,9 +40,17 @@ def untyped(function):
     return function.returns is None or any(a.annotation is None for a in args)
 
 
-def test_no_module_is_over_350_lines():
-    long = {str(p.relative_to(PACKAGE)): n for p in MODULES if (n := len(p.read_text().splitlines())) > MOST_LINES}
+def function_lengths(tree):
+    """name -> lines of every function (methods and nested ones too)."""
+    return {node.name: node.end_lineno - node.lineno + 1 for node in ast.walk(tree)
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))}
+
+
+def test_no_function_is_over_80_lines():
+    long = {f"{p.relative_to(PACKAGE)}:{name}": n for p in MODULES
+            for name, n in function_lengths(ast.parse(p.read_text())).items() if n > MOST_FUNCTION_LINES}
     assert not long
+    assert function_lengths(ast.parse("def f():\n    x = 1\n\n    return x\n")) == {"f": 4}  # the count sees one
 
 
 def test_every_public_function_is_typed():

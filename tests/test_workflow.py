@@ -162,15 +162,17 @@ def test_lint_is_clean():
 
 
 def test_every_computing_job_leaves_a_benchmark_outside_the_manifest(done, cfg):
-    rules = plan.build(cfg).rules
-    ran = [r for name, r in rules.items() if name not in ("ground_truth", "audit")]  # cached; not in `all`
-    expected = {r.benchmark.format(**w) for r in ran for w in (r.expand or [{}])}
+    built = plan.build(cfg)
     found = {str(p.relative_to(done)) for p in (done / layout.BENCHMARKS).rglob("*") if p.is_file()}
-    # each of the 26 computed runs, and each rule of one job (of the 26 records, all but the
-    # ground truths, the runs and the audit)
-    assert found == expected and len(found) == 26 + 23
-    bench = pd.read_csv(done / rules["learn"].benchmark.format(variant="paper", regime="self", algo="pq", seed=0),
-                        sep="\t")
+    bench = layout.BENCHMARKS
+    runs = {f"{bench}/learn/{r.variant}/{r.regime}/{r.algo}/seed{r.seed}.tsv" for r in built.computed}
+    figures = {f"{bench}/curve_figure/{f}.tsv" for f in built.curves} | {f"{bench}/map_figure/{f}.tsv" for f in built.maps}
+    families = {f"{bench}/{kind}/{f}.tsv" for kind, names in (("ablation", built.drawn), ("sweep", built.sweeps),
+                                                              ("scale", built.scales)) for f in names}
+    single = {f"{bench}/{r}/{r}.tsv" for r in ("aggregate", "claims", "diagnosis", "article", "article_pdf", "manifest")}
+    # each of the 26 computed runs, each figure and family job, and each rule of one job
+    assert found == runs | figures | families | single and len(found) == 26 + 8 + 9 + 6
+    bench = pd.read_csv(done / f"{bench}/learn/paper/self/pq/seed0.tsv", sep="\t")
     assert len(bench) == 1 and bench["s"].iloc[0] > 0 and {"cpu_time", "max_rss"} <= set(bench.columns)
     manifest = json.loads((done / layout.MANIFEST).read_text())
     assert not [p for p in manifest["artefacts"] if p.startswith(layout.BENCHMARKS)]

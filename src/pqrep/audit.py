@@ -137,7 +137,7 @@ def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progr
     from pqrep.measure.aggregate import COUNTED, COUNTER_COLUMNS, LONG_COLUMNS
     from pqrep.measure.metrics import snapshot_metrics
     from pqrep.workflow.stages.learn import return_table
-    long = artefacts.load_csv(root / the_plan.rules["aggregate"].outputs["metrics"], LONG_COLUMNS)
+    long = artefacts.load_csv(root / layout.table_path("metrics.csv"), LONG_COLUMNS)
     failures, n = [], 0
     truths = {}
     groups = long.groupby(["variant", "regime", "algo", "seed"])
@@ -184,7 +184,7 @@ def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progr
 def check_summary(root: Path, long: pd.DataFrame, the_plan: plan.Plan, audit: Audit) -> None:
     from pqrep.measure.aggregate import SUMMARY_COLUMNS, summary
     b = the_plan.cfg["bootstrap"]
-    cached = artefacts.load_csv(root / the_plan.rules["aggregate"].outputs["summary"], SUMMARY_COLUMNS)
+    cached = artefacts.load_csv(root / layout.table_path("summary.csv"), SUMMARY_COLUMNS)
     fresh = summary(long, b["confidence"], b["resamples"], b["method"], b["seed"])
     keys = ["variant", "regime", "algo", "episode", "metric"]
     merged = cached.merge(fresh, on=keys, how="outer", suffixes=("", "_fresh"), indicator="side")

@@ -1,7 +1,8 @@
-"""Where the artefacts lie (docs/method.md, "Artefacts"): the one home of
-every path template and of the arrays each file holds.  Every rule's record
-(pqrep.workflow.records), the stages, the plan, the audit and the tests build
-paths here; nothing else spells a path under results/."""
+"""Where the artefacts lie (docs/method.md, "Artefacts"), as the code outside
+the workflow reads them: the audit, the plan's tables, `pqrep docs` and the
+tests build paths here, and here is the one home of the arrays each file
+holds.  The rules in workflow/rules/ write their own paths (the same ones:
+the tests read a finished tree through this module)."""
 from pathlib import Path
 
 PAPER = "paper"  # the variant of the paper's own settings

@@ -3,35 +3,49 @@
 # workflow/templates/: the prose is hand-written there, every number comes
 # from a table.  `make docs` (pqrep docs) copies them into the repository.
 from pqrep import writeup
-from pqrep.workflow.stages.jobs import run_stage
 
-R = PLAN.rules["article"]
 TEMPLATES = BASE / "workflow" / "templates"
-TEMPLATE_DIR = str(TEMPLATES)
-write_article = R.call  # a short run: block (Snakemake lints a long one)
+# every figure the rules above draw (the article shows those it names)
+DRAWN = sorted(p for p in made_files() if p.endswith(".png") and p.startswith("results/figures/"))
 
 
 rule article:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        **R.inputs,
+        tables=[rules.claims.output.csv, rules.aggregate.output.summary, rules.diagnosis.output.table,
+                rules.diagnosis.output.both, rules.diagnosis.output.outside,
+                *([rules.claims_seeds.output.csv] if PLAN.more_seeds else []),
+                *([rules.readings.output.table, rules.readings.output.summary, rules.readings.output.shares,
+                   rules.readings.output.best] if PLAN.reading_plan else []),
+                *([rules.tasks.output.table, rules.tasks.output.claims] if PLAN.task_variants else []),
+                # the paper's own ablations (config/config.yaml's families), when drawn, and the scale tables
+                *expand(rules.ablation.output.table, family=PLAN.paper_ablations),
+                *expand(rules.scale.output.table, family=PLAN.scales)],
+        figures=DRAWN,
     output:
-        **record_outputs(R),
+        article="results/docs/article.md",
+        html=report("results/docs/article.html", caption="../report/article.rst", category="Article",
+                    labels={"shows": "the replication written out"}),
+        replication="results/docs/replication.md",
+        readme="results/docs/readme.md",
+        readme_figures="results/docs/readme_figures.md",
+        cited="results/tables/summary_cited.csv",
+        prov="results/provenance/docs/article.md.json",
     params:
         cfg=writeup.template_config(PLAN.cfg),  # the keys the templates read
-        code=R.code,
+        code=code("article"),
         templates=writeup.templates_version(TEMPLATES),  # an edited template renders again
     log:
-        R.log,
+        "logs/article.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/article/article.tsv"
     run:
-        run_stage(rule, input, output, params, wildcards, log, write_article, list(input.tables), list(input.figures),
-                  params.cfg, TEMPLATE_DIR, output)
+        run_stage(rule, input, output, params, wildcards, log, stage("article", "article"), list(input.tables),
+                  list(input.figures), params.cfg, str(TEMPLATES), output)
 
 
-R = PLAN.rules["article_pdf"]
+made(rules.article)
 
 
 rule article_pdf:
@@ -39,15 +53,19 @@ rule article_pdf:
     localrule: True
     input:
         markdown=rules.article.output.article,
-        figures=R.inputs["figures"],
+        figures=DRAWN,
     output:
-        **record_outputs(R),
+        pdf="results/article.pdf",
+        prov="results/provenance/article.pdf.json",
     params:
-        code=R.code,
+        code=code("article"),
     log:
-        R.log,
+        "logs/article_pdf.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/article_pdf/article_pdf.tsv"
     run:
-        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.markdown,
+        run_stage(rule, input, output, params, wildcards, log, stage("article", "article_pdf"), input.markdown,
                   list(input.figures), output)
+
+
+made(rules.article_pdf)

@@ -2,45 +2,43 @@
 # audit` as a rule (`snakemake audit`; not part of `all`).
 from pqrep.workflow.stages.jobs import job
 
-R = PLAN.rules["manifest"]
-manifest_stage = R.call  # in Snakemake's own process: it reads the fingerprints the jobs took
+manifest_stage = stage("manifest", "manifest")  # in Snakemake's own process: it reads the fingerprints the jobs took
 
 
 rule manifest:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        **R.inputs,
+        # every job's provenance record; the ground truths carry their own parameters
+        prov=[*expand(rules.learn.output.prov, zip, **PLAN.computing(PLAN.computed)), *made_files("prov")],
+        truth=expand(rules.ground_truth.output.truth, variant=PLAN.truths),
     output:
-        **record_outputs(R),
+        manifest="results/manifest.json",
     params:
         about=ABOUT,
-        code=R.code,
+        code=code("manifest"),
     log:
-        R.log,
+        "logs/manifest.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/manifest/manifest.tsv"
     run:
         with job(rule, input, output, params, wildcards, log):
             manifest_stage(input.prov, input.truth, output.manifest, params.about, str(BASE))
-
-
-R = PLAN.rules["audit"]
 
 
 rule audit:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        **R.inputs,
+        manifest=rules.manifest.output.manifest,
     output:
-        **record_outputs(R),
+        report="logs/audit.txt",
     params:
         rerun=PLAN.cfg["audit_rerun"],
     log:
-        R.log,
+        "logs/audit.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/audit/audit.tsv"
     conda:
         "../envs/pqrep.yaml"
     script:

@@ -1,25 +1,33 @@
 # The claims table (docs/method.md, Claims): the paper's claims, and those
 # of every study the config runs, beside what was measured.
-from pqrep.workflow.stages.jobs import run_stage
-
-R = PLAN.rules["claims"]
 
 
 rule claims:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        **R.inputs,
+        summary=rules.aggregate.output.summary,
+        tasks=[rules.tasks.output.claims] if PLAN.task_variants else [],
+        readings=[rules.readings.output.summary] if PLAN.reading_plan else [],
     output:
-        **record_outputs(R),
+        csv=report("results/tables/claims.csv", caption="../report/claims.rst", category="Claims",
+                   labels={"table": "the same, as CSV"}),
+        md="results/tables/claims.md",
+        html=report("results/tables/claims.html", caption="../report/claims.rst", category="Claims",
+                    labels={"table": "the paper's claims, with verdicts"}),
+        landing="results/tables/claims_landing.html",
+        prov="results/provenance/tables/claims.csv.json",
     params:
         states=PLAN.states,
         declared=PLAN.claims,
-        code=R.code,
+        code=code("claims"),
     log:
-        R.log,
+        "logs/claims.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/claims/claims.tsv"
     run:
-        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.summary,
+        run_stage(rule, input, output, params, wildcards, log, stage("claims", "claims"), input.summary,
                   params.states, params.declared, output, input.tasks, input.readings)
+
+
+made(rules.claims)

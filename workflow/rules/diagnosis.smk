@@ -2,48 +2,61 @@
 # their outcomes, the states visited and Q(λ)'s trace cuts; the value errors
 # over the states both learners learned; the variants outside the paper's
 # text beside the paper's Q(λ).  And the paper's claims over more seeds.
-from pqrep.workflow.stages.jobs import run_stage
-
-R = PLAN.rules["diagnosis"]
 
 
 rule diagnosis:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        **R.inputs,
+        summary=rules.aggregate.output.summary,
+        truth=rules.ground_truth.output.truth.format(variant=PAPER),
+        runs=expand(rules.learn.output.run, zip, **PLAN.computing(PLAN.diagnosis_runs())),
     output:
-        **record_outputs(R),
+        png=report("results/figures/diagnosis.png", caption="../report/diagnosis.rst", category="Claims",
+                   labels={"table": "why Q(λ) learns so little"}),
+        pdf="results/figures/diagnosis.pdf",
+        table="results/tables/diagnosis.csv",
+        both="results/tables/both_learned.csv",
+        outside="results/tables/diagnosis_outside.csv",
+        md="results/tables/diagnosis.md",
+        prov="results/provenance/tables/diagnosis.csv.json",
     params:
         spec=PLAN.diagnosis_spec(),
-        code=R.code,
+        code=code("diagnosis"),
     log:
-        R.log,
+        "logs/figures/diagnosis.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/diagnosis/diagnosis.tsv"
     run:
-        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.summary,
+        run_stage(rule, input, output, params, wildcards, log, stage("diagnosis", "diagnosis"), input.summary,
                   input.truth, params.spec, output)
 
 
+made(rules.diagnosis)
+
+
 if PLAN.more_seeds:
-    R = PLAN.rules["claims_seeds"]
 
     rule claims_seeds:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            **R.inputs,
+            summary=rules.aggregate.output.summary,
+            claims=rules.claims.output.csv,
         output:
-            **record_outputs(R),
+            csv="results/tables/claims_seeds.csv",
+            md="results/tables/claims_seeds.md",
+            prov="results/provenance/tables/claims_seeds.csv.json",
         params:
             variant=PLAN.more_seeds,
             states=PLAN.states,
-            code=R.code,
+            code=code("claims"),
         log:
-            R.log,
+            "logs/claims_seeds.log",
         benchmark:
-            R.benchmark
+            "results/benchmarks/claims_seeds/claims_seeds.tsv"
         run:
-            run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.summary,
+            run_stage(rule, input, output, params, wildcards, log, stage("claims", "more_seeds"), input.summary,
                       input.claims, params.variant, params.states, output)
+
+    made(rules.claims_seeds)

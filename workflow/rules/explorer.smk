@@ -2,26 +2,31 @@
 # page"): one self-contained page from the search's four tables, when the
 # config declares a search.
 from pqrep.workflow import readings as reading_space
-from pqrep.workflow.stages.jobs import run_stage
 
 
 if PLAN.reading_plan:
-    R = PLAN.rules["explorer"]
 
     rule explorer:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            **R.inputs,
+            table=rules.readings.output.table,
+            variants=rules.readings.output.variants,
+            summary=rules.readings.output.summary,
+            curves=rules.aggregate.output.summary,
         output:
-            **record_outputs(R),
+            page=report("results/explorer.html", caption="../report/explorer.rst", category="Study readings",
+                        labels={"shows": "the reading search, explorable"}),
+            prov="results/provenance/explorer.html.json",
         params:
             plan={"options": reading_space.options(PLAN.cfg["readings"]), "measures": PLAN.reading_plan["measures"]},
-            code=R.code,
+            code=code("explorer"),
         log:
-            R.log,
+            "logs/explorer.log",
         benchmark:
-            R.benchmark
+            "results/benchmarks/explorer/explorer.tsv"
         run:
-            run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call,
+            run_stage(rule, input, output, params, wildcards, log, stage("explorer", "explorer_page"),
                       dict(input.items()), params.plan, output.page)
+
+    made(rules.explorer)

@@ -3,25 +3,22 @@
 # (`--cache`, SNAKEMAKE_OUTPUT_CACHE): the key is the task, gamma and code,
 # not the variant's name.  Its .npz carries its own parameters, so it needs no
 # separate provenance record, and, cached, no benchmark file (its log has its time).
-from pqrep.workflow.stages.jobs import run_stage
-
-R = PLAN.rules["ground_truth"]
 
 
 rule ground_truth:
     output:
-        **record_outputs(R),
+        truth="results/ground_truth/{variant}.npz",
     params:
         task=lambda w: PLAN.variants[w.variant]["task"],
         gamma=lambda w: PLAN.variants[w.variant]["gamma"],
         require_positive=lambda w: PLAN.variants[w.variant]["ground_truth"]["require_positive"],
-        code=R.code,
+        code=code("truth"),
     cache: "omit-software"
     # first: every variant's runs wait on it, the largest grids the longest
     priority: 1
     # no benchmark: Snakemake refuses one for a rule cached between workflows
     log:
-        R.log,
+        "logs/ground_truth/{variant}.log",
     run:
-        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, output.truth,
+        run_stage(rule, input, output, params, wildcards, log, stage("truth", "ground_truth"), output.truth,
                   params.task, params.gamma, params.require_positive, params.code)

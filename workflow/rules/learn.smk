@@ -1,17 +1,17 @@
 # One learning run per (variant, regime, algo, seed) that the plan computes
 # (docs/method.md, Learners and "Metrics"), and its metrics, measured on
-# the snapshots while they are in memory.
+# the snapshots while they are in memory.  A variant whose task another
+# variant shares reads that one's ground truth (PLAN.truth_of).
 from pqrep.workflow.runs import Run
-from pqrep.workflow.stages.jobs import run_stage
-
-R = PLAN.rules["learn"]
 
 
 rule learn:
     input:
-        **R.inputs,
+        truth=lambda w: rules.ground_truth.output.truth.format(variant=PLAN.truth_of[w.variant]),
     output:
-        **record_outputs(R),
+        run="results/runs/{variant}/{regime}/{algo}/seed{seed}.npz",
+        table="results/runs/{variant}/{regime}/{algo}/seed{seed}.csv",
+        prov="results/provenance/runs/{variant}/{regime}/{algo}/seed{seed}.npz.json",
     params:
         spec=lambda w: PLAN.run_spec(Run(w.variant, w.regime, w.algo, int(w.seed))),
         code=lambda w: PLAN.learn_code(w.algo),
@@ -20,9 +20,9 @@ rule learn:
         mem_mb=1000,
         runtime=10,
     log:
-        R.log,
+        "logs/learn/{variant}/{regime}/{algo}/seed{seed}.log",
     benchmark:
-        R.benchmark
+        "results/benchmarks/learn/{variant}/{regime}/{algo}/seed{seed}.tsv"
     run:
-        run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.truth,
+        run_stage(rule, input, output, params, wildcards, log, stage("learn", "learn"), input.truth,
                   output.run, params.spec, log=log[0], threads=threads, table=output.table)

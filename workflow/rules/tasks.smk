@@ -1,45 +1,59 @@
 # The learners on standard tasks of the field: every variant whose task is
 # not the robot's is set beside the paper's robot in one table, its rows of
 # the claims table and two figures.
-from pqrep.workflow.stages.jobs import run_stage
 
 
 if PLAN.task_variants:
-    R = PLAN.rules["tasks"]
 
     rule tasks:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            **R.inputs,
+            summary=rules.aggregate.output.summary,
+            truths=expand(rules.ground_truth.output.truth, variant=[PLAN.truth_of[v["variant"]] for v in PLAN.tasks_spec()]),
         output:
-            **record_outputs(R),
+            table=report("results/tables/tasks.csv", caption="../report/tasks.rst", category="Study tasks",
+                         labels={"shows": "2 every task side by side"}),
+            claims="results/tables/tasks_claims.csv",
+            md="results/tables/tasks.md",
+            prov="results/provenance/tables/tasks.csv.json",
         params:
             spec=PLAN.tasks_spec(),
-            code=R.code,
+            code=code("tasks"),
         log:
-            R.log,
+            "logs/tasks.log",
         benchmark:
-            R.benchmark
+            "results/benchmarks/tasks/tasks.tsv"
         run:
-            run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call, input.summary,
+            run_stage(rule, input, output, params, wildcards, log, stage("tasks", "tasks"), input.summary,
                       input.truths, params.spec, output)
 
-    R = PLAN.rules["tasks_figures"]
+    made(rules.tasks)
+
 
     rule tasks_figures:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            **R.inputs,
+            summary=rules.aggregate.output.summary,
+            table=rules.tasks.output.table,
+            claims=rules.tasks.output.claims,
         output:
-            **record_outputs(R),
+            png=report("results/figures/tasks.png", caption="../report/tasks.rst", category="Study tasks",
+                       labels={"shows": "1 return gap against episodes"}),
+            pdf="results/figures/tasks.pdf",
+            why_png=report("results/figures/tasks_why.png", caption="../report/tasks.rst", category="Study tasks",
+                           labels={"shows": "3 where PQ wins and why not"}),
+            why_pdf="results/figures/tasks_why.pdf",
+            prov="results/provenance/figures/tasks.png.json",
         params:
-            code=R.code,
+            code=code("task_figures"),
         log:
-            R.log,
+            "logs/figures/tasks.log",
         benchmark:
-            R.benchmark
+            "results/benchmarks/tasks_figures/tasks_figures.tsv"
         run:
-            run_stage(rule, input, output, params, wildcards, log, PLAN.rules[rule].call,
+            run_stage(rule, input, output, params, wildcards, log, stage("task_figures", "tasks"),
                       input.summary, input.table, input.claims, output)
+
+    made(rules.tasks_figures)

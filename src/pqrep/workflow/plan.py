@@ -1,9 +1,9 @@
 """The plan of a workflow, built once from the validated config: the
 variants, every run a table reads and the run that computes it, the
-families and what each draws, the figures of the paper, and every rule's
-record (pqrep.workflow.records: its inputs, outputs, stage, code version,
-log and benchmark).  The .smk files declare rules and take their inputs,
-outputs and params from here; nothing is planned in them.
+families and what each draws, the figures of the paper, and each job's
+parameters.  The .smk files write their rules' files and take from here
+which jobs the config asks for (the values of their wildcards), the runs
+each reads and its parameters; nothing is planned in them.
 
 Runs are shared by content (pqrep.workflow.runs).  The paper's variant comes
 first, then the families in the order the config files declare them.
@@ -19,7 +19,7 @@ from pqrep.layout import PAPER
 from pqrep.learners import registry
 from pqrep.learners.params import REGIMES, snapshot_episodes
 from pqrep.tasks.task import make_grid, n_states
-from pqrep.workflow import code_versions, config, records
+from pqrep.workflow import code_versions, config
 from pqrep.workflow import readings as readings_spec
 from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths
 
@@ -36,6 +36,7 @@ CURVES = {
 MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
               "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
 MAP_ALGOS = ("qlambda", "pq")
+LEARN_STAGE = "pqrep.workflow.stages.learn"  # the learn rule's stage
 ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 ROBOT_TASKS = "tasks_robot"  # the tasks study's family of every learner on the paper's robot
 PAPER_ABLATIONS = ("beta", "switches")  # config/config.yaml's families, which the article reports
@@ -70,12 +71,18 @@ class Plan:
     def run_spec(self, run: Run) -> dict:
         return run_spec(self.variants[run.variant], run)
 
+    def computing(self, runs: Sequence[Run]) -> dict[str, list]:
+        """The learn jobs that compute `runs` (each run's source), as the zipped
+        lists of their wildcards (expand(rules.learn.output.run, zip, **...))."""
+        sources = [self.source[r] for r in runs]
+        return {"variant": [r.variant for r in sources], "regime": [r.regime for r in sources],
+                "algo": [r.algo for r in sources], "seed": [r.seed for r in sources]}
+
     def learn_code(self, algo: str) -> str:
         """The learn rule's code version for `algo`: its stage and its learner's file."""
         if registry.shipped(algo):
-            return code_versions.version(self.rules["learn"].module, f"pqrep.learners.{registry.family(algo)}",
-                                         declarations=False)
-        return code_versions.version(self.rules["learn"].module, files=(registry.source(algo),), declarations=False)
+            return code_versions.version(LEARN_STAGE, f"pqrep.learners.{registry.family(algo)}", declarations=False)
+        return code_versions.version(LEARN_STAGE, files=(registry.source(algo),), declarations=False)
 
     @property
     def truths(self) -> list[str]:
@@ -127,9 +134,10 @@ class Plan:
                 "n_seeds": len(self.paper_run["seeds"]),
                 "marks": paper_targets.marks(fig, regime, algos, metrics, self.episodes[PAPER])}
 
-    def map_runs(self, fig: str) -> list[str]:
+    def map_runs(self, fig: str) -> list[Run]:
+        """The runs figure `fig` maps (their snapshots at its episode)."""
         regime = self.maps[fig][0]
-        return [self.source[Run(PAPER, regime, a, self.cfg["maps"]["seed"])].path() for a in self.map_algos]
+        return [Run(PAPER, regime, a, self.cfg["maps"]["seed"]) for a in self.map_algos]
 
     def map_spec(self, fig: str) -> dict:
         _, episode, title = self.maps[fig]
@@ -234,6 +242,12 @@ class Plan:
         """The variant whose seeds judge the paper variant's claims again (config `more_seeds`)."""
         return self.cfg.get("more_seeds")
 
+    def diagnosis_runs(self) -> list[Run]:
+        """The paper variant's runs of PQ and Q(λ), every seed and regime."""
+        run = self.paper_run
+        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in ("pq", "qlambda") if a in run["algos"]
+                for k in run["seeds"]]
+
     def diagnosis_spec(self) -> dict:
         """What the diagnosis of claims 2 and 3 reads: the paper variant's runs
         of PQ and Q(λ) by (regime, algo), their seeds, the grid's states, and the
@@ -271,7 +285,25 @@ class Plan:
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
                 "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
 
+    def best_reading_runs(self) -> list[Run]:
+        """The seed-`maps.seed` runs of every reading's settings (the best one is
+        known only once the readings are judged), each once."""
+        seed = self.cfg["maps"]["seed"]
+        by_source = {self.source[run].path(): run for run in
+                     (Run(v, r, a, seed) for chosen in self.reading_plan["assignment"] for a, v in chosen.items()
+                      for r in self.paper_run["regimes"])}
+        return [by_source[p] for p in sorted(by_source)]
+
+    def best_reading_truths(self) -> list[str]:
+        """The variants whose ground truths the best reading's maps may read."""
+        return sorted({self.truth_of[v] for chosen in self.reading_plan["assignment"] for v in chosen.values()})
+
     # --- the written replication (workflow/rules/article.smk) ---------------
+    @property
+    def paper_ablations(self) -> list[str]:
+        """The paper's own ablations (config/config.yaml's families) the config draws."""
+        return [f for f in PAPER_ABLATIONS if f in self.drawn]
+
     def written_tables(self) -> list[str]:
         """The tables the article's templates read."""
         out = [layout.table_path(n) for n in ("claims.csv", "summary.csv", "diagnosis.csv", "both_learned.csv",
@@ -284,25 +316,8 @@ class Plan:
         if self.task_variants:
             out += [layout.table_path(n) for n in ("tasks.csv", "tasks_claims.csv")]
         # the paper's own ablations (config/config.yaml's families), when drawn
-        out += [layout.table_path(f"ablation_{f}.csv") for f in PAPER_ABLATIONS if f in self.drawn]
+        out += [layout.table_path(f"ablation_{f}.csv") for f in self.paper_ablations]
         return out + [layout.table_path(f"scale_{f}.csv") for f in self.scales]
-
-    # --- the rules -------------------------------------------------------------
-    @functools.cached_property
-    def rules(self) -> dict[str, records.Record]:
-        """Every rule's record (pqrep.workflow.records), checked."""
-        return records.of(self)
-
-    def targets(self) -> list[str]:
-        """What `snakemake` (rule all) makes: every output of the rules it asks
-        for, the manifest last."""
-        made = [p for r in self.rules.values() if r.target for p in r.files(tuple(r.outputs))]
-        return [p for p in made if p != layout.MANIFEST] + [layout.MANIFEST]
-
-    def artefacts(self) -> list[str]:
-        """Every artefact with a provenance record (the ground truths carry
-        their own parameters): each job's anchor."""
-        return [p for r in self.rules.values() if r.anchor for p in r.anchored()]
 
 
 def variant_list(names: Sequence[str], most: int = 6) -> str:
