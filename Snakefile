@@ -39,7 +39,8 @@ configfile: str(BASE / "config" / "config.yaml")  # the default; --configfile FI
 
 
 # Snakemake has merged its own `config` already; it is replaced by the validated one
-CONFIG_FILES = [BASE / "config" / "config.yaml", *workflow.config_settings.configfiles]
+# ... the files given, then the user's own studies (config/local/*.yaml)
+CONFIG_FILES = configuration.workflow_files(workflow.config_settings.configfiles)
 try:
     CONFIG_OVERRIDES = configuration.overrides(workflow.config_settings.config)
     PLAN = planning.build(configuration.load(CONFIG_FILES, CONFIG_OVERRIDES))

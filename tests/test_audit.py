@@ -38,7 +38,7 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
     audit = run_audit(done / "results", rerun=2)
     assert audit.ok, audit.report()
     names = [name for name, _, _ in audit.checks]
-    assert names == ["files vs manifest sha256", "parameters vs config", "metrics.csv vs snapshots",
+    assert names == ["files vs manifest sha256", "files the manifest does not know", "parameters vs config", "metrics.csv vs snapshots",
                      "summary.csv vs metrics.csv", "runs recomputed from scratch"]
     checked = dict((name, n) for name, n, _ in audit.checks)
     runs, checkpoints = planned_counts()
@@ -99,9 +99,45 @@ def test_deleted_file(copy):
 
 
 def test_unknown_file(copy):
+    """A file the manifest does not know is a check of its own, told apart
+    from a changed or missing artefact."""
     (copy / "results/figures/extra.png").write_bytes(b"\x89PNG")
-    fs = failures(run_audit(copy / "results"))
-    assert fs == ["results/figures/extra.png: not in the manifest"]
+    result = run_audit(copy / "results")
+    assert failures(result) == ["results/figures/extra.png: not in the manifest (left by an earlier config? "
+                                "`pqrep prune` removes what the workflow no longer plans)"]
+    checks = {name: found for name, _, found in result.checks}
+    assert checks["files vs manifest sha256"] == [] and len(checks["files the manifest does not know"]) == 1
+
+
+def test_prune_removes_the_leftovers_and_the_audit_passes_after(copy, capsys):
+    """`pqrep prune` asks Snakemake which files under results/ the tree's
+    config does not use (--list-untracked), removes them and says so."""
+    figure = copy / "results/figures/ablation_gone.png"
+    figure.write_bytes(b"\x89PNG")
+    run = copy / "results/runs/gone/self/pq/seed0.npz"
+    run.parent.mkdir(parents=True)
+    run.write_bytes(b"npz")
+    assert not run_audit(copy / "results").ok
+    assert main(["prune", str(copy / "results"), "--dry-run"]) == 0
+    said = capsys.readouterr().out.splitlines()
+    assert said == ["pqrep prune: would remove results/figures/ablation_gone.png",
+                    "pqrep prune: would remove results/runs/gone/self/pq/seed0.npz",
+                    "pqrep prune: would remove 2 files the workflow no longer plans"]
+    assert figure.exists() and run.exists()
+    assert main(["prune", str(copy / "results")]) == 0
+    assert capsys.readouterr().out.splitlines()[-1] == "pqrep prune: removed 2 files the workflow no longer plans"
+    assert not figure.exists() and not (copy / "results/runs/gone").exists()
+    assert (copy / "results/runs/paper").is_dir() and (copy / "results/benchmarks").is_dir()
+    assert run_audit(copy / "results").ok
+    assert main(["prune", str(copy / "results")]) == 0  # nothing left to remove
+    assert capsys.readouterr().out == "pqrep prune: removed 0 files the workflow no longer plans\n"
+
+
+def test_prune_without_a_manifest_is_one_line(tmp_path, capsys):
+    (tmp_path / "results").mkdir()
+    assert main(["prune", str(tmp_path / "results")]) == 2
+    assert capsys.readouterr().err == (f"pqrep: {tmp_path}/results/manifest.json: missing (run the workflow "
+                                       "first: it names the config)\n")
 
 
 def test_beta_changed_after_the_run(copy):

@@ -380,3 +380,39 @@ def test_the_schema_names_modules_that_exist():
             assert hasattr(importlib.import_module(module), attribute), name
         else:
             importlib.import_module(name)  # ModuleNotFoundError names a module that moved
+
+
+@pytest.fixture
+def local(tmp_path, monkeypatch):
+    """An empty config/local/ of the user's own studies."""
+    from pqrep.workflow import config_files
+    folder = tmp_path / "local"
+    folder.mkdir()
+    monkeypatch.setattr(config_files, "LOCAL", folder)
+    return folder
+
+
+MINE = "study: mine\nablations:\n  gamma:\n    algos: [pq]\n    variants: {g95: {gamma: 0.95}}\n"
+
+
+def test_a_local_study_joins_every_command(local):
+    """config/local/*.yaml is read after the files given, and adds to their
+    studies: alone (the paper's command) beside the default file's families,
+    with the shipped studies beside theirs; given by name too, it is read once."""
+    (local / "mine.yaml").write_text(MINE)
+    assert config.workflow_files([]) == [config.DEFAULT_FILE, local / "mine.yaml"]
+    assert list(config.load(config.workflow_files([]))["ablations"]) == ["beta", "switches", "gamma"]
+    with_test = config.load(config.workflow_files([TEST_CONFIG]))
+    assert list(with_test["ablations"]) == ["beta", "baselines", "noise", "continuous", "scale", "gamma"]
+    assert with_test["ablations"]["gamma"]["study"] == "mine"
+    assert config.workflow_files([local / "mine.yaml"]) == [config.DEFAULT_FILE, local / "mine.yaml"]
+    (local / "notes.txt").write_text("not a study")  # only .yaml files are studies
+    assert config.workflow_files([]) == [config.DEFAULT_FILE, local / "mine.yaml"]
+
+
+def test_a_local_file_holds_a_study_alone(local):
+    (local / "mine.yaml").write_text(MINE + "gamma: 0.5\n")
+    with pytest.raises(config.ConfigError) as e:
+        config.load(config.workflow_files([]))
+    assert str(e.value) == (f"{local / 'mine.yaml'}: gamma: a study of config/local/ holds only study, "
+                            "ablations, readings, claims, learner_files (give other values in a file of --configfile)")

@@ -16,6 +16,7 @@ from pqrep import artefacts
 from pqrep.cli import main
 from pqrep.layout import RUN_COUNTERS
 from pqrep.provenance import TIMING_FIGURES
+from pqrep.learners import registry
 from pqrep.learners.run import run
 from pqrep.workflow import config, plan
 from pqrep.workflow.stages.learn import run_metrics
@@ -347,3 +348,60 @@ def test_pqrep_timed_without_a_command_is_one_line(capsys):
     assert cli.main(["timed", "replicate"]) == 2
     err = capsys.readouterr().err
     assert err == "pqrep: timed: no command given (pqrep timed NAME -- COMMAND ...)\n"
+
+
+# --- what `pqrep validate` knows before a job would --------------------------
+
+LEARNER_DECL = ('LEARNER = {"family": "%s", "description": "d", "params": {}, '
+                '"algos": {"%s": {"label": "X", "colour": "tab:red"}}}\n')
+
+
+def learner_config(tmp_path, name, body):
+    """A config adding the learner file `name`.py (LEARNER declared, then `body`)."""
+    learner = tmp_path / f"{name}.py"
+    learner.write_text(LEARNER_DECL % (name, name) + body)
+    cfg = tmp_path / f"with_{name}.yaml"
+    cfg.write_text(f"learner_files: [{learner}]\n"
+                   f"ablations:\n  mine:\n    algos: [{name}]\n    variants: {{mine: {{}}}}\n")
+    return learner, cfg
+
+
+@pytest.mark.parametrize("name, body, error", [
+    ("broken", "def f(:\n", "not valid Python (line 2: invalid syntax)"),
+    ("missing_dep", "import not_a_module_anywhere\n",
+     "does not import: ModuleNotFoundError: No module named 'not_a_module_anywhere'"),
+    ("raising", "raise RuntimeError('a bug at import')\n", "does not import: RuntimeError: a bug at import"),
+    ("no_class", "x = 1\n", 'defines no class Learner (docs/design.md, "A learner")'),
+])
+def test_validate_names_a_learner_file_that_a_job_could_not_run(tmp_path, capsys, monkeypatch, name, body, error):
+    monkeypatch.setattr(registry, "_FAMILIES", dict(registry._FAMILIES))  # the learners it adds go after
+    learner, cfg = learner_config(tmp_path, name, body)
+    assert main(["validate", "--no-truths", str(cfg)]) == 2
+    # a file that is not Python is refused while the config is read (learner_files.0), the others by validate
+    where = "learner_files.0: " if name == "broken" else ""
+    assert capsys.readouterr().err == f"pqrep: {where}{learner}: {error}\n"
+
+
+def test_validate_names_a_family_that_is_not_its_file_s_name(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(registry, "_FAMILIES", dict(registry._FAMILIES))
+    learner = tmp_path / "mine.py"
+    learner.write_text(LEARNER_DECL % ("other", "other_algo"))
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(f"learner_files: [{learner}]\n")
+    assert main(["validate", "--no-truths", str(cfg)]) == 2
+    assert capsys.readouterr().err == \
+        f"pqrep: learner_files.0: {learner}: LEARNER family 'other' must be the file's name 'mine'\n"
+
+
+def test_validate_solves_the_ground_truths_and_names_one_that_fails_its_check(tmp_path, capsys):
+    """CliffWalking costs -1 a step: V* < 0 where the paper's second
+    assumption wants V* > 0; a job would stop on it, validate does first."""
+    cfg = tmp_path / "cliff.yaml"
+    cfg.write_text("ablations:\n  cliff:\n    algos: [pq]\n    variants:\n"
+                   "      cliff: {task.name: cliffwalking, task.max_steps: 200, gamma: 0.99}\n")
+    assert main(["validate", str(cfg)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("pqrep: variant cliff: its ground truth: ") and "non-terminal states have V* <= 0" in err
+    assert err.endswith("(ground_truth.require_positive: false allows it)\n") and err.count("\n") == 1
+    assert main(["validate", str(TEST_CONFIG)]) == 0
+    assert capsys.readouterr().out.rstrip().endswith("; 4 ground truths solved")

@@ -15,7 +15,7 @@ MOST_FUNCTION_LINES = 80
 # numba compiles these from their arguments' types; a Python annotation would be ignored
 JIT = {"njit", "jit", "kernel", "intrinsic"}
 # top down: each may import from those below it (and from itself), never from one above
-LAYERS = ["cli", "audit", "workflow", "plots", "judge", "docs", "provenance", "measure", "learners",
+LAYERS = ["cli", "prune", "audit", "workflow", "plots", "judge", "docs", "provenance", "measure", "learners",
           "tasks", "artefacts", "layout", "jit", "numba_cache"]
 
 

@@ -70,11 +70,14 @@ def check_files(root: Path, manifest: dict, audit: Audit) -> None:
             failures.append(f"{rel}: missing")
         elif sha256(path) != entry["sha256"]:
             failures.append(f"{rel}: sha256 differs from the manifest")
-    on_disk = sorted(str(p.relative_to(root)) for p in (root / layout.RESULTS).rglob("*") if p.is_file())
-    for rel in on_disk:
-        if rel not in known and rel not in NOT_ARTEFACTS and not rel.startswith(NOT_CHECKED):
-            failures.append(f"{rel}: not in the manifest")
     audit.add("files vs manifest sha256", len(known), failures)
+    # a file the manifest does not know was not changed, but left: by a family
+    # or study taken out of the config, or put there by hand
+    on_disk = sorted(str(p.relative_to(root)) for p in (root / layout.RESULTS).rglob("*") if p.is_file())
+    unknown = [f"{rel}: not in the manifest (left by an earlier config? `pqrep prune` removes what the "
+               "workflow no longer plans)" for rel in on_disk
+               if rel not in known and rel not in NOT_ARTEFACTS and not rel.startswith(NOT_CHECKED)]
+    audit.add("files the manifest does not know", len(on_disk), unknown)
 
 
 def _diff(a, b, prefix=""):

@@ -6,6 +6,7 @@
     pqrep docs [RESULTS] [--docs DOCS] [--readme README]
                                        copy what `make all` measured into docs/ and the README
     pqrep timed NAME -- COMMAND ...    run COMMAND and measure its cost (results/benchmarks/)
+    pqrep prune [RESULTS] [--dry-run]  remove what the workflow no longer plans from results/
 
 Bad input gets one line naming the field or file, and exit status 2; a failed
 audit exits 1.
@@ -19,12 +20,29 @@ from pqrep.workflow import config
 
 
 def validate(args: argparse.Namespace) -> int:
+    """What planning knows, and what a job would find out later: each learner
+    file the config adds imports and defines its Learner; each ground truth
+    the runs read passes its own check (solved here, `--no-truths` skips it)."""
+    from pqrep.learners import registry
     from pqrep.workflow import plan
     the_plan = plan.build(config.load(config.workflow_files(args.config)))
+    added = {registry.source(a) for a in registry.algos() if not registry.shipped(a)}
+    for path in sorted(added):
+        registry.check_imports(next(a for a in registry.algos() if registry.source(a) == path))
+    if not args.no_truths:
+        from pqrep.tasks.ground_truth import GroundTruthError, solve
+        from pqrep.tasks.task import make_task
+        for name in the_plan.truths:
+            v = the_plan.variants[name]
+            try:
+                solve(make_task(**v["task"]), v["gamma"], v["ground_truth"]["require_positive"])
+            except GroundTruthError as e:
+                raise GroundTruthError(f"variant {name}: its ground truth: {e}") from None
     variants = the_plan.variants
     names = " + ".join(map(str, args.config)) or str(config.DEFAULT_FILE)
     print(f"{names}: valid; {len(variants)} variants ({', '.join(variants)}), {len(the_plan.runs)} runs, "
-          f"{len(the_plan.computed)} computed (the others share their setting)")
+          f"{len(the_plan.computed)} computed (the others share their setting)"
+          + ("" if args.no_truths else f"; {len(the_plan.truths)} ground truths solved"))
     return 0
 
 
@@ -53,12 +71,23 @@ def timed(args: argparse.Namespace) -> int:
     return run_timed(args.name, command, Path(args.templates))
 
 
+def prune(args: argparse.Namespace) -> int:
+    from pqrep.prune import prune as remove
+    removed = remove(args.results, args.dry_run)
+    verb = "would remove" if args.dry_run else "removed"
+    for rel in removed:
+        print(f"pqrep prune: {verb} {rel}")
+    print(f"pqrep prune: {verb} {len(removed)} file{'s' * (len(removed) != 1)} the workflow no longer plans")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pqrep", description="PQ-learning replication tools")
     sub = p.add_subparsers(dest="command", required=True)
     v = sub.add_parser("validate", help="check a config file")
     v.add_argument("config", nargs="*", help="config files merged over config/config.yaml, "
                    "as --configfile merges them")
+    v.add_argument("--no-truths", action="store_true", help="skip solving the ground truths (seconds each)")
     v.set_defaults(func=validate)
     a = sub.add_parser("audit", help="check a results/ folder from its cached outputs")
     a.add_argument("results", nargs="?", default=RESULTS)
@@ -79,6 +108,10 @@ def parser() -> argparse.ArgumentParser:
     t.add_argument("command_line", nargs=argparse.REMAINDER, metavar="-- COMMAND ...")
     t.add_argument("--templates", default="workflow/templates")
     t.set_defaults(func=timed)
+    r = sub.add_parser("prune", help="remove from a results/ folder what its config no longer plans")
+    r.add_argument("results", nargs="?", default=RESULTS)
+    r.add_argument("--dry-run", action="store_true", help="list them, remove nothing")
+    r.set_defaults(func=prune)
     return p
 
 

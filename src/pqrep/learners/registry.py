@@ -33,7 +33,10 @@ class RegistryError(Error, ValueError):
 
 def declaration(path: Path) -> dict | None:
     """The `LEARNER = {...}` literal of the file at `path`, or None."""
-    tree = ast.parse(Path(path).read_text(), str(path))
+    try:
+        tree = ast.parse(Path(path).read_text(), str(path))
+    except SyntaxError as e:
+        raise RegistryError(f"{path}: not valid Python (line {e.lineno}: {e.msg})") from None
     for node in tree.body:
         if (isinstance(node, ast.Assign) and len(node.targets) == 1
                 and isinstance(node.targets[0], ast.Name) and node.targets[0].id == "LEARNER"):
@@ -154,3 +157,15 @@ def learner_class(algo: str) -> type:
             spec.loader.exec_module(module)
             sys.modules[name] = module
     return sys.modules[name].Learner
+
+
+def check_imports(algo: str) -> None:
+    """RegistryError, one line, when the algo's file does not import or holds
+    no class `Learner` (what a learn job would find out in a traceback)."""
+    try:
+        learner_class(algo)
+    except AttributeError:
+        raise RegistryError(f"{source(algo)}: defines no class Learner (docs/design.md, \"A learner\")") from None
+    except Exception as e:  # whatever the file's own code raises on import
+        sys.modules.pop(f"pqrep_learner_{family(algo)}", None)
+        raise RegistryError(f"{source(algo)}: does not import: {type(e).__name__}: {e}") from None

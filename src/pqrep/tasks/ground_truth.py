@@ -9,6 +9,7 @@ worth less than 0.
 """
 import numpy as np
 
+from pqrep.errors import Error
 from pqrep.tasks.interface import Outcomes, Task
 
 EVAL_TOL = 1e-10  # policy evaluation stops when max |V_new - V| < EVAL_TOL
@@ -77,6 +78,10 @@ def value_iteration(nxt: np.ndarray, reward: np.ndarray, gamma: float, tol: floa
         V = V_new
 
 
+class GroundTruthError(Error, ValueError):
+    """A task whose optimal values break an assumption the run relies on; one line."""
+
+
 def solve(task: Task, gamma: float, require_positive: bool = True) -> dict[str, np.ndarray]:
     """V*, Q*, pi* of the task, checked against value iteration; unless told
     otherwise, refuses a noise-free task where a non-terminal state has V* <= 0."""
@@ -90,7 +95,7 @@ def solve(task: Task, gamma: float, require_positive: bool = True) -> dict[str, 
         raise RuntimeError(f"policy iteration and value iteration differ by {gap:.3g}")
     bad = np.flatnonzero(~task.terminal & ~(V > 0))
     if bad.size and task.slip == 0 and task.outcomes is None and require_positive:
-        raise ValueError(
+        raise GroundTruthError(
             f"{bad.size} non-terminal states have V* <= 0 (first: state {bad[0]}): the paper's "
             "second assumption fails for this task (ground_truth.require_positive: false allows it)")
     # with slip the assumption is not the paper's: a risky state may be worth < 0

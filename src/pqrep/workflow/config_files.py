@@ -12,6 +12,9 @@ from pqrep.errors import Error
 # the Snakefile's `configfile:`, which every other config file is merged over
 CHECKOUT = Path(__file__).resolve().parents[3]  # the checkout this package is installed from
 DEFAULT_FILE = CHECKOUT / "config" / "config.yaml"
+# a user's own studies: every command reads them with the files it is given
+LOCAL = CHECKOUT / "config" / "local"
+LOCAL_KEYS = ("study", "ablations", "readings", "claims", "learner_files")  # what a local file may hold
 
 
 class ConfigError(Error, ValueError):
@@ -41,7 +44,17 @@ class _UniqueKeyLoader(yaml.SafeLoader):
 
 
 def read(path: str | Path) -> dict:
-    """One YAML config file as a mapping, read safely (nothing in it is run)."""
+    """One YAML config file as a mapping, read safely (nothing in it is run);
+    a user's study (config/local/) holds a study's keys alone."""
+    raw = _read(path)
+    extra = [k for k in raw if k not in LOCAL_KEYS]
+    if is_local(path) and extra:
+        raise ConfigError(f"{path}: {extra[0]}: a study of config/local/ holds only {', '.join(LOCAL_KEYS)} "
+                          "(give other values in a file of --configfile)")
+    return raw
+
+
+def _read(path: str | Path) -> dict:
     try:
         raw = yaml.load(Path(path).read_text(), Loader=_UniqueKeyLoader)
     except FileNotFoundError:
@@ -84,7 +97,9 @@ def unite_studies(files: list[tuple[Path, dict]]) -> tuple[dict, dict, dict]:
     both files.  Each family, and the reading search, is tagged with the
     `study` of the file that declares it (its top-level `study:`, else the
     file's name)."""
-    declaring = [(p, r) for p, r in files[1:] if _declares_study(r)] or files[:1]
+    named = [(p, r) for p, r in files[1:] if _declares_study(r) and not is_local(p)]
+    # the user's own studies (config/local/) add to what the command runs
+    declaring = (named or files[:1]) + [(p, r) for p, r in files[1:] if _declares_study(r) and is_local(p)]
     ablations, owner, readings, claims = {}, {}, None, {}
     for path, raw in declaring:
         for cid, names in (raw.get("claims") or {}).items():
@@ -129,9 +144,21 @@ def overrides(values: dict) -> dict:
     return values
 
 
-def workflow_files(paths: list[Path]) -> list[Path]:
-    """The files a workflow given `--configfile PATHS` reads: the default, then those."""
-    return [DEFAULT_FILE, *paths]
+def local_files() -> list[Path]:
+    """The user's study files, config/local/*.yaml, in name order."""
+    return sorted(LOCAL.glob("*.yaml")) if LOCAL.is_dir() else []
+
+
+def is_local(path: Path | str) -> bool:
+    """A file of config/local/ (a user's study)."""
+    return Path(path).resolve().parent == LOCAL.resolve()
+
+
+def workflow_files(paths: list[Path | str]) -> list[Path]:
+    """The files a workflow given `--configfile PATHS` reads: the default, then
+    those, then the user's own studies (config/local/) not among them."""
+    given = {Path(p).resolve() for p in paths}
+    return [DEFAULT_FILE, *map(Path, paths), *(f for f in local_files() if f.resolve() not in given)]
 
 
 def relative_to_checkout(path: Path | str, checkout: Path | str = CHECKOUT) -> str:
