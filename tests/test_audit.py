@@ -4,6 +4,7 @@ import platform
 import shutil
 import tomllib
 
+import pandas as pd
 import pytest
 import yaml
 
@@ -176,3 +177,63 @@ def test_manifest_entries(done):
     # the config files from the checkout's root on: moving the checkout reruns nothing
     assert m["config_files"] == ["config/config.yaml", "config/test.yaml"]
     assert str(ROOT) not in json.dumps({k: m[k] for k in ("config_files", "config_overrides", "artefacts")})
+
+
+def test_a_tree_against_the_published_docs(copy, tmp_path):
+    """--published DOCS: every figure and table the docs publish (here those
+    of the test tree, copied as `make docs` copies them) has this tree's bytes;
+    one changed byte of a shipped table is one line naming it."""
+    from pqrep.docs import published
+    results, docs = copy / "results", tmp_path / "docs"
+    article = (results / "docs" / "article.md").read_text()
+    pairs = [(made, shipped) for made, shipped in published(results, docs, article) if made.is_file()]
+    for made, shipped in pairs:
+        shipped.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(made, shipped)
+    write_findings(tmp_path / "README.md", results / "tables" / "claims.csv")
+    result = run_audit(results, published=docs)
+    checks = {name: (n, found) for name, n, found in result.checks}
+    compared, found = checks["this tree vs the published docs"]
+    cpu_drawn = [m for m, _ in pairs if m.name.startswith(("compute_", "scale_")) and m.suffix == ".png"]
+    assert result.ok and compared == len(pairs) - len(cpu_drawn) > 10 and found == []
+    table = docs / "results" / "claims.csv"
+    text = table.read_bytes()
+    table.write_bytes(text.replace(b"holds", b"Holds", 1))
+    found = {name: f for name, _, f in run_audit(results, published=docs).checks}["this tree vs the published docs"]
+    assert found == [f"results/tables/claims.csv: differs from the published {table}"]
+
+
+def write_findings(readme, claims_csv):
+    """A README whose findings table is claims.csv's (id, claim, verdict, measured)."""
+    from pqrep.writeup import claims as claim_rows
+    made = claim_rows(pd.read_csv(claims_csv, keep_default_na=False))
+    readme.write_text("| # | claim | verdict | measured |\n| --- | --- | --- | --- |\n" + "".join(
+        f"| {cid} | {c['claim']} | **{c['verdict']}** | {c['measured']} |\n" for cid, c in made.items()))
+    return made
+
+
+def test_the_published_claims_are_judged_again_from_the_published_rows(copy, tmp_path):
+    """docs/results alone: claims.csv judged again from claims_inputs.csv
+    (the summary rows the claims stage judged), and the README's verdicts and
+    figures against it; a changed verdict in either is one line naming the file."""
+    from pqrep.audit import Audit, check_docs
+    from pqrep.workflow import plan as planning
+    tables = copy / "results" / "tables"
+    docs = tmp_path / "docs"
+    (docs / "results").mkdir(parents=True)
+    for name in ("claims_inputs.csv", "claims.csv"):
+        shutil.copyfile(tables / name, docs / "results" / name)
+    readme = tmp_path / "README.md"
+    made = write_findings(readme, tables / "claims.csv")
+    the_plan = planning.build(config.load([config.DEFAULT_FILE, TEST_CONFIG]))
+    audit = Audit()
+    check_docs(docs, readme, the_plan, audit)
+    assert audit.ok and [n for _, n, _ in audit.checks] == [len(made), len(made)]
+    claims = docs / "results" / "claims.csv"
+    claims.write_text(claims.read_text().replace(",holds,", ",partly,", 1))
+    audit = Audit()
+    check_docs(docs, readme, the_plan, audit)
+    found = {name: f for name, _, f in audit.checks}
+    assert len(found["claims judged again from docs/results"]) == 1
+    assert found["claims judged again from docs/results"][0].startswith(f"{claims}: claim ")
+    assert len(found["README's findings vs claims.csv"]) == 1  # the README still says what was judged

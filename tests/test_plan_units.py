@@ -177,8 +177,24 @@ def test_a_reference_the_paper_does_not_run_is_refused_in_one_line(tmp_path):
 def test_a_scale_family_counts_each_variant_s_states(tiny):
     """500 / d_bin x 100 / theta_bin bins: 10 x 10 and 5 x 10; q1: 20 x 20."""
     assert tiny.scale_spec("res") == {"family": "res", "points": [("r1", "pq", 100), ("r2", "pq", 50)],
-                                      "regimes": ["directed"]}
-    assert tiny.scale_spec("quiet") == {"family": "quiet", "points": [("q1", "pq", 400)], "regimes": ["directed"]}
+                                      "regimes": ["directed"], "also_differ": []}
+    assert tiny.scale_spec("quiet") == {"family": "quiet", "points": [("q1", "pq", 400)], "regimes": ["directed"],
+                                        "also_differ": []}
+
+
+def test_a_scale_family_whose_variants_differ_in_more_than_size_says_so():
+    """Exponents fitted over variants that also change gamma are not of size
+    alone: the spec names what else differs, the figure's title says it;
+    ground_truth.* (a check of the ground truth, no run's setting) is not counted."""
+    from pqrep.workflow.stages.figures import scale_title
+    raw = {"ablations": {"grow": {"algos": ["pq"], "variants": {
+        "g1": {}, "g2": {"task.d_bin": 25, "gamma": 0.95, "ground_truth.require_positive": False}}}}}
+    built = plan.build(config.validate(raw))
+    spec = built.scale_spec("grow")
+    assert spec["also_differ"] == ["gamma"]
+    assert scale_title(spec) == ("grow: cost against the number of states\n(its variants also differ in gamma: "
+                                 "the exponents are not of size alone)")
+    assert scale_title({**spec, "also_differ": []}) == "grow: cost against the number of states"
 
 
 # --- the paper's figures -----------------------------------------------------

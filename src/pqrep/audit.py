@@ -80,6 +80,78 @@ def check_files(root: Path, manifest: dict, audit: Audit) -> None:
     audit.add("files the manifest does not know", len(on_disk), unknown)
 
 
+def check_published(root: Path, docs: Path, audit: Audit) -> None:
+    """This tree against what docs/ publishes: each published figure and table
+    has the bytes of this tree's (tables without their CPU-time columns and
+    rows; a figure drawn against CPU seconds is not compared)."""
+    from pqrep import docs as published_docs
+    from pqrep.provenance import TIMING_FIGURES
+    results = root / layout.RESULTS
+    article = (results / "docs" / "article.md")
+    pairs = published_docs.published(results, docs, article.read_text() if article.is_file() else "")
+    failures, compared = [], 0
+    for made, shipped in pairs:
+        if made.name.startswith(TIMING_FIGURES) and made.suffix == ".png":
+            continue
+        if not shipped.is_file() and not made.is_file():
+            continue  # a study this tree and the docs both lack
+        compared += 1
+        if not shipped.is_file():
+            failures.append(f"{shipped}: not published")
+        elif not made.is_file():
+            failures.append(f"{made.relative_to(root)}: missing from this tree")
+        elif fingerprint(made) != fingerprint(shipped):
+            failures.append(f"{made.relative_to(root)}: differs from the published {shipped}")
+    audit.add("this tree vs the published docs", compared, failures)
+
+
+def check_docs(docs: Path, readme: Path, the_plan: plan.Plan, audit: Audit) -> None:
+    """What the repository publishes, from its own files: claims.csv judged
+    again from the summary rows it was judged from (docs/results/claims_inputs.csv,
+    with tasks_claims.csv and readings_summary.csv when the config runs
+    them), and the README's verdicts and measured figures against it."""
+    from pqrep import writeup
+    from pqrep.judge import claims as paper_claims
+    from pqrep.judge import tasks as task_judge
+    from pqrep.measure import aggregate
+    folder = docs / "results"
+    try:
+        inputs = artefacts.load_csv(folder / "claims_inputs.csv", aggregate.SUMMARY_COLUMNS)
+        published = artefacts.load_csv(folder / "claims.csv", paper_claims.COLUMNS)
+        tasks = artefacts.load_csv(folder / "tasks_claims.csv", task_judge.CLAIM_COLUMNS) if the_plan.task_variants else None
+        readings = artefacts.load_csv(folder / "readings_summary.csv") if the_plan.reading_plan else None
+    except artefacts.ArtefactError as e:
+        audit.add("claims judged again from docs/results", 0, [str(e)])
+        return
+    again = paper_claims.table(inputs, the_plan.states, the_plan.claims, tasks, readings)
+    text = again.to_csv(index=False, lineterminator="\n")
+    def said(row):
+        return tuple("" if x != x else str(x) for x in (row.verdict, row.measured))  # an empty cell as ""
+    failures = [] if text == (folder / "claims.csv").read_text() else [
+        f"{folder / 'claims.csv'}: claim {a.id} judged again from claims_inputs.csv: {', '.join(said(a))}"
+        for a, b in zip(again.itertuples(), published.itertuples()) if said(a) != said(b)
+    ] or [f"{folder / 'claims.csv'}: differs from the table judged again from claims_inputs.csv"]
+    audit.add("claims judged again from docs/results", len(again), failures)
+    rows = {}
+    if not readme.is_file():
+        audit.add("README's findings vs claims.csv", 0, [f"{readme}: missing"])
+        return
+    for line in readme.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 3 and cells[0].isdigit():
+            rows[int(cells[0])] = (cells[2].strip("*"), cells[3])
+    made = writeup.claims(published)
+    failures = []
+    for cid, c in made.items():
+        verdict, measured = rows.get(cid, (None, None))
+        # the standard tasks' claims show a count and link their table (docs/results/tasks.md)
+        shown = measured if measured is None or "](docs/results/" not in measured else c["measured"]
+        if (verdict, shown) != (c["verdict"], c["measured"]):
+            failures.append(f"{readme}: claim {cid}: {verdict}, {measured} where claims.csv has "
+                            f"{c['verdict']}, {c['measured']}")
+    audit.add("README's findings vs claims.csv", len(made), failures)
+
+
 def _diff(a, b, prefix=""):
     """Dotted keys where two JSON-like values differ."""
     if isinstance(a, dict) and isinstance(b, dict):
@@ -225,10 +297,12 @@ def check_reruns(root: Path, the_plan: plan.Plan, expected: list[Run], n_random:
 
 
 def run_audit(results: str | Path, config_path: str | Path | None = None, rerun: int = 0,
-              runs: Sequence[str] = (), seed: int = 0, progress: Progress = None) -> Audit:
+              runs: Sequence[str] = (), seed: int = 0, progress: Progress = None,
+              published: str | Path | None = None) -> Audit:
     """Audit a results/ folder; returns an Audit (its .ok and .report()).
     `progress(line)` is told each check as it starts, and how far the
-    metrics have come."""
+    metrics have come; `published` (a docs/ folder): also compare this tree's
+    published figures and tables with those docs/ holds."""
     say = progress or (lambda line: None)
     results = Path(results).resolve()
     root = results.parent
@@ -256,4 +330,20 @@ def run_audit(results: str | Path, config_path: str | Path | None = None, rerun:
     if rerun or runs:
         say(f"{rerun + len(runs)} runs recomputed from scratch")
         check_reruns(root, the_plan, expected, rerun, runs, seed, audit)
+    if published is not None:
+        say(f"the figures and tables {published} publishes, against this tree, and its claims judged again")
+        check_published(root, Path(published), audit)
+        check_docs(Path(published), Path(published).resolve().parent / "README.md", the_plan, audit)
+    return audit
+
+
+def audit_docs(docs: str | Path) -> Audit:
+    """A clone's published record alone, without a results/ tree: the claims
+    judged again from docs/results and the README's findings against them,
+    under the config files `make all` runs (pqrep.docs.SHIPPED)."""
+    from pqrep.docs import SHIPPED
+    docs = Path(docs).resolve()
+    cfg = config.load(config.workflow_files([config_files.from_checkout(f) for f in SHIPPED]))
+    audit = Audit()
+    check_docs(docs, docs.parent / "README.md", plan.build(cfg), audit)
     return audit

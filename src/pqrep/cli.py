@@ -2,7 +2,7 @@
 
     pqrep validate [CONFIG ...]        check what `snakemake --configfile CONFIG ...` runs:
                                        the variants and runs it makes
-    pqrep audit [RESULTS] [--config CONFIG] [--rerun N] [--run VARIANT/REGIME/ALGO/seedK]
+    pqrep audit [RESULTS] [--config CONFIG] [--rerun N] [--run VARIANT/REGIME/ALGO/seedK] [--published DOCS]
     pqrep docs [RESULTS] [--docs DOCS] [--readme README]
                                        copy what `make all` measured into docs/ and the README
     pqrep timed NAME -- COMMAND ...    run COMMAND and measure its cost (results/benchmarks/)
@@ -47,9 +47,17 @@ def validate(args: argparse.Namespace) -> int:
 
 
 def audit(args: argparse.Namespace) -> int:
-    from pqrep.audit import run_audit
+    from pathlib import Path
+
+    from pqrep.audit import audit_docs, run_audit
+    from pqrep.layout import MANIFEST
+    if args.published and not (Path(args.results).resolve().parent / MANIFEST).is_file():
+        result = audit_docs(args.published)  # a clone without results/: its published record alone
+        print(result.report())
+        return 0 if result.ok else 1
     result = run_audit(args.results, args.config, args.rerun, args.run, args.seed,
-                       progress=lambda line: print(f"pqrep audit: {line}", file=sys.stderr, flush=True))
+                       progress=lambda line: print(f"pqrep audit: {line}", file=sys.stderr, flush=True),
+                       published=args.published)
     print(result.report())
     return 0 if result.ok else 1
 
@@ -97,6 +105,8 @@ def parser() -> argparse.ArgumentParser:
     a.add_argument("--run", action="append", default=[], metavar="VARIANT/REGIME/ALGO/seedK",
                    help="recompute this run (repeatable)")
     a.add_argument("--seed", type=int, default=0, help="seed of the random pick of --rerun")
+    a.add_argument("--published", metavar="DOCS", help="also check that this tree reproduces the figures and "
+                   "tables DOCS (the repository's docs/) publishes")
     a.set_defaults(func=audit)
     d = sub.add_parser("docs", help="copy the figures and tables the docs show from a results/ folder")
     d.add_argument("results", nargs="?", default=RESULTS)

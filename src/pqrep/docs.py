@@ -34,7 +34,7 @@ FIGURES = {f"{f}.png": f"{f}.png" for f in
             "ablation_continuous", "scale_scale", "tasks", "tasks_why", "readings", "diagnosis",
             "ablation_convergence", "ablation_teacher", "ablation_qlambda_diagnosis", "sweep_beta"]}
 FIGURES |= {"best/fig5.png": "best_fig5.png", "best/fig9.png": "best_fig9.png"}
-TABLES = ["summary_cited.csv", "claims.csv", "claims.md", "readings_summary.csv", "readings_summary.md", "readings_shares.csv",
+TABLES = ["summary_cited.csv", "claims_inputs.csv", "claims.csv", "claims.md", "readings_summary.csv", "readings_summary.md", "readings_shares.csv",
           "tasks.md", "tasks_claims.csv", "reading_variants.csv", "readings_best.csv", "claims_seeds.csv",
           "claims_seeds.md", "diagnosis.csv", "both_learned.csv", "diagnosis_outside.csv", "diagnosis.md",
           "ablation_beta.csv", "ablation_switches.csv"]
@@ -145,6 +145,15 @@ def article_figures(results: Path, article: str) -> list[tuple[Path, str]]:
     return out
 
 
+def published(results: Path, docs: Path, article: str) -> list[tuple[Path, Path]]:
+    """(results/ file, its copy in docs/) of every figure and table `make docs`
+    publishes as it is (the article's figures, those FIGURES names, TABLES)."""
+    shown = dict(FIGURES) | {str(p.relative_to(results / "figures")): flat
+                             for p, flat in article_figures(results, article)}
+    copies = [(results / "figures" / name, docs / "figures" / flat) for name, flat in shown.items()]
+    return copies + [(results / "tables" / name, docs / "results" / name) for name in TABLES]
+
+
 def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     """Check, copy and write; returns the files written."""
     results, docs, readme = Path(results), Path(docs), Path(readme)
@@ -154,11 +163,7 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     root = results.parent
     written = {root / layout.doc_path(name): docs / name for name in ("article.md", "replication.md")}
     article = _read(root / layout.doc_path("article.md"))
-    shown = dict(FIGURES) | {str(p.relative_to(results / "figures")): flat
-                             for p, flat in article_figures(results, article)}
-    copies = [(results / "figures" / name, docs / "figures" / flat) for name, flat in shown.items()]
-    copies += [(results / "tables" / name, docs / "results" / name) for name in TABLES]
-    copies += list(written.items())
+    copies = published(results, docs, article) + list(written.items())
     cost = root / layout.BENCHMARKS / "cost.md"
     if cost.is_file():
         copies.append((cost, docs / "cost.md"))
@@ -180,8 +185,8 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     artefacts.save_text(docs / "article.md", with_cpu_figures(with_revision(article, manifest, repo)))
     from pqrep import printing
     pdf = docs / "article.pdf"
-    printing.pdf(docs / "article.md", {f"figures/{flat}": str(docs / "figures" / flat)
-                                       for flat in shown.values()}, pdf)
+    printing.pdf(docs / "article.md", {f"figures/{target.name}": str(target)
+                                       for _, target in copies if target.parent == docs / "figures"}, pdf)
     return [str(t) for _, t in copies] + [str(docs / "results" / "README.md"), str(docs / "figures" / "README.md"),
                                           str(readme), str(pdf)]
 

@@ -16,6 +16,7 @@ rule claims:
         html=report("results/tables/claims.html", caption="../report/claims.rst", category="Claims",
                     labels={"table": "the paper's claims, with verdicts"}),
         landing="results/tables/claims_landing.html",
+        inputs="results/tables/claims_inputs.csv",
         prov="results/provenance/tables/claims.csv.json",
     params:
         states=PLAN.states,

@@ -9,6 +9,7 @@ import pandas as pd
 from pqrep.judge import beyond, paper, statements
 from pqrep.judge import tasks as task_judge
 from pqrep.judge.verdicts import COLOURS
+from pqrep.layout import PAPER
 
 COLUMNS = ("id", "figure", "claim", "episode", "measured", "verdict", "rule", "sentence", "fair")
 # every claim's record, by id: the paper's (1-6), beyond it (7-11), the standard tasks' (12, 13),
@@ -20,6 +21,19 @@ PAPER_IDS = set(paper.CLAIMS) | set(statements.ALWAYS)
 # claim id -> what the config tells it to compare ("variant" or "variants")
 TOLD = {c.id: c.told for c in RECORDS.values() if c.told}
 TASK_IDS = set(task_judge.CLAIMS)  # judged from tasks_claims.csv, not summary.csv
+
+
+def inputs(summary: pd.DataFrame, declared: dict) -> pd.DataFrame:
+    """The rows of the summary the claims read: the paper variant's, those of
+    the variants each declared claim compares, and prioritized sweeping
+    without its cap (reported beside claim 7).  The claims stage judges these
+    rows alone and writes them beside the claims (claims_inputs.csv), so the
+    table can be judged again from the published files."""
+    names = {PAPER, beyond.UNCAPPED}
+    for told in declared.values():
+        names |= {told["variant"]} if told.get("variant") else set()
+        names |= set(told.get("variants") or [])
+    return summary[summary.variant.isin(names)].reset_index(drop=True)
 
 
 def table(summary: pd.DataFrame, states: int, declared: dict, tasks: pd.DataFrame | None = None,

@@ -74,7 +74,7 @@ def tasks_why_figure(frame: pd.DataFrame, verdicts: pd.DataFrame) -> Figure:
             ("backups", "pq_backups", "best_backups", "best_by_backups"))):
         for k, r in enumerate(verdicts.itertuples()):
             budget = int(frame[(frame.task == r.task) & (frame.regime == r.regime)].episodes_budget.max())
-            for dy, value, colour, name in ((-0.2, getattr(r, pq_col), learner_colour("pq"), "PQ"),
+            for dy, value, colour, name in ((-0.2, getattr(r, pq_col), learner_colour("pq"), learner_label("pq")),
                                             (0.2, getattr(r, best_col), "tab:gray",
                                              learner_label(getattr(r, best_algo)))):
                 if np.isfinite(value):

@@ -37,6 +37,7 @@ MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
               "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
 MAP_ALGOS = ("qlambda", "pq")
 LEARN_STAGE = "pqrep.workflow.stages.learn"  # the learn rule's stage
+SIZE_KEYS = ("task.d_bin", "task.theta_bin")  # a scale family's variants change these
 ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 ROBOT_TASKS = "tasks_robot"  # the tasks study's family of every learner on the paper's robot
 PAPER_ABLATIONS = ("beta", "switches")  # config/config.yaml's families, which the article reports
@@ -183,10 +184,16 @@ class Plan:
         return {"family": name, "parameter": key, "points": points, "regimes": spec["regimes"]}
 
     def scale_spec(self, name: str) -> dict:
-        """(variant, algo, states) of the family's runs, and its regimes."""
+        """(variant, algo, states) of the family's runs, its regimes, and what
+        else its variants set besides the resolution (`also_differ`: then the
+        fitted exponents are not of size alone, and the figure says so)."""
         names = self.families[name].variants
         points = [(n, a, self.states[n]) for n in names for a in self.variants[n]["run"]["algos"]]
-        return {"family": name, "points": points, "regimes": self.variants[names[0]]["run"]["regimes"]}
+        overrides = self.family_spec(name)["variants"].values()
+        # ground_truth.* only checks the ground truth: it changes no run
+        also = sorted({k for o in overrides for k in o if k not in SIZE_KEYS and not k.startswith("ground_truth.")})
+        return {"family": name, "points": points, "regimes": self.variants[names[0]]["run"]["regimes"],
+                "also_differ": also}
 
     @property
     def drawn(self) -> list[str]:
@@ -333,7 +340,7 @@ def _swept(spec: dict) -> str | None:
 
 
 def _changes_resolution(spec: dict) -> bool:
-    return any(k in ("task.d_bin", "task.theta_bin") for o in spec["variants"].values() for k in o)
+    return any(k in SIZE_KEYS for o in spec["variants"].values() for k in o)
 
 
 def build(cfg: dict) -> Plan:

@@ -11,15 +11,18 @@ from pqrep.measure import aggregate
 def claims(summary_path: str, states: dict[str, int], declared: dict, out: SimpleNamespace,
            tasks_paths: Sequence[str] = (), readings_paths: Sequence[str] = ()) -> None:
     """The claims table as `out.csv`, `out.md`, `out.html` (a page of its own)
-    and `out.landing` (the short table the report opens on).  `states`:
+    and `out.landing` (the short table the report opens on), judged from the
+    summary rows the claims read, written as `out.inputs`.  `states`:
     variant -> its number of states; `declared`: the claims beyond the paper
     that the config's studies judge (plan.claims); `tasks_paths`: [tasks_claims.csv] when
     the config runs standard tasks; `readings_paths`: [readings_summary.csv]
     when it runs a reading search."""
     tasks = artefacts.load_csv(tasks_paths[0], task_judge.CLAIM_COLUMNS) if tasks_paths else None
     readings = artefacts.load_csv(readings_paths[0]) if readings_paths else None
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
-    table = paper_claims.table(summary, states, {int(k): v for k, v in declared.items()}, tasks, readings)
+    declared = {int(k): v for k, v in declared.items()}
+    read = paper_claims.inputs(artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), declared)
+    table = paper_claims.table(read, states, declared, tasks, readings)
+    artefacts.save_csv(out.inputs, read)  # what the table was judged from (docs/results publishes it)
     artefacts.save_csv(out.csv, table)
     artefacts.save_text(out.md, paper_claims.markdown(table))
     artefacts.save_text(out.html, paper_claims.html_page(table, "The paper's claims beside what this replication measured"))

@@ -98,5 +98,14 @@ def scale(summary_path: str, spec: dict, out: SimpleNamespace) -> None:
     table = cost_scale.table(summary, [tuple(p) for p in spec["points"]], spec["regimes"])
     artefacts.save_csv(out.table, table)
     with DRAWING:
-        fig = scale_plots.scale_figure(table, f"{spec['family']}: cost against the number of states")
+        fig = scale_plots.scale_figure(table, scale_title(spec))
         save(fig, out.png, out.pdf)
+
+
+def scale_title(spec: dict) -> str:
+    """The scale figure's title, warning when the variants differ in more than size."""
+    title = f"{spec['family']}: cost against the number of states"
+    also = spec.get("also_differ") or []
+    if also:
+        title += f"\n(its variants also differ in {', '.join(also)}: the exponents are not of size alone)"
+    return title

@@ -8,6 +8,7 @@ from pqrep.judge import paper
 from pqrep.judge import readings as readings_judge
 from pqrep.judge import targets
 from pqrep.layout import PAPER, TRUTH_KEYS
+from pqrep.learners import registry
 from pqrep.plots import curves as curve_plots
 from pqrep.plots import maps as map_plots
 from pqrep.plots import readings as reading_plots
@@ -53,8 +54,8 @@ def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: di
         for fig, (regime, episode, title) in plan["maps"].items():
             truth = artefacts.load_npz(plan["truths"][chosen["pq"]], TRUTH_KEYS)
             rows = [("ground truth", truth["Q"])]
-            for label, algo in (("Q(λ)", "qlambda"), ("PQ", "pq")):
-                rows.append((label, snapshot(plan["runs"][f"{chosen[algo]}/{regime}/{algo}"], episode)))
+            for algo in ("qlambda", "pq"):
+                rows.append((registry.labels()[algo], snapshot(plan["runs"][f"{chosen[algo]}/{regime}/{algo}"], episode)))
             f = map_plots.maps_figure(rows, *plan["grid"], "\n".join(
                 textwrap.wrap(f"{title} in {episode:,} episodes (reading: {name})", 90)))
             save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf", palette=False)
