@@ -12,7 +12,10 @@ from pqrep.tasks.task import make_task  # noqa: E402
 
 def pytest_configure(config):
     """Before any test, every kernel in numba's cache (tests/kernel_cache.py);
-    under pytest-xdist the controller does it before its workers start."""
+    under pytest-xdist the controller does it before its workers start.  A
+    call that runs no test (--collect-only, --help) compiles nothing."""
+    if config.option.collectonly or config.option.help:
+        return
     if not hasattr(config, "workerinput"):
         from kernel_cache import compile_kernels
         compile_kernels()

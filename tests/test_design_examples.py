@@ -119,3 +119,40 @@ def test_the_figure_example_draws_from_the_tables_alone(done, tmp_path):
     png = work / "results" / "figures" / "backups.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
     assert (work / "results" / "figures" / "backups.pdf").is_file()
+
+
+CLAIM_CHECK = """
+import sys
+import pandas as pd
+from pqrep.judge import beyond, claims
+from pqrep.workflow import config, plan
+default, test, study = sys.argv[2:5]
+built = plan.build(config.load([default, test, study]))
+told = built.claims[20]
+rows = [("gamma_0.95", "directed", algo, e, "value_error", 2, m, 0.01, low, high, False)
+        for e in (20, 40) for algo, m, low, high in (("pq", 0.10, 0.08, 0.12), ("qlambda", 0.50, 0.45, 0.55))]
+summary = pd.DataFrame(rows, columns=["variant", "regime", "algo", "episode", "metric", "n", "mean", "std",
+                                      "ci_low", "ci_high", "few_learned"])
+episode, measured, verdict, rule = beyond.CLAIMS[20].judge(summary, built.states, told)
+worse = summary.assign(ci_low=summary.ci_low.where(summary.algo != "qlambda", 0.11))
+print(told["variant"], told["family"], claims.TOLD[20], episode, verdict, beyond.CLAIMS[20].judge(worse, built.states, told)[2])
+print(measured)
+"""
+
+
+def test_the_claim_example_is_planned_and_judged(tmp_path):
+    """docs/design.md's claim: its diff applied to a copy, the study of
+    **A study** declaring it is planned, and it is judged on a summary made
+    here: PQ's interval below Q(λ)'s at the last checkpoint holds; overlapping,
+    it does not."""
+    repo = checkout(tmp_path / "repo", example("A claim", "diff"))
+    study = tmp_path / "discount.yaml"
+    study.write_text(example("A study", "yaml") + example("A claim", "yaml"))
+    src = str(repo / "src")
+    p = subprocess.run([sys.executable, "-c", CLAIM_CHECK, src, str(repo / "config" / "config.yaml"),
+                        str(TEST_CONFIG), str(study)], capture_output=True, text=True,
+                       env={**os.environ, **ENV, "PYTHONPATH": src})
+    assert p.returncode == 0, p.stderr[-3000:]
+    first, measured = p.stdout.splitlines()
+    assert first == "gamma_0.95 gamma variant 40 holds does not hold"
+    assert measured == "PQ 10.0% [8.0, 12.0] (n=2) vs Q(λ) 50.0% [45.0, 55.0] (n=2)"
