@@ -237,3 +237,14 @@ def test_the_published_claims_are_judged_again_from_the_published_rows(copy, tmp
     assert len(found["claims judged again from docs/results"]) == 1
     assert found["claims judged again from docs/results"][0].startswith(f"{claims}: claim ")
     assert len(found["README's findings vs claims.csv"]) == 1  # the README still says what was judged
+
+
+def test_the_repository_s_published_record_audits(capsys):
+    """On this checkout, as on a fresh clone: docs/results/claims.csv is what
+    the claims judge from docs/results/claims_inputs.csv under the shipped
+    config, and the README's findings are claims.csv's (make docs wrote them)."""
+    assert main(["audit", str(ROOT / "no_results_here" / "results"), "--published", str(ROOT / "docs")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[-1] == "audit: all checks hold"
+    checked = {line.split()[0]: line for line in lines[1:3]}
+    assert len(checked) == 2 and all(" ok" in line for line in checked.values())
