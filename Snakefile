@@ -38,8 +38,8 @@ from pqrep.workflow import plan as planning  # noqa: E402
 configfile: str(BASE / "config" / "config.yaml")  # the default; --configfile FILE ... selects others
 
 
-# Snakemake has merged its own `config` already; it is replaced by the validated one
-# ... the files given, then the user's own studies (config/local/*.yaml)
+# Snakemake has merged its own `config` already; it is replaced by the validated
+# one, read from the default file, those given and the user's own studies (config/local/)
 CONFIG_FILES = configuration.workflow_files(workflow.config_settings.configfiles)
 try:
     CONFIG_OVERRIDES = configuration.overrides(workflow.config_settings.config)

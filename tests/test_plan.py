@@ -252,3 +252,12 @@ def test_no_artefact_path_outside_layout_and_the_rules():
     for ext in ("npz", "csv"):
         assert f'"{layout.RUN_PATH.format(variant="{variant}", regime="{regime}", algo="{algo}", seed="{seed}", ext=ext)}"' in learn
     assert f'"{layout.TRUTH_PATH}"' in rule_blocks()["ground_truth"]
+
+
+def test_the_article_rule_reads_the_tables_the_plan_says_its_templates_read(done, test_plan):
+    """workflow/rules/article.smk names its tables by their rules; they are the
+    plan's written_tables (which the tests render the templates from)."""
+    import json
+    manifest = json.loads((done / layout.MANIFEST).read_text())
+    read = [p for p in manifest["artefacts"][layout.doc_path("article.md")]["inputs"] if p.endswith(".csv")]
+    assert sorted(read) == sorted(test_plan.written_tables()) and len(read) >= 7

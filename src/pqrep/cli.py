@@ -26,9 +26,9 @@ def validate(args: argparse.Namespace) -> int:
     from pqrep.learners import registry
     from pqrep.workflow import plan
     the_plan = plan.build(config.load(config.workflow_files(args.config)))
-    added = {registry.source(a) for a in registry.algos() if not registry.shipped(a)}
-    for path in sorted(added):
-        registry.check_imports(next(a for a in registry.algos() if registry.source(a) == path))
+    for algo in registry.algos():  # a file is imported once, for its first algo
+        if not registry.shipped(algo):
+            registry.check_imports(algo)
     if not args.no_truths:
         from pqrep.tasks.ground_truth import GroundTruthError, solve
         from pqrep.tasks.task import make_task

@@ -283,10 +283,8 @@ class Plan:
 
     def best_reading_spec(self) -> dict:
         """The reading plan, with what best_reading draws and the paths it reads."""
-        plan = self.reading_plan
-        seed = self.cfg["maps"]["seed"]
-        runs = {f"{v}/{r}/{a}": self.source[Run(v, r, a, seed)].path()
-                for chosen in plan["assignment"] for a, v in chosen.items() for r in self.paper_run["regimes"]}
+        plan, seed = self.reading_plan, self.cfg["maps"]["seed"]
+        runs = {f"{r.variant}/{r.regime}/{r.algo}": self.source[r].path() for r in self._reading_candidates()}
         truths = {v: self.truth_path(v) for chosen in plan["assignment"] for v in chosen.values()}
         return {**plan, "curves": self.curves, "maps": self.maps, "seed": seed,
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
@@ -295,11 +293,14 @@ class Plan:
     def best_reading_runs(self) -> list[Run]:
         """The seed-`maps.seed` runs of every reading's settings (the best one is
         known only once the readings are judged), each once."""
-        seed = self.cfg["maps"]["seed"]
-        by_source = {self.source[run].path(): run for run in
-                     (Run(v, r, a, seed) for chosen in self.reading_plan["assignment"] for a, v in chosen.items()
-                      for r in self.paper_run["regimes"])}
+        by_source = {self.source[run].path(): run for run in self._reading_candidates()}
         return [by_source[p] for p in sorted(by_source)]
+
+    def _reading_candidates(self):
+        """Every reading's seed-`maps.seed` run of each learner and regime."""
+        seed = self.cfg["maps"]["seed"]
+        return (Run(v, r, a, seed) for chosen in self.reading_plan["assignment"] for a, v in chosen.items()
+                for r in self.paper_run["regimes"])
 
     def best_reading_truths(self) -> list[str]:
         """The variants whose ground truths the best reading's maps may read."""
