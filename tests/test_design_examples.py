@@ -60,9 +60,10 @@ def test_the_study_example_adds_only_its_own_runs_to_a_finished_tree(done, tmp_p
                        capture_output=True, text=True, timeout=300, env={**os.environ, **ENV})
     assert p.returncode == 0, (p.stdout + p.stderr)[-3000:]
     jobs = planned(p.stdout + p.stderr)
-    # its 16 runs and the ground truths of its two discounts; no run of the test config
-    # again, but every family's figures (they all read the one summary.csv)
-    assert jobs["learn"] == 16 and jobs["ground_truth"] == 2 and jobs["ablation"] == 6
+    # its 16 runs, the ground truths of its two discounts, its two variants' tables
+    # and its figures, and the tables that list every family; no job of another family
+    assert jobs == {"learn": 16, "ground_truth": 2, "variant_tables": 2, "ablation": 1, "sweep": 1,
+                    "aggregate": 1, "claims": 1, "article": 1, "article_pdf": 1, "manifest": 1, "all": 1}
 
 
 METRIC_CHECK = """

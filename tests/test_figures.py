@@ -404,7 +404,9 @@ def test_sweep_figure_draws_the_last_checkpoint_against_the_slip_probability_in_
     from pqrep.plots.curves import sweep_figure
     parts = [distinct_summary(("directed",), variant=v, metrics=("value_error", "acc_semi"))[0]
              for v in ("paper", "slip_0.1", "slip_0.2")]
-    summary = pd.concat(parts, ignore_index=True)
+    # and a variant of longer runs, not swept: its last checkpoint is not the sweep's
+    longer = parts[0].assign(variant="long", episode=parts[0].episode * 16)
+    summary = pd.concat([*parts, longer], ignore_index=True)
     summary["mean"] += np.arange(len(summary)) * 1e-4  # every row its own value
     points = [(0, "paper", a) for a in ("pq", "qlambda")] + \
              [(x, f"slip_{x}", a) for x in (0.2, 0.1) for a in ("pq", "qlambda")]  # not in order

@@ -153,7 +153,7 @@ def test_an_edit_replans_only_what_runs_the_edited_code(done, tmp_path, edited, 
 def test_a_learner_edit_replans_its_runs_and_what_reads_them(done, tmp_path):
     planned = planned_after_edit(done, tmp_path, "learners/dyna_q.py")
     assert planned["learn"] == 2  # variant baselines, directed, seeds 0 and 1
-    assert "ground_truth" not in planned and planned["aggregate"] == 1
+    assert "ground_truth" not in planned and planned["variant_tables"] == 1 and planned["aggregate"] == 1
 
 
 def test_a_task_edit_replans_everything(done, tmp_path):
@@ -205,12 +205,13 @@ def test_the_tree_holds_what_the_manifest_covers(done):
     """Every file the test config's run made (its benchmarks and report aside)
     is an artefact of the manifest: 8 figures x (png, pdf);
     5 drawn families x (png, pdf, table, compute png, compute pdf); 3 sweeps x
-    2; 1 scale x (png, pdf, table); metrics and summary; the claims' csv, md,
+    2; 1 scale x (png, pdf, table); metrics and summary, and the same of each of
+    the 8 variants; the claims' csv, md,
     html, landing and the summary rows they were judged from; the
     diagnosis's png, pdf and four tables; the article's md, html,
     replication.md, readme.md, readme_figures.md and the summary rows they cite; the article's PDF; the 26 runs x (npz, csv); 4 ground
     truths; and a provenance record per job but the ground truths' (26 runs,
-    the tables over runs, 8 figures, 5 ablations, 3 sweeps, 1 scale, the
+    the tables over runs, each variant's, 8 figures, 5 ablations, 3 sweeps, 1 scale, the
     claims, the diagnosis, the article, its PDF)."""
     import json
     manifest = json.loads((done / layout.MANIFEST).read_text())
@@ -218,7 +219,7 @@ def test_the_tree_holds_what_the_manifest_covers(done):
     found = {str(p.relative_to(done)) for p in (done / layout.RESULTS).rglob("*")
              if p.is_file() and not str(p.relative_to(done)).startswith(skip)}
     assert found == set(manifest["artefacts"])
-    assert len(found) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 5 + 6 + 6 + 1 + 26 * 2 + 4 + (26 + 1 + 8 + 5 + 3 + 1 + 4)
+    assert len(found) == 8 * 2 + 5 * 5 + 3 * 2 + 3 + 2 + 8 * 2 + 5 + 6 + 6 + 1 + 26 * 2 + 4 + (26 + 1 + 8 + 8 + 5 + 3 + 1 + 4)
     assert {layout.run_path("paper", "self", "pq", 0), layout.truth_path("paper"), layout.table_path("summary.csv"),
             layout.figure_path("fig4.png"), layout.figure_path("ablation_beta.png"), layout.ARTICLE_PDF} <= found
 

@@ -248,11 +248,13 @@ def test_truncated_csv_fails_aggregation_and_names_the_file(workdir_copy):
     before = {name: (tables / name).read_bytes() for name in ("claims.csv", "readings.csv")
               if (tables / name).exists()}
     manifest = (work / "results/manifest.json").read_bytes()
+    summary = (tables / "summary.csv").read_bytes()
     p = snakemake(work, "--cores", "2", check=False)
     assert p.returncode != 0
     assert "pqrep: results/runs/paper/directed/qlambda/seed1.csv: truncated or corrupt" in p.stdout + p.stderr
-    # the failed job's tables are removed; what reads them is neither run nor touched
-    assert not (tables / "metrics.csv").exists() and not (tables / "summary.csv").exists()
+    # the failed job's tables (the variant's) are removed; what reads them is neither run nor touched
+    assert not (tables / "variants/paper/metrics.csv").exists() and not (tables / "variants/paper/summary.csv").exists()
+    assert (tables / "summary.csv").read_bytes() == summary
     assert "claims.csv" in before and {n: (tables / n).read_bytes() for n in before} == before
     assert (work / "results/manifest.json").read_bytes() == manifest  # not rewritten over a failed run
 

@@ -85,7 +85,9 @@ def test_the_toy_learner_runs_through_the_workflow(toy, done, tmp_path):
         assert (work / f"results/runs/toy/directed/sarsa/seed{seed}.npz").is_file()
     table = pd.read_csv(work / "results/tables/ablation_toy.csv")
     assert set(table.algo) >= {"sarsa", "pq"}
-    summary = pd.read_csv(work / "results/tables/summary.csv")
+    # its variant's own tables: the summary of every variant is not asked for
+    assert "localrule aggregate:" not in log and "localrule variant_tables:" in log
+    summary = pd.read_csv(work / "results/tables/variants/toy/summary.csv")
     toy = summary[(summary.algo == "sarsa") & (summary.metric == "pct_learned")]
     assert len(toy) == 4 and toy["mean"].between(0, 1).all()
     assert (work / "results/figures/ablation_toy.png").stat().st_size > 10_000

@@ -169,9 +169,11 @@ def test_every_computing_job_leaves_a_benchmark_outside_the_manifest(done, cfg):
     figures = {f"{bench}/curve_figure/{f}.tsv" for f in built.curves} | {f"{bench}/map_figure/{f}.tsv" for f in built.maps}
     families = {f"{bench}/{kind}/{f}.tsv" for kind, names in (("ablation", built.drawn), ("sweep", built.sweeps),
                                                               ("scale", built.scales)) for f in names}
+    tables = {f"{bench}/variant_tables/{v}.tsv" for v in built.tabled}
     single = {f"{bench}/{r}/{r}.tsv" for r in ("aggregate", "claims", "diagnosis", "article", "article_pdf", "manifest")}
-    # each of the 26 computed runs, each figure and family job, and each rule of one job
-    assert found == runs | figures | families | single and len(found) == 26 + 8 + 9 + 6
+    # each of the 26 computed runs, each figure and family job, each variant's tables
+    # and each rule of one job
+    assert found == runs | figures | families | tables | single and len(found) == 26 + 8 + 9 + 8 + 6
     bench = pd.read_csv(done / f"{bench}/learn/paper/self/pq/seed0.tsv", sep="\t")
     assert len(bench) == 1 and bench["s"].iloc[0] > 0 and {"cpu_time", "max_rss"} <= set(bench.columns)
     manifest = json.loads((done / layout.MANIFEST).read_text())

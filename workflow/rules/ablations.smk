@@ -9,8 +9,8 @@ rule ablation:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        summary=rules.aggregate.output.summary,
-        metrics=rules.aggregate.output.metrics,
+        summary=lambda w: expand(rules.variant_tables.output.summary, variant=PLAN.family_read(w.family)),
+        metrics=lambda w: expand(rules.variant_tables.output.metrics, variant=PLAN.family_read(w.family)),
     output:
         png=family_report("results/figures/ablation_{family}.png", "ablation.rst", "1 metrics against episodes"),
         pdf="results/figures/ablation_{family}.pdf",
@@ -40,7 +40,7 @@ rule sweep:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        summary=rules.aggregate.output.summary,
+        summary=lambda w: expand(rules.variant_tables.output.summary, variant=PLAN.family_read(w.family)),
     output:
         png=family_report("results/figures/sweep_{family}.png", "sweep.rst", "3 final metrics against the swept value"),
         pdf="results/figures/sweep_{family}.pdf",
@@ -65,7 +65,7 @@ rule scale:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        summary=rules.aggregate.output.summary,
+        summary=lambda w: expand(rules.variant_tables.output.summary, variant=PLAN.family_read(w.family)),
     output:
         png=family_report("results/figures/scale_{family}.png", "scale.rst", "4 cost against the number of states"),
         pdf="results/figures/scale_{family}.pdf",

@@ -8,7 +8,7 @@ rule diagnosis:
     # light: on a cluster it runs on the submitting node
     localrule: True
     input:
-        summary=rules.aggregate.output.summary,
+        summary=expand(rules.variant_tables.output.summary, variant=PLAN.diagnosis_read),
         truth=rules.ground_truth.output.truth.format(variant=PAPER),
         runs=expand(rules.learn.output.run, zip, **PLAN.computing(PLAN.diagnosis_runs())),
     output:
@@ -41,7 +41,7 @@ if PLAN.more_seeds:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            summary=rules.aggregate.output.summary,
+            summary=expand(rules.variant_tables.output.summary, variant=sorted({PAPER, PLAN.more_seeds})),
             claims=rules.claims.output.csv,
         output:
             csv="results/tables/claims_seeds.csv",

@@ -13,7 +13,7 @@ if PLAN.reading_plan:
             table=rules.readings.output.table,
             variants=rules.readings.output.variants,
             summary=rules.readings.output.summary,
-            curves=rules.aggregate.output.summary,
+            curves=expand(rules.variant_tables.output.summary, variant=PLAN.readings_read),
         output:
             page=report("results/explorer.html", caption="../report/explorer.rst", category="Study readings",
                         labels={"shows": "the reading search, explorable"}),

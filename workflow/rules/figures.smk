@@ -6,8 +6,8 @@
 rule curve_figure:
     localrule: True
     input:
-        summary=rules.aggregate.output.summary,
-        metrics=rules.aggregate.output.metrics,
+        summary=rules.variant_tables.output.summary.format(variant=PAPER),
+        metrics=rules.variant_tables.output.metrics.format(variant=PAPER),
     output:
         png=report("results/figures/{fig}.png", caption="../report/curves.rst", category=PAPER_FIGURES,
                    labels=lambda w: figure_labels(w.fig, PLAN.curves[w.fig][2])),

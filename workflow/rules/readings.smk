@@ -16,7 +16,7 @@ if PLAN.reading_plan:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            summary=rules.aggregate.output.summary,
+            summary=expand(rules.variant_tables.output.summary, variant=PLAN.readings_read),
         output:
             table="results/tables/readings.csv",
             summary=report("results/tables/readings_summary.csv", caption="../report/readings.rst",
@@ -68,8 +68,8 @@ if PLAN.reading_plan:
         # the report shows two of them (each entry repeats the job's parameters)
         localrule: True
         input:
-            summary=rules.aggregate.output.summary,
-            metrics=rules.aggregate.output.metrics,
+            summary=expand(rules.variant_tables.output.summary, variant=PLAN.readings_read),
+            metrics=expand(rules.variant_tables.output.metrics, variant=PLAN.readings_read),
             table=rules.readings.output.table,
             runs=expand(rules.learn.output.run, zip, **PLAN.computing(PLAN.best_reading_runs())),
             truths=expand(rules.ground_truth.output.truth, variant=PLAN.best_reading_truths()),

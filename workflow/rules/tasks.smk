@@ -9,7 +9,7 @@ if PLAN.task_variants:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            summary=rules.aggregate.output.summary,
+            summary=expand(rules.variant_tables.output.summary, variant=PLAN.tasks_read),
             truths=expand(rules.ground_truth.output.truth, variant=[PLAN.truth_of[v["variant"]] for v in PLAN.tasks_spec()]),
         output:
             table=report("results/tables/tasks.csv", caption="../report/tasks.rst", category="Study tasks",
@@ -35,7 +35,7 @@ if PLAN.task_variants:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            summary=rules.aggregate.output.summary,
+            summary=expand(rules.variant_tables.output.summary, variant=PLAN.tasks_read),
             table=rules.tasks.output.table,
             claims=rules.tasks.output.claims,
         output:

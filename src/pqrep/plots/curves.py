@@ -227,8 +227,10 @@ def sweep_figure(summary: pd.DataFrame, points: list[tuple], regimes: list[str],
     learner, one column per regime.  `points`: (value, variant, algo)."""
     fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
                          squeeze=False)
-    episode = summary.episode.max()
-    last = summary[summary.episode == episode]
+    # the last checkpoint of the swept runs (another variant's, a longer run's, is not theirs)
+    mine = summary[[pair in {(v, a) for _, v, a in points} for pair in zip(summary.variant, summary.algo)]]
+    episode = mine.episode.max()
+    last = mine[mine.episode == episode]
     # (variant, regime, algo, metric) -> (mean, ci_low, ci_high) at the last checkpoint
     final = dict(zip(zip(last.variant, last.regime, last.algo, last.metric),
                      zip(last["mean"], last.ci_low, last.ci_high)))

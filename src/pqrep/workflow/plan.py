@@ -97,10 +97,46 @@ class Plan:
         """The ground truth a variant's runs read."""
         return layout.truth_path(self.truth_of[variant])
 
-    @property
+    @functools.cached_property
     def episodes(self) -> dict[str, list[int]]:
         """variant -> the episodes every run of it keeps a snapshot at."""
         return {name: snapshot_episodes(v["run"]) for name, v in self.variants.items()}
+
+    # --- the tables over seeds ------------------------------------------------
+    @property
+    def tabled(self) -> list[str]:
+        """The variants some table reads, sorted as the summary is: each has
+        tables of its own (rule variant_tables), read by the jobs that draw
+        it, so that a new family reruns no job of another."""
+        return sorted(self._runs_of)
+
+    def runs_of(self, variant: str) -> list[Run]:
+        """The runs of `variant` a table reads, in order."""
+        return self._runs_of[variant]
+
+    @functools.cached_property
+    def _runs_of(self) -> dict[str, list[Run]]:
+        out = {}
+        for run in self.runs:
+            out.setdefault(run.variant, []).append(run)
+        return out
+
+    def family_read(self, name: str) -> list[str]:
+        """The variants a family's figures and tables read: its own and its reference's."""
+        return sorted({v for v, _ in self.ablation_spec(name)["curves"]})
+
+    @property
+    def tasks_read(self) -> list[str]:
+        return sorted({v["variant"] for v in self.tasks_spec()})
+
+    @property
+    def readings_read(self) -> list[str]:
+        """The variants of every reading, and the paper's."""
+        return sorted({PAPER} | {v for chosen in self.reading_plan["assignment"] for v in chosen.values()})
+
+    @property
+    def diagnosis_read(self) -> list[str]:
+        return sorted({PAPER, *self.diagnosis_spec()["outside"]})
 
     # --- the paper's figures ----------------------------------------------
     @property

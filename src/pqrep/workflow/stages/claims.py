@@ -5,7 +5,7 @@ from types import SimpleNamespace
 from pqrep import artefacts
 from pqrep.judge import claims as paper_claims
 from pqrep.judge import tasks as task_judge
-from pqrep.measure import aggregate
+from pqrep.workflow.stages.tables import load_summary
 
 
 def claims(summary_path: str, states: dict[str, int], declared: dict, out: SimpleNamespace,
@@ -20,7 +20,7 @@ def claims(summary_path: str, states: dict[str, int], declared: dict, out: Simpl
     tasks = artefacts.load_csv(tasks_paths[0], task_judge.CLAIM_COLUMNS) if tasks_paths else None
     readings = artefacts.load_csv(readings_paths[0]) if readings_paths else None
     declared = {int(k): v for k, v in declared.items()}
-    read = paper_claims.inputs(artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS), declared)
+    read = paper_claims.inputs(load_summary(summary_path), declared)
     table = paper_claims.table(read, states, declared, tasks, readings)
     artefacts.save_csv(out.inputs, read)  # what the table was judged from (docs/results publishes it)
     artefacts.save_csv(out.csv, table)
@@ -35,7 +35,7 @@ def more_seeds(summary_path: str, claims_path: str, variant: str, states: dict[s
     """The claims that read the paper variant alone (judge.claims.PAPER_IDS),
     judged again on the rows of `variant` (the paper's settings, more
     seeds), beside the verdicts over the paper's seeds: `out.csv`, `out.md`."""
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(summary_path)
     claims = artefacts.load_csv(claims_path, paper_claims.COLUMNS)
     table = paper_claims.more_seeds(summary, claims, variant, states)
     artefacts.save_csv(out.csv, table)

@@ -7,10 +7,10 @@ import pandas as pd
 from pqrep import artefacts
 from pqrep.judge.paper import HALF_EPISODE, stat
 from pqrep.layout import PAPER, RUN_KEYS, TRUTH_KEYS
-from pqrep.measure import aggregate
 from pqrep.measure import diagnosis as diag
 from pqrep.plots.diagnosis import diagnosis_figure
 from pqrep.plots.style import DRAWING, save
+from pqrep.workflow.stages.tables import load_summary
 
 
 def diagnosis(summary_path: str, truth_path: str, spec: dict, out: SimpleNamespace) -> None:
@@ -20,7 +20,7 @@ def diagnosis(summary_path: str, truth_path: str, spec: dict, out: SimpleNamespa
     paper's Q(λ)), `out.md` (the three as Markdown), `out.png`, `out.pdf`.
     `spec`: runs ("regime/algo" -> its seeds' run paths), algos, regimes,
     outside (variant names), states."""
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(summary_path)
     truth = artefacts.load_npz(truth_path, TRUTH_KEYS)
     table = diag.episodes_table(summary, PAPER, spec["regimes"], spec["algos"], spec["states"])
     both = both_table(summary, truth, spec)

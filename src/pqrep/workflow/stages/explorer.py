@@ -2,8 +2,8 @@
 the page written by pqrep.plots.explorer."""
 from pqrep import artefacts
 from pqrep.judge import readings as readings_judge
-from pqrep.measure import aggregate
 from pqrep.plots import explorer
+from pqrep.workflow.stages.tables import load_summary
 
 
 def explorer_page(paths: dict, plan: dict, page: str) -> None:
@@ -16,7 +16,7 @@ def explorer_page(paths: dict, plan: dict, page: str) -> None:
                                                 "default"], text=options)
     variants = artefacts.load_csv(paths["variants"], ["variant", "algo"], text=["variant", "algo", *options])
     brief = artefacts.load_csv(paths["summary"], ["claim", "the paper claims"])
-    summary = artefacts.load_csv(paths["curves"], aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(paths["curves"])
     shares = readings_judge.shares(table, list(options))
     shares = (shares.groupby(["claim", "decision"], sort=False).variance_share.first().mul(100)
               .rename("share").reset_index())

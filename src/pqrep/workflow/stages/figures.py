@@ -9,13 +9,12 @@ import numpy as np
 
 from pqrep import artefacts
 from pqrep.layout import RUN_KEYS, TRUTH_KEYS
-from pqrep.measure import aggregate
 from pqrep.measure import scale as cost_scale
 from pqrep.plots import curves as curve_plots
 from pqrep.plots import maps as map_plots
 from pqrep.plots import scale as scale_plots
 from pqrep.plots.style import DRAWING, parameter_label, save
-from pqrep.workflow.stages.tables import load_tables
+from pqrep.workflow.stages.tables import load_summary, load_tables
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -79,7 +78,7 @@ def ablation(summary_path: str, metrics_path: str, spec: dict, out: SimpleNamesp
 
 def sweep(summary_path: str, spec: dict, png: str, pdf: str) -> None:
     """A family that sweeps one parameter: final metrics against its value."""
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(summary_path)
     with DRAWING:
         save(draw_sweep(summary, spec), png, pdf)
 
@@ -94,7 +93,7 @@ def scale(summary_path: str, spec: dict, out: SimpleNamespace) -> None:
     """A family that changes the resolution: its scale table (`out.table`)
     and figure (`out.png`, `out.pdf`).  `spec`: family, points (variant, algo,
     states), regimes."""
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(summary_path)
     table = cost_scale.table(summary, [tuple(p) for p in spec["points"]], spec["regimes"])
     artefacts.save_csv(out.table, table)
     with DRAWING:

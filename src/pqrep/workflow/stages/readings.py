@@ -6,7 +6,7 @@ import pandas as pd
 
 from pqrep import artefacts
 from pqrep.judge import readings as readings_judge
-from pqrep.measure import aggregate
+from pqrep.workflow.stages.tables import load_summary
 
 
 def reading_variants(plan: dict) -> pd.DataFrame:
@@ -32,7 +32,7 @@ def readings(summary_path: str, plan: dict, out: SimpleNamespace) -> None:
     config.reading_plan), run_decisions, decisions (all, measures last),
     measures (decision -> option -> metric), stated (decision -> the options
     the paper's text states), default (decision -> the default's option)."""
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(summary_path)
     table = readings_judge.judge(summary, plan["readings"], plan["assignment"], plan["measures"],
                                  plan["run_decisions"], plan["stated"], plan["default"])
     words = {cid: w for cid, _, w, _ in readings_judge.PAPER_CLAIMS}

@@ -73,6 +73,46 @@ def aggregate_tables(runs: list[tuple], paths: list[str], out_metrics: str, out_
                                                bootstrap["method"], bootstrap["seed"]))
 
 
-def load_tables(summary_path: str, metrics_path: str) -> tuple[pd.DataFrame, pd.DataFrame]:
-    return (artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS),
-            artefacts.load_csv(metrics_path, aggregate.LONG_COLUMNS))
+def joined_tables(metrics_paths: list[str], summary_paths: list[str], out_metrics: str, out_summary: str) -> None:
+    """metrics.csv and summary.csv of every variant: the variants' own tables
+    (rule variant_tables, in the order of their names) one after another.
+    Each is sorted by variant first, so the result is the table computed over
+    every run at once, byte for byte."""
+    artefacts.save_text(out_metrics, _joined(metrics_paths, aggregate.LONG_COLUMNS))
+    artefacts.save_text(out_summary, _joined(summary_paths, aggregate.SUMMARY_COLUMNS))
+
+
+def _joined(paths, columns):
+    header = ",".join(columns) + "\n"
+    bodies = []
+    for path in paths:
+        text = _read_text(path)
+        if not (text.startswith(header) and text.endswith("\n")):
+            raise artefacts.ArtefactError(f"{path}: truncated or corrupt (not a table of columns {', '.join(columns)})")
+        bodies.append(text[len(header):])
+    return header + "".join(bodies)
+
+
+def _read_text(path):
+    try:
+        return Path(path).read_text()
+    except FileNotFoundError:
+        raise artefacts.ArtefactError(f"{path}: missing") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise artefacts.ArtefactError(f"{path}: unreadable ({type(e).__name__}: {e})") from None
+
+
+def load_summary(paths: str | Path | list[str]) -> pd.DataFrame:
+    """The summary rows of one table, or of several one after another (the
+    variants' own tables, rule variant_tables)."""
+    return _load(paths, aggregate.SUMMARY_COLUMNS)
+
+
+def load_tables(summary_paths: str | list[str], metrics_paths: str | list[str]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    return load_summary(summary_paths), _load(metrics_paths, aggregate.LONG_COLUMNS)
+
+
+def _load(paths, columns):
+    if isinstance(paths, (str, Path)):
+        return artefacts.load_csv(paths, columns)
+    return pd.concat([artefacts.load_csv(p, columns) for p in paths], ignore_index=True)

@@ -5,14 +5,14 @@ from types import SimpleNamespace
 from pqrep import artefacts
 from pqrep.judge import tasks as task_judge
 from pqrep.layout import TRUTH_KEYS
-from pqrep.measure import aggregate
+from pqrep.workflow.stages.tables import load_summary
 
 
 def tasks(summary_path: str, truth_paths: list[str], spec: list, out: SimpleNamespace) -> None:
     """Every task of the config beside the robot's: `out.table` (tasks.csv),
     `out.claims` and `out.md`.  `spec`: one (variant, label, beta) per ground
     truth of `truth_paths`."""
-    summary = artefacts.load_csv(summary_path, aggregate.SUMMARY_COLUMNS)
+    summary = load_summary(summary_path)
     info = {}
     for s, path in zip(spec, truth_paths, strict=True):
         truth = artefacts.load_npz(path, TRUTH_KEYS)
