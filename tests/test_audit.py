@@ -40,7 +40,7 @@ def test_audit_passes_on_a_fresh_run(done, capsys):
     assert audit.ok, audit.report()
     names = [name for name, _, _ in audit.checks]
     assert names == ["files vs manifest sha256", "files the manifest does not know", "parameters vs config", "metrics.csv vs snapshots",
-                     "summary.csv vs metrics.csv", "runs recomputed from scratch"]
+                     "summary.csv vs metrics.csv", "each variant's tables vs the whole", "runs recomputed from scratch"]
     checked = dict((name, n) for name, n, _ in audit.checks)
     runs, checkpoints = planned_counts()
     # runs x checkpoints x metrics (the paper's and the counts: decreases, overshoots, ...)
@@ -179,27 +179,24 @@ def test_manifest_entries(done):
     assert str(ROOT) not in json.dumps({k: m[k] for k in ("config_files", "config_overrides", "artefacts")})
 
 
-def test_a_tree_against_the_published_docs(copy, tmp_path):
+def test_a_tree_against_the_published_docs(copy, published):
     """--published DOCS: every figure and table the docs publish (here those
     of the test tree, copied as `make docs` copies them) has this tree's bytes;
     one changed byte of a shipped table is one line naming it."""
-    from pqrep.docs import published
-    results, docs = copy / "results", tmp_path / "docs"
+    from pqrep.docs import published as pairs_of
+    results = copy / "results"
     article = (results / "docs" / "article.md").read_text()
-    pairs = [(made, shipped) for made, shipped in published(results, docs, article) if made.is_file()]
-    for made, shipped in pairs:
-        shipped.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(made, shipped)
-    write_findings(tmp_path / "README.md", results / "tables" / "claims.csv")
-    result = run_audit(results, published=docs)
+    pairs = [(made, shipped) for made, shipped in pairs_of(results, published, article) if made.is_file()]
+    result = run_audit(results, published=published)
     checks = {name: (n, found) for name, n, found in result.checks}
     compared, found = checks["this tree vs the published docs"]
     cpu_drawn = [m for m, _ in pairs if m.name.startswith(("compute_", "scale_")) and m.suffix == ".png"]
-    assert result.ok and compared == len(pairs) - len(cpu_drawn) > 10 and found == []
-    table = docs / "results" / "claims.csv"
+    assert result.ok, result.report()
+    assert compared == len(pairs) - len(cpu_drawn) > 10 and found == []
+    table = published / "results" / "claims.csv"
     text = table.read_bytes()
     table.write_bytes(text.replace(b"holds", b"Holds", 1))
-    found = {name: f for name, _, f in run_audit(results, published=docs).checks}["this tree vs the published docs"]
+    found = {name: f for name, _, f in run_audit(results, published=published).checks}["this tree vs the published docs"]
     assert found == [f"results/tables/claims.csv: differs from the published {table}"]
 
 
@@ -240,11 +237,85 @@ def test_the_published_claims_are_judged_again_from_the_published_rows(copy, tmp
 
 
 def test_the_repository_s_published_record_audits(capsys):
-    """On this checkout, as on a fresh clone: docs/results/claims.csv is what
-    the claims judge from docs/results/claims_inputs.csv under the shipped
-    config, and the README's findings are claims.csv's (make docs wrote them)."""
+    """On this checkout, as on a fresh clone: the shipped tables and figures
+    have their published fingerprints, docs/results/claims.csv is what the
+    claims judge from docs/results/claims_inputs.csv under the shipped config,
+    the README's findings are claims.csv's, and the article, replication.md
+    and the README's blocks are what the templates render from docs/results."""
     assert main(["audit", str(ROOT / "no_results_here" / "results"), "--published", str(ROOT / "docs")]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[-1] == "audit: all checks hold"
-    checked = {line.split()[0]: line for line in lines[1:3]}
-    assert len(checked) == 2 and all(" ok" in line for line in checked.values())
+    checked = lines[1:-1]
+    assert len(checked) == 4 and all(line.endswith(" ok") for line in checked)
+
+
+def test_a_variant_table_that_is_not_its_rows_of_the_whole_is_named(copy):
+    table = copy / "results" / "tables" / "variants" / "beta_0.1" / "summary.csv"
+    table.write_text(table.read_text().replace("beta_0.1,directed,pq,80,pct_learned,2,",
+                                               "beta_0.1,directed,pq,80,pct_learned,1,", 1))
+    found = {name: f for name, _, f in run_audit(copy / "results").checks}
+    assert found["each variant's tables vs the whole"] == ["results/tables/summary.csv: not the variants' tables "
+                                                          "one after another"]
+
+
+@pytest.fixture
+def published(copy, tmp_path, monkeypatch):
+    """docs/ and a README as `make docs` writes them from the test tree (which
+    it refuses, being narrower than `make all`, and without printing the PDF)."""
+    from pqrep import docs, printing
+    monkeypatch.setattr(docs, "refuse_partial", lambda manifest: None)
+    monkeypatch.setattr(printing, "pdf", lambda *args: None)
+    results = copy / "results"  # the figures and tables of the shipped studies it has
+    monkeypatch.setattr(docs, "FIGURES", {k: v for k, v in docs.FIGURES.items() if (results / "figures" / k).is_file()})
+    monkeypatch.setattr(docs, "TABLES", [t for t in docs.TABLES if (results / "tables" / t).is_file()])
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n{docs.START}\n{docs.END}\n{docs.FIGURES_START}\n{docs.FIGURES_END}\n")
+    docs.make_docs(copy / "results", tmp_path / "docs", readme)
+    return tmp_path / "docs"
+
+
+def test_the_published_record_is_checked_from_its_own_files(published):
+    """The shipped tables and figures against their published fingerprints,
+    the claims judged again, and the article, replication.md and the README's
+    blocks rendered again from docs/results: one changed byte of a shipped
+    table is one line naming it."""
+    from pqrep.audit import Audit, check_published_record
+    the_plan = plan.build(config.load([config.DEFAULT_FILE, TEST_CONFIG]))
+    audit = Audit()
+    check_published_record(published, the_plan, audit)
+    checks = {name: (n, f) for name, n, f in audit.checks}
+    assert audit.ok, audit.report()
+    assert list(checks) == ["published files vs their fingerprints", "claims judged again from docs/results",
+                            "README's findings vs claims.csv", "prose rendered again from docs/results"]
+    assert checks["published files vs their fingerprints"][0] > 10 and checks["prose rendered again from docs/results"][0] == 3
+    table = published / "results" / "diagnosis.csv"
+    text = table.read_text()
+    table.write_text(text.replace(",", ";", 1))
+    audit = Audit()
+    check_published_record(published, the_plan, audit)
+    assert failures(audit) == [f"{table}: differs from the published fingerprint of results/tables/diagnosis.csv"]
+    table.write_text(text)
+    article = published / "article.md"
+    article.write_text(article.read_text().replace("PQ", "PQ-learning", 1))
+    audit = Audit()
+    check_published_record(published, the_plan, audit)
+    (found,) = failures(audit)
+    assert found.startswith(f"{article}: line ") and "differs from the rendering" in found
+
+
+def test_a_tree_against_the_published_fingerprints(copy, published):
+    """A tree of other config files than the published ones is compared on
+    what a variant's settings alone make; a differing run is one line."""
+    manifest = json.loads((copy / "results" / "manifest.json").read_text())
+    from pqrep.audit import Audit, check_fingerprints
+    audit = Audit()
+    check_fingerprints(copy, manifest, published, audit)
+    ((name, n, found),) = audit.checks
+    assert name == "this tree vs published fingerprints (what a variant makes)" and found == []
+    assert n == sum(p.startswith(("results/runs/", "results/ground_truth/", "results/tables/variants/",
+                                  "results/figures/")) for p in manifest["artefacts"])
+    run = "results/runs/paper/self/pq/seed0.npz"
+    manifest["artefacts"][run]["fingerprint"] = "0" * 64
+    audit = Audit()
+    check_fingerprints(copy, manifest, published, audit)
+    assert failures(audit) == [f"{run}: differs from its published fingerprint"]

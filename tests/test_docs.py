@@ -273,11 +273,17 @@ def test_pqrep_timed_measures_the_command_and_renders_its_cost(tmp_path):
 
 def test_the_article_s_cost_section_takes_the_measured_cost():
     """make docs puts results/benchmarks/cost_inline.md between the article's
-    cost markers, and refuses an article without them."""
-    from pqrep.docs import COST_END, COST_START, with_cost
-    article = f"# A\n\n## Computational cost\n\n{COST_START}\nnot measured here\n{COST_END}\n\n## Code\n"
-    assert with_cost(article, "| `make all` | 12 min |\n") == (
-        "# A\n\n## Computational cost\n\n| `make all` | 12 min |\n\n\n## Code\n")
+    cost markers (kept, so that the audit can tell the cost from the prose),
+    and refuses an article without them."""
+    from pqrep.docs import COST_END, COST_START, REVISION, with_cost, without_measured
+    article = f"# A{REVISION}\n\n## Computational cost\n\n{COST_START}\nnot measured here\n{COST_END}\n\n## Code\n"
+    costed = with_cost(article, "| `make all` | 12 min |\n")
+    assert costed == (f"# A{REVISION}\n\n## Computational cost\n\n{COST_START}\n| `make all` | 12 min |\n{COST_END}"
+                      "\n\n## Code\n")
+    # what the audit compares: the article without its cost and revision
+    stamped = costed.replace(REVISION, ", revision `0123456789ab`")
+    assert without_measured(stamped) == without_measured(article) == (
+        f"# A{REVISION}\n\n## Computational cost\n\n{COST_START}{COST_END}\n\n## Code\n")
     with pytest.raises(artefacts.ArtefactError, match="has no cost markers"):
         with_cost("# A\n", "x")
 

@@ -3,8 +3,14 @@
    manifest does not know;
 2. every run's and ground truth's parameters against the config;
 3. every metric of metrics.csv, recomputed from the cached snapshots;
-4. summary.csv, recomputed from metrics.csv;
-5. (--rerun N, --run NAME) chosen runs, recomputed from scratch.
+4. summary.csv, recomputed from metrics.csv, and each variant's tables
+   against the two;
+5. (--rerun N, --run NAME) chosen runs, recomputed from scratch;
+6. (--published DOCS) the docs' tables and figures against this tree, its
+   artefacts against the published fingerprints, and the published record
+   from its own files (audit_docs, which a clone without results/ runs
+   alone): the shipped files against their fingerprints, the claims judged
+   again, the article and the README rendered again from docs/results.
 It only reads results/: recomputed runs go to a temporary folder.
 """
 from __future__ import annotations
@@ -32,7 +38,10 @@ TOL = 1e-12
 PROGRESS_EVERY = 250  # runs between progress lines
 Progress = Callable[[str], None] | None  # told what the audit is doing, a line at a time
 NOT_ARTEFACTS = (layout.MANIFEST, layout.REPORT)  # made outside the DAG's records
-NOT_CHECKED = (f"{layout.BENCHMARKS}/",)  # Snakemake's benchmarks: times, which differ from run to run
+NOT_CHECKED = (f"{layout.BENCHMARKS}/",)
+# what a variant's settings alone make, the same whichever other families a config runs
+VARIANT_MADE = (f"{layout.RESULTS}/runs/", f"{layout.RESULTS}/ground_truth/", f"{layout.RESULTS}/tables/variants/",
+                f"{layout.FIGURES}/")  # Snakemake's benchmarks: times, which differ from run to run
 
 
 class Audit:
@@ -103,6 +112,95 @@ def check_published(root: Path, docs: Path, audit: Audit) -> None:
         elif fingerprint(made) != fingerprint(shipped):
             failures.append(f"{made.relative_to(root)}: differs from the published {shipped}")
     audit.add("this tree vs the published docs", compared, failures)
+
+
+def published_fingerprints(docs: Path, audit: Audit, name: str) -> dict[str, str] | None:
+    """docs/results/fingerprints.csv (make docs): results/ path -> fingerprint."""
+    from pqrep.docs import FINGERPRINTS
+    try:
+        rows = artefacts.load_csv(docs / "results" / FINGERPRINTS, ("path", "fingerprint"))
+    except artefacts.ArtefactError as e:
+        audit.add(name, 0, [str(e)])
+        return None
+    return dict(zip(rows.path, rows.fingerprint))
+
+
+def check_fingerprints(root: Path, manifest: dict, docs: Path, audit: Audit) -> None:
+    """This tree's artefacts against the fingerprints docs/ publishes: "my run
+    reproduces the published bytes" (CPU times aside; an artefact of a study
+    the docs do not run is not compared).  A tree of other config files than
+    the published ones (`make replicate`'s) is compared on what its own
+    settings alone make: runs, ground truths, each variant's tables, figures."""
+    from pqrep.docs import SHIPPED
+    name = "this tree vs published fingerprints"
+    wanted = published_fingerprints(docs, audit, name)
+    if wanted is None:
+        return
+    have = manifest["artefacts"]
+    if manifest.get("config_files") != SHIPPED or manifest.get("config_overrides"):
+        name += " (what a variant makes)"
+        wanted = {p: f for p, f in wanted.items() if p in have and p.startswith(VARIANT_MADE)}
+    failures = [f"{path}: missing from this tree" if path not in have else f"{path}: differs from its published fingerprint"
+                for path, value in wanted.items() if have.get(path, {}).get("fingerprint") != value]
+    audit.add(name, len(wanted), failures)
+
+
+def check_published_files(docs: Path, audit: Audit) -> None:
+    """Each table and figure docs/ ships against its published fingerprint:
+    one changed byte is one line naming the file."""
+    from pqrep.printing import flat
+    name = "published files vs their fingerprints"
+    wanted = published_fingerprints(docs, audit, name)
+    if wanted is None:
+        return
+    shipped = {layout.table_path(p.name): p for p in (docs / "results").glob("*.csv")}
+    shipped |= {p: docs / "figures" / flat(p) for p in wanted if p.startswith(f"{layout.FIGURES}/")}
+    compared = {p: f for p, f in shipped.items() if p in wanted and f.is_file()}
+    failures = [f"{f}: differs from the published fingerprint of {p}" for p, f in sorted(compared.items())
+                if fingerprint(f) != wanted[p]]
+    audit.add(name, len(compared), failures)
+
+
+def check_rendered(docs: Path, readme: Path, the_plan: plan.Plan, audit: Audit) -> None:
+    """The article, replication.md and the README's findings rendered again by
+    the templates from docs/results (summary_cited.csv: the rows of
+    summary.csv the prose cites) and compared with what docs/ and the README
+    hold (the cost and the revision make docs writes in aside): every
+    number of the prose comes from the published tables."""
+    from pqrep import docs as published_docs
+    from pqrep import writeup
+    name = "prose rendered again from docs/results"
+    folder = docs / "results"
+    paths = [folder / ("summary_cited.csv" if Path(p).name == "summary.csv" else Path(p).name)
+             for p in the_plan.written_tables()]
+    missing = [str(p) for p in paths if not p.is_file()]
+    if missing:
+        audit.add(name, 0, [f"{missing[0]}: missing"])
+        return
+    tables = writeup.load_tables([str(p) for p in paths])
+    tables["summary"] = tables.pop("summary_cited")
+    figures = [f"{layout.FIGURES}/{p.name}" for p in sorted((docs / "figures").glob("*.png"))]
+    ctx = writeup.context(tables, writeup.template_config(the_plan.cfg), figures)
+    templates = config_files.CHECKOUT / "workflow" / "templates"
+    made = {docs / "article.md": published_docs.with_cpu_figures(writeup.render(templates, "article.md", ctx)),
+            docs / "replication.md": writeup.render(templates, "replication.md", ctx)}
+    made = {path: published_docs.without_measured(text) for path, text in made.items()}
+    shown = {path: published_docs.without_measured(path.read_text()) if path.is_file() else None for path in made}
+    text = readme.read_text() if readme.is_file() else ""
+    blocks = [published_docs.between(text), published_docs.between(text, published_docs.FIGURES_START,
+                                                                 published_docs.FIGURES_END)]
+    shown[readme] = None if None in blocks else "".join(blocks)
+    made[readme] = writeup.render(templates, "readme.md", ctx) + writeup.render(templates, "readme_figures.md", ctx)
+    failures = [f"{path}: missing" if shown[path] is None else f"{path}: {_first_difference(text, shown[path])}"
+                for path, text in made.items() if shown[path] != text]
+    audit.add(name, len(made), failures)
+
+
+def _first_difference(made, shown):
+    for k, (a, b) in enumerate(zip(made.splitlines(), shown.splitlines()), 1):
+        if a != b:
+            return f"line {k} differs from the rendering: {b[:60]!r} where it gives {a[:60]!r}"
+    return "differs in its length from the rendering"
 
 
 def check_docs(docs: Path, readme: Path, the_plan: plan.Plan, audit: Audit) -> None:
@@ -275,6 +373,24 @@ def check_summary(root: Path, long: pd.DataFrame, the_plan: plan.Plan, audit: Au
     audit.add("summary.csv vs metrics.csv", len(merged), failures)
 
 
+def check_variant_tables(root: Path, the_plan: plan.Plan, audit: Audit) -> None:
+    """Each variant's own tables, which its figures read, are its rows of
+    metrics.csv and summary.csv: the two tables are theirs one after another."""
+    failures = []
+    for name in ("metrics.csv", "summary.csv"):
+        whole = root / layout.table_path(name)
+        parts = [root / layout.table_path(f"variants/{v}/{name}") for v in the_plan.tabled]
+        try:
+            texts = [p.read_text() for p in [whole, *parts]]
+        except FileNotFoundError as e:
+            failures.append(f"{Path(e.filename).relative_to(root)}: missing")
+            continue
+        header = texts[0].split("\n", 1)[0] + "\n"
+        if texts[0] != header + "".join(t.removeprefix(header) for t in texts[1:]):
+            failures.append(f"{whole.relative_to(root)}: not the variants' tables one after another")
+    audit.add("each variant's tables vs the whole", 2 * len(the_plan.tabled), failures)
+
+
 def check_reruns(root: Path, the_plan: plan.Plan, expected: list[Run], n_random: int,
                  named: Sequence[str], seed: int, audit: Audit) -> None:
     from pqrep.workflow.stages.learn import learn
@@ -327,13 +443,15 @@ def run_audit(results: str | Path, config_path: str | Path | None = None, rerun:
     long = check_metrics(root, the_plan, audit, say)
     say("summary.csv recomputed from metrics.csv")
     check_summary(root, long, the_plan, audit)
+    check_variant_tables(root, the_plan, audit)
     if rerun or runs:
         say(f"{rerun + len(runs)} runs recomputed from scratch")
         check_reruns(root, the_plan, expected, rerun, runs, seed, audit)
     if published is not None:
         say(f"the figures and tables {published} publishes, against this tree, and its claims judged again")
         check_published(root, Path(published), audit)
-        check_docs(Path(published), Path(published).resolve().parent / "README.md", the_plan, audit)
+        check_fingerprints(root, manifest, Path(published), audit)
+        check_published_record(Path(published), the_plan, audit)
     return audit
 
 
@@ -345,5 +463,15 @@ def audit_docs(docs: str | Path) -> Audit:
     docs = Path(docs).resolve()
     cfg = config.load(config.workflow_files([config_files.from_checkout(f) for f in SHIPPED]))
     audit = Audit()
-    check_docs(docs, docs.parent / "README.md", plan.build(cfg), audit)
+    check_published_record(docs, plan.build(cfg), audit)
     return audit
+
+
+def check_published_record(docs: Path, the_plan: plan.Plan, audit: Audit) -> None:
+    """docs/ and the README from their own files: the shipped files against
+    their fingerprints, the claims judged again, the prose rendered again."""
+    docs = docs.resolve()
+    readme = docs.parent / "README.md"
+    check_published_files(docs, audit)
+    check_docs(docs, readme, the_plan, audit)
+    check_rendered(docs, readme, the_plan, audit)

@@ -37,7 +37,10 @@ FIGURES |= {"best/fig5.png": "best_fig5.png", "best/fig9.png": "best_fig9.png"}
 TABLES = ["summary_cited.csv", "claims_inputs.csv", "claims.csv", "claims.md", "readings_summary.csv", "readings_summary.md", "readings_shares.csv",
           "tasks.md", "tasks_claims.csv", "reading_variants.csv", "readings_best.csv", "claims_seeds.csv",
           "claims_seeds.md", "diagnosis.csv", "both_learned.csv", "diagnosis_outside.csv", "diagnosis.md",
-          "ablation_beta.csv", "ablation_switches.csv"]
+          "ablation_beta.csv", "ablation_switches.csv",
+          # the rest of what the article's templates read (summary_cited.csv: its rows of summary.csv)
+          "readings.csv", "tasks.csv", "scale_scale.csv"]
+FINGERPRINTS = "fingerprints.csv"  # docs/results/: what a rerun must reproduce, by fingerprint
 START, END = "<!-- findings: written by `make all`, copied by `make docs` -->", "<!-- end of findings -->"
 FIGURES_START, FIGURES_END = "<!-- figures: written by `make all`, copied by `make docs` -->", "<!-- end of figures -->"
 # the article's cost section, between these lines, becomes the measured cost (results/benchmarks/cost_inline.md)
@@ -55,6 +58,13 @@ def write_readme(readme: Path, findings: str, start: str = START, end: str = END
     head, rest = text.split(start, 1)
     _, tail = rest.split(end, 1)
     artefacts.save_text(readme, f"{head}{start}\n{findings}{end}{tail}")
+
+
+def between(text: str, start: str = START, end: str = END) -> str | None:
+    """What write_readme wrote between the markers (None without them)."""
+    if text.count(start) != 1 or text.count(end) != 1:
+        return None
+    return text.split(start + "\n", 1)[1].split(end, 1)[0] if start + "\n" in text else None
 
 
 def config_files(manifest: dict) -> list[str]:
@@ -129,7 +139,28 @@ def with_cost(article: str, cost: str) -> str:
         raise artefacts.ArtefactError(f"docs/article.md: has no cost markers ({COST_START} ... {COST_END})")
     head, rest = article.split(COST_START, 1)
     _, tail = rest.split(COST_END, 1)
-    return f"{head}{cost.strip()}\n{tail}"
+    return f"{head}{COST_START}\n{cost.strip()}\n{COST_END}{tail}"
+
+
+def without_measured(article: str) -> str:
+    """docs/article.md without what make docs writes in (the cost and the
+    code's revision), as the workflow's article would give it."""
+    if article.count(COST_START) == 1 and article.count(COST_END) == 1:
+        head, rest = article.split(COST_START, 1)
+        article = f"{head}{COST_START}{COST_END}{rest.split(COST_END, 1)[1]}"
+    return re.sub(r", revision `[0-9a-f]{12}`(?: with uncommitted changes)?", REVISION, article)
+
+
+def fingerprint_rows(manifest: dict) -> list[tuple[str, str]]:
+    """(path, fingerprint) of each artefact a rerun of the same config must
+    reproduce: every one of the manifest (a figure drawn against CPU seconds
+    by its name alone) but the provenance records, which name their inputs'
+    bytes, the article's HTML, which carries those figures, and its PDF,
+    printed by the system's Chromium."""
+    def kept(path):
+        return not (path.startswith(f"{layout.RESULTS}/provenance/") or path == layout.ARTICLE_PDF
+                    or path == layout.doc_path("article.html"))
+    return [(p, a["fingerprint"]) for p, a in sorted(manifest["artefacts"].items()) if kept(p)]
 
 
 def article_figures(results: Path, article: str) -> list[tuple[Path, str]]:
@@ -175,6 +206,7 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     for source, target in copies:
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(source, target)
+    artefacts.save_rows(docs / "results" / FINGERPRINTS, ("path", "fingerprint"), fingerprint_rows(manifest))
     for folder, what in (("results", "The tables the docs cite"), ("figures", "The figures the docs show")):
         artefacts.save_text(docs / folder / "README.md", stamp(manifest, repo, what))
     write_readme(readme, findings.read_text())
@@ -187,7 +219,8 @@ def make_docs(results: Path, docs: Path, readme: Path) -> list[str]:
     pdf = docs / "article.pdf"
     printing.pdf(docs / "article.md", {f"figures/{target.name}": str(target)
                                        for _, target in copies if target.parent == docs / "figures"}, pdf)
-    return [str(t) for _, t in copies] + [str(docs / "results" / "README.md"), str(docs / "figures" / "README.md"),
+    return [str(t) for _, t in copies] + [str(docs / "results" / FINGERPRINTS), str(docs / "results" / "README.md"),
+                                          str(docs / "figures" / "README.md"),
                                           str(readme), str(pdf)]
 
 
