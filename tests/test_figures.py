@@ -288,6 +288,22 @@ def test_ablation_panels_are_titled_in_words():
         assert_from_zero_or_said(ax)
 
 
+def test_a_metric_is_drawn_in_the_words_of_its_record():
+    """Every metric's axis label, panel title, legend word and scale in the
+    figures are those its record gives (pqrep.measure.metrics.RECORDS)."""
+    from pqrep.measure.metrics import METRICS, RECORDS
+    from pqrep.plots.curves import ablation_figure, curves_figure
+    s = paper_summary(METRICS)
+    fig = ablation_figure(s, long_rows(s), [("paper", "pq")], ["self"], list(METRICS), "Ablation")
+    for ax, m in zip(fig.axes, METRICS, strict=True):
+        record = RECORDS[m]
+        assert (ax.get_ylabel(), ax.get_title()) == (record.label, f"self-learning: {record.title}")
+        (pq,) = mean_lines(ax).values()
+        assert pq.get_ydata()[0] == pytest.approx(0.3 * (100 if record.percent else 1))
+    fig = curves_figure(s, long_rows(s), "paper", "self", ["acc_optimal", "acc_semi"], ["pq"], "fig7", 2)
+    assert list(mean_lines(fig.axes[0])) == [f"PQ, {RECORDS[m].short}" for m in ("acc_optimal", "acc_semi")]
+
+
 def readings_table():
     """readings.csv's convention: claim 1 (PQ's learned share) depends on gamma
     and beta, its trace cell empty; claim 2 (Q(λ)'s) on gamma and trace; 120

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
 from pqrep.measure import aggregate
+from pqrep.measure.metrics import RECORDS as METRIC_RECORDS
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -162,7 +163,7 @@ def statistic_3(summary: pd.DataFrame, episode: int) -> tuple[float, float, floa
     return _mean(stat(summary, "self", "pq", "value_error", episode))
 
 
-ACCURACIES = {"acc_optimal": "optimal", "acc_semi": "semi-optimal"}
+ACCURACIES = {m: METRIC_RECORDS[m].short for m in ("acc_optimal", "acc_semi")}  # claim 4's, in words
 
 
 def counted_checkpoints(summary: pd.DataFrame, regime: str, algos: tuple[str, ...]) -> list[int]:

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from pqrep.layout import RUN_COUNTERS
-from pqrep.measure.metrics import METRICS
+from pqrep.measure.metrics import METRICS, RECORDS
 
 COUNTER_COLUMNS = ("steps", "backups", "cpu_seconds", "memory_bytes")  # per run and checkpoint
 LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", *COUNTER_COLUMNS, "metric", "value")
@@ -21,8 +21,7 @@ LONG_METRICS = (*METRICS, *COUNTED)  # the rows of metrics.csv
 # paper gives none): 1% is about 100 states of the paper's 10,000, where one
 # state moves an accuracy by one point.
 MIN_LEARNED = 0.01
-OVER_LEARNED = ("value_error", "value_error_v", "value_error_greedy", "value_error_signed",
-                "acc_optimal", "acc_semi", "acc_semi_at_least")
+OVER_LEARNED = tuple(m.name for m in RECORDS.values() if m.over_learned)
 SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 

@@ -12,8 +12,8 @@ from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 
-from pqrep.plots.style import (MANY, METRIC_LABELS, METRIC_TITLES, PAPER_STYLE, REGIME_TITLES, RULE_STYLE,
-                               from_zero, learner_colour, learner_label, legend_below, log2_episodes, log_x,
+from pqrep.plots.style import (MANY, METRIC_LABELS, METRIC_TITLES, METRIC_WORDS, PAPER_STYLE, REGIME_TITLES,
+                               RULE_STYLE, from_zero, learner_colour, learner_label, legend_below, log2_episodes, log_x,
                                parameter_label, scale_of, span_episodes, subplots)
 
 if TYPE_CHECKING:
@@ -119,8 +119,7 @@ def curves_figure(summary: pd.DataFrame, long: pd.DataFrame, variant: str, regim
         for algo in algos:
             label = learner_label(algo)
             if len(metrics) > 1:
-                label += ", " + ("optimal" if metric == "acc_optimal" else
-                                 "semi-optimal" if metric == "acc_semi" else metric)
+                label += ", " + METRIC_WORDS.get(metric, metric)
             few |= curve(ax, summary, long, variant, regime, algo, metric, label,
                          learner_colour(algo), styles[m % len(styles)])
     log2_episodes(ax, ticks=checkpoints(summary))

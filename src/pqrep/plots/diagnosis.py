@@ -4,13 +4,14 @@ shares of the states visited and learned."""
 import pandas as pd
 from matplotlib.figure import Figure
 
-from pqrep.plots.style import REGIME_TITLES, learner_colour, learner_label, legend_below, log2_episodes, subplots
+from pqrep.plots.style import (METRIC_LABELS, REGIME_TITLES, learner_colour, learner_label, legend_below,
+                               log2_episodes, subplots)
 
 PANELS = (("episode_length", "mean episode length (steps)", False),
           ("success_share", "episodes ending in success (%)", True),
           ("failure_share", "episodes ending in failure (%)", True),
           ("visited_share", "states visited (%)", True),
-          ("learned_share", "states learned (%)", True))
+          ("learned_share", METRIC_LABELS["pct_learned"], True))  # pct_learned's mean (measure.diagnosis)
 DASHES = {"self": "-", "directed": "--"}
 
 

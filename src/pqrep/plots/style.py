@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 
 from pqrep.artefacts import save_bytes
 from pqrep.learners import registry
+from pqrep.measure import metrics
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -37,31 +38,11 @@ def learner_colour(algo: str, fallback: str | None = None) -> str | None:
     return registry.colours().get(algo, fallback)
 
 
-METRIC_LABELS = {
-    "pct_learned": "states learned (%)",
-    "value_error": "averaged value error (%)",
-    "value_error_all": "averaged value error, all states (%)",
-    "acc_optimal": "prediction accuracy (%)",
-    "acc_semi": "prediction accuracy (%)",
-    "return_gap": "greedy return below the optimum (%)",
-    "acc_semi_at_least": "prediction accuracy (%)",
-    "value_error_signed": "signed value error (%)",
-    "above_optimum": "pairs above their optimum (%)",
-    "failed_positive": "failing pairs above 0 (%)",
-    "failed_negative": "failing pairs below 0 (%)",
-    "map_error": "map error (% of the gray levels)",
-}
-PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi", "return_gap",
-           "value_error_v", "value_error_greedy", "acc_semi_at_least", "value_error_signed", "above_optimum",
-           "failed_positive", "failed_negative", "map_error"}
-# a panel's title in words
-METRIC_TITLES = {"pct_learned": "states learned", "value_error": "value error",
-                 "value_error_all": "value error, all states", "value_error_v": "value error of V",
-                 "value_error_greedy": "value error at the greedy action", "acc_optimal": "optimal accuracy",
-                 "acc_semi": "semi-optimal accuracy", "return_gap": "greedy return below the optimum",
-                 "acc_semi_at_least": "semi-optimal accuracy (≥ 90%)", "value_error_signed": "signed value error",
-                 "above_optimum": "pairs above their optimum", "failed_positive": "failing pairs promoted above 0",
-                 "failed_negative": "failing pairs learned below 0", "map_error": "map error (gray levels)"}
+# the metrics' words, as their records give them (pqrep.measure.metrics.RECORDS)
+METRIC_LABELS = {m.name: m.label for m in metrics.RECORDS.values()}
+METRIC_TITLES = {m.name: m.title for m in metrics.RECORDS.values()}  # a panel's title in words
+METRIC_WORDS = {m.name: m.short or m.name for m in metrics.RECORDS.values()}  # beside another metric in a legend
+PERCENT = {m.name for m in metrics.RECORDS.values() if m.percent}
 # a swept config key in words (a sweep figure's x axis)
 PARAMETERS = {"task.slip": "slip probability", "task.dynamics": "dynamics",
               "learners.psweep.n": "prioritized sweeping's backups per real step"}
