@@ -306,6 +306,29 @@ def test_what_each_claim_is_told_to_compare():
     assert not claims.PAPER_IDS & set(claims.TOLD) and not claims.TASK_IDS & set(claims.TOLD)
 
 
+def test_the_article_groups_each_claim_by_the_module_of_its_record():
+    """The written replication's groups of claims (the paper's, its other
+    statements, those beyond it) are read from where the records live."""
+    from pqrep import writeup
+    from pqrep.judge import beyond, paper, statements
+    from pqrep.judge import tasks as task_judge
+    frame = pd.DataFrame([{c: cid if c == "id" else "" for c in claims.COLUMNS} for cid in claims.RECORDS])
+    ctx = writeup.context({"claims": frame, "summary": summary({})}, {"run": {"seeds": [0]}})
+    ids = {group: [c["id"] for c in ctx[group]] for group in ("paper_claims", "statement_claims", "beyond_claims")}
+    assert ids == {"paper_claims": sorted(paper.CLAIMS), "statement_claims": sorted(statements.CLAIMS),
+                   "beyond_claims": sorted({**beyond.CLAIMS, **task_judge.CLAIMS})}
+
+
+def test_a_claim_the_config_may_not_declare_is_refused_naming_those_it_may():
+    """The config's refusal lists every claim that compares variants and
+    every claim of the standard tasks, as the records say."""
+    from pqrep.workflow import config
+    with pytest.raises(config.ConfigError) as e:
+        config.validate({"claims": {1: {"variant": "paper"}}})
+    listed = [int(x) for x in str(e.value).split("they are ")[1].rstrip(")").replace(" and", ",").split(", ")]
+    assert listed == sorted(claims.TOLD) + sorted(claims.TASK_IDS)
+
+
 def test_the_statements_told_their_variants_in_the_table():
     """Claims 15 to 17 declared: their figure, rule and fairness name the
     family and the variants the config gave; measured on their rows."""

@@ -368,6 +368,15 @@ def test_the_tasks_study_names_its_learners_once():
         assert f["compute_metric"] == "return_gap"
 
 
+def test_the_schema_names_the_claims_a_config_may_declare():
+    """The `claims:` description's ranges of ids are the claims the records
+    let a config declare (judge.claims: those told variants, and the tasks')."""
+    from pqrep.judge import claims
+    text = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    ranges = re.findall(r"(\d+) to (\d+)", text["properties"]["claims"]["description"])
+    assert {k for a, b in ranges for k in range(int(a), int(b) + 1)} == set(claims.TOLD) | claims.TASK_IDS
+
+
 def test_the_schema_names_modules_that_exist():
     """Each pqrep.<module> a description of the config schema names imports."""
     import importlib

@@ -14,6 +14,7 @@ import pandas as pd
 
 from pqrep import artefacts, formats, printing, references
 from pqrep.tasks import task as robot
+from pqrep.judge import paper, statements
 from pqrep.judge import tasks as task_judge
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
 from pqrep.layout import PAPER
@@ -42,8 +43,8 @@ TASK = {"d_max": robot.D_MAX, "theta_max": robot.THETA_MAX, "forward": robot.FOR
 # run, so not in its byte-stable HTML and PDF); `make docs` shows it in docs/article.md
 CPU_FIGURE = "*A figure drawn against CPU seconds, linked rather than shown (CPU time varies from run to run):*"
 
-PAPER_CLAIMS = range(1, 7)
-STATEMENT_CLAIMS = range(14, 20)  # the paper's other statements (judge.statements)
+PAPER_CLAIMS = sorted(paper.CLAIMS)  # the paper's claims (judge.paper)
+STATEMENT_CLAIMS = sorted(statements.CLAIMS)  # the paper's other statements (judge.statements)
 
 
 def templates_version(templates: Path) -> str:
@@ -256,7 +257,6 @@ class Readings:
 
 def rule_thresholds() -> dict:
     """The numbers the paper's claims' rules turn on (pqrep.judge.paper)."""
-    from pqrep.judge import paper
     return {"most": paper.MOST, "half": paper.HALF, "pq_error": paper.PQ_ERROR,
             "qlambda_error": paper.QLAMBDA_ERROR, "directed_accuracy": paper.DIRECTED_ACCURACY,
             "directed_error": paper.DIRECTED_ERROR, "decrease_share": paper.DECREASE_SHARE,

@@ -206,5 +206,6 @@ CLAIMS = {c.id: c for c in [
           f"{percent(MAP_ERROR)} and its 95% CI lies below Q(λ)'s; partly if one; else does not hold",
           judge=claim_19),
 ]}
-ALWAYS = (14, 18, 19)  # read the paper variant alone: judged in every config
+# told no variant: they read the paper variant alone, and are judged in every config
+ALWAYS = tuple(c.id for c in CLAIMS.values() if c.told is None)
 NAMES = {c.id: c.told for c in CLAIMS.values() if c.told}

@@ -103,8 +103,8 @@ def _check_claims(cfg, variants_):
                 raise ConfigError(f"{where}: judges the standard tasks, and the config runs none")
             continue
         if cid not in claims.TOLD:
-            told = ", ".join(map(str, sorted(claims.TOLD)))
-            raise ConfigError(f"{where}: no claim {cid} that compares variants (they are {told}, 12 and 13)")
+            told = ", ".join(map(str, sorted(claims.TOLD))) + ", " + " and ".join(map(str, sorted(claims.TASK_IDS)))
+            raise ConfigError(f"{where}: no claim {cid} that compares variants (they are {told})")
         key = claims.TOLD[cid]
         given = names.get(key)
         if given is None:

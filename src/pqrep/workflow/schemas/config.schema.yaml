@@ -139,6 +139,7 @@ properties:
         type: object
         additionalProperties: {type: array, minItems: 1, items: {type: string}}
   claims:
+    # the ids in words (this file cannot read judge.claims: tests/test_config.py checks them against it)
     description: "the claims that compare variants of the config's studies (7 to 13 beyond the paper, 15 to 17 of the paper's other statements), each with the variants it compares"
     type: object
     default: {}
