@@ -93,6 +93,12 @@ def test_validate_fills_the_schema_s_defaults_into_a_copy():
     assert cfg["ablations"] == {} and cfg["claims"] == {} and "readings" not in cfg
 
 
+def test_the_default_config_runs_the_paper_s_two_learners():
+    """run.algos' default (the schema file's) is the registry's PAPER_ALGOS."""
+    from pqrep.learners import registry
+    assert config.validate({})["run"]["algos"] == list(registry.PAPER_ALGOS)
+
+
 def test_a_config_that_is_no_mapping_is_refused():
     assert problem([1, 2]) == "config: must be a mapping of keys to values"
 

@@ -11,6 +11,7 @@ import pandas as pd
 
 from pqrep.judge.paper import checkpoints, pct, stat
 from pqrep.layout import PAPER
+from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import scale
 
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
@@ -176,7 +177,7 @@ CLAIMS = {c.id: c for c in [
           "(variant {variant}) also covers: holds if PQ's mean value error is the lower at all of them in both "
           "regimes; partly if at some; else does not hold", judge=claim_8),
     Claim(9, "sweep_{family}", "The paper's named limit: PQ's learning might be noise sensitive",
-          ("pq", "qlambda"), ("directed",), ("value_error",), (NOISE_FACTOR,), told="variant",
+          PAPER_ALGOS, ("directed",), ("value_error",), (NOISE_FACTOR,), told="variant",
           sentence="\"Secondly, this method does not consider uncertainties in state transitions and rewarding. "
           "Consequently, the learning might be noise sensitive since the influence of the noise would also be "
           "recursively propagated to all related states.\" (section 4)",
@@ -187,7 +188,7 @@ CLAIMS = {c.id: c for c in [
           f"more than {NOISE_FACTOR} times its noise-free one; partly if it rises less; does not hold if it "
           "does not rise", judge=claim_9),
     Claim(10, "ablation_{family}", "Beyond the paper: PQ's advantage survives continuous dynamics seen through the grid",
-          ("pq", "qlambda"), ("self", "directed"), ("value_error",), (), told="variant",
+          PAPER_ALGOS, ("self", "directed"), ("value_error",), (), told="variant",
           sentence="\"Learning states were obtained by uniformly partitioning the feature space with a resolution "
           "of 5cm and 1°\" (section 3.1)",
           fair="not a claim of the paper's: its robot moves continuously and sees the grid, while the paper's "

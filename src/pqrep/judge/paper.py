@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
+from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import aggregate
 from pqrep.measure.metrics import RECORDS as METRIC_RECORDS
 
@@ -296,7 +297,7 @@ CLAIMS = {c.id: c for c in [
           f"{percent(HALF_PARTLY[0])}-{percent(HALF_PARTLY[1])}; else does not hold",
           judge=claim_2, statistic=statistic_2, experience=("self", "qlambda")),
     Claim(3, "fig5", "Self-learning, 5000 episodes: PQ value error below 8%, Q(λ) around 40%",
-          ("pq", "qlambda"), ("self",), ("value_error",), (PQ_ERROR,), statistic_label="PQ's value error (%)",
+          PAPER_ALGOS, ("self",), ("value_error",), (PQ_ERROR,), statistic_label="PQ's value error (%)",
           sentence="\"In 5000 episodes, the value functions had almost (less than 8% in error) converged to the "
           "ground truth while the error of Q(λ)-learning was around 40%\" (section 3.2)",
           fair=f"8% and 40% are the paper's numbers; 'around' 40% is a band of {percent(QLAMBDA_ERROR[1] - 0.4)} "
@@ -307,7 +308,7 @@ CLAIMS = {c.id: c for c in [
           "partly if one of the two; else does not hold", judge=claim_3, statistic=statistic_3,
           experience=("self", "pq")),
     Claim(4, "fig7", "Self-learning: PQ beats Q(λ) on optimal and on semi-optimal accuracy",
-          ("pq", "qlambda"), ("self",), ("acc_optimal", "acc_semi", "pct_learned"), (0.0,),
+          PAPER_ALGOS, ("self",), ("acc_optimal", "acc_semi", "pct_learned"), (0.0,),
           statistic_label="PQ's optimal accuracy\nless Q(λ)'s (points of %)",
           sentence="\"Although the PQ-learning had to make more predictions (because more states were learned), "
           "it still outperformed the Q(λ)-learning in terms of both accuracies.\" (section 3.2, figure 7)",

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 from pqrep.judge.paper import MOST, PQ_ERROR, checkpoints, first_at_least, pct, percent, stat
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
+from pqrep.learners.registry import PAPER_ALGOS
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -197,7 +198,7 @@ CLAIMS = {c.id: c for c in [
           rule="over the whole run, both regimes: holds if no write raised a value below 0; else does not hold "
           "(the shares of failing pairs learned below 0 and promoted above 0 are reported)", judge=claim_18),
     Claim(19, "fig6a", "Self-learning: PQ's value map is a very good approximation to the ground truth",
-          ("pq", "qlambda"), ("self",), ("map_error",), (MAP_ERROR,),
+          PAPER_ALGOS, ("self",), ("map_error",), (MAP_ERROR,),
           sentence="\"The PQ-learning, as expected, offered a very good approximation to the ground truth.\" "
           "(section 3.2, figure 6(a))",
           fair=f"'very good' has no number in the paper: at most {percent(MAP_ERROR)} of the gray range off on "

@@ -35,7 +35,7 @@ CURVES = {
 # ... and figure 6's value maps from the snapshots: rows ground truth, Q(lambda), PQ
 MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
               "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
-MAP_ALGOS = ("qlambda", "pq")
+MAP_ALGOS = registry.PAPER_ALGOS[::-1]  # figure 6's rows below the ground truth: Q(λ), then PQ
 LEARN_STAGE = "pqrep.workflow.stages.learn"  # the learn rule's stage
 SIZE_KEYS = ("task.d_bin", "task.theta_bin")  # a scale family's variants change these
 ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
@@ -252,7 +252,7 @@ class Plan:
     def diagnosis_runs(self) -> list[Run]:
         """The paper variant's runs of PQ and Q(λ), every seed and regime."""
         run = self.paper_run
-        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in ("pq", "qlambda") if a in run["algos"]
+        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in registry.PAPER_ALGOS if a in run["algos"]
                 for k in run["seeds"]]
 
     def diagnosis_spec(self) -> dict:
@@ -260,7 +260,7 @@ class Plan:
         of PQ and Q(λ) by (regime, algo), their seeds, the grid's states, and the
         variants of the families outside the paper's text."""
         run = self.paper_run
-        algos = [a for a in ("pq", "qlambda") if a in run["algos"]]
+        algos = [a for a in registry.PAPER_ALGOS if a in run["algos"]]
         runs = {f"{r}/{a}": [self.source[Run(PAPER, r, a, k)].path() for k in run["seeds"]]
                 for r in run["regimes"] for a in algos}
         outside = [v for f, spec in self.cfg["ablations"].items() if spec.get("outside_text")
@@ -286,7 +286,7 @@ class Plan:
         plan, seed = self.reading_plan, self.cfg["maps"]["seed"]
         runs = {f"{r.variant}/{r.regime}/{r.algo}": self.source[r].path() for r in self._reading_candidates()}
         truths = {v: self.truth_path(v) for chosen in plan["assignment"] for v in chosen.values()}
-        return {**plan, "curves": self.curves, "maps": self.maps, "seed": seed,
+        return {**plan, "curves": self.curves, "maps": self.maps, "map_algos": list(MAP_ALGOS), "seed": seed,
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
                 "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
 

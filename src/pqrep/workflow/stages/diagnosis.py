@@ -7,6 +7,7 @@ import pandas as pd
 from pqrep import artefacts
 from pqrep.judge.paper import HALF_EPISODE, stat
 from pqrep.layout import PAPER, RUN_KEYS, TRUTH_KEYS
+from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import aggregate
 from pqrep.measure import diagnosis as diag
 from pqrep.plots.diagnosis import diagnosis_figure
@@ -39,7 +40,7 @@ def both_table(summary: pd.DataFrame, truth: dict, spec: dict) -> pd.DataFrame:
     both learners learned, beside each one's own (value_error) and signed error."""
     rows = []
     for regime in spec["regimes"]:
-        paths = [spec["runs"].get(f"{regime}/{a}") for a in ("pq", "qlambda")]
+        paths = [spec["runs"].get(f"{regime}/{a}") for a in PAPER_ALGOS]  # PQ's, then Q(λ)'s
         if None in paths:
             continue
         runs = [[artefacts.load_npz(p, RUN_KEYS) for p in seeds] for seeds in paths]

@@ -46,15 +46,16 @@ def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: di
     name = ", ".join(f"{d} {o}" for d, o in reading.items())
     with DRAWING:
         for fig, (regime, metrics, title) in plan["curves"].items():
-            f = curve_plots.curves_figure(s, m, PAPER, regime, metrics, ["pq", "qlambda"],
+            f = curve_plots.curves_figure(s, m, PAPER, regime, metrics, list(registry.PAPER_ALGOS),
                                           "\n".join(textwrap.wrap(f"{title} (reading: {name})", 60)),
                                           plan["n_seeds"],
-                                          targets.marks(fig, regime, ["pq", "qlambda"], metrics, paper.checkpoints(s)))
+                                          targets.marks(fig, regime, list(registry.PAPER_ALGOS), metrics,
+                                                        paper.checkpoints(s)))
             save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
         for fig, (regime, episode, title) in plan["maps"].items():
             truth = artefacts.load_npz(plan["truths"][chosen["pq"]], TRUTH_KEYS)
             rows = [("ground truth", truth["Q"])]
-            for algo in ("qlambda", "pq"):
+            for algo in plan["map_algos"]:
                 rows.append((registry.labels()[algo], snapshot(plan["runs"][f"{chosen[algo]}/{regime}/{algo}"], episode)))
             f = map_plots.maps_figure(rows, *plan["grid"], "\n".join(
                 textwrap.wrap(f"{title} in {episode:,} episodes (reading: {name})", 90)))
