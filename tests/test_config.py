@@ -207,7 +207,10 @@ def test_each_learner_s_run_settings_become_a_family_of_its_own():
     beta 0.1): 2 settings besides the paper's; gamma x trace for Q(lambda): 3."""
     cfg = config.validate(tiny_search())
     _, _, families = config.reading_plan(cfg)
-    assert cfg["ablations"] == {f"readings_{algo}": {"algos": [algo], "variants": families[algo],
+    # and the schema's defaults of a family block, as a declared family has them
+    defaults = {"outside_text": False, "metrics": ["pct_learned", "value_error", "acc_semi"],
+                "compute_metric": "value_error"}
+    assert cfg["ablations"] == {f"readings_{algo}": {**defaults, "algos": [algo], "variants": families[algo],
                                                      "figures": False, "study": "readings"}
                                 for algo in ("pq", "qlambda")}
     assert sorted(v["learners.pq.beta"] for v in families["pq"].values()) == [0.1, 0.2]

@@ -96,6 +96,37 @@ def test_defaults_live_in_the_schema_and_the_learners_alone():
     assert p["beta"] == registry.families()["pq"]["params"]["beta"]["default"] == 0.2 and p["spatial"] is False
 
 
+def test_the_library_s_defaults_outside_a_config_are_the_schema_s():
+    """Called without a config (the tests, the benchmarks), the library's
+    keyword defaults are the schema's: the directed regime's exploration and
+    teacher, the robot's task (but its start: the library's robot starts
+    uniform over the states, the config's on the ground) and the robot
+    parameters a standard task must keep."""
+    import inspect
+    from pqrep.learners import teacher
+    from pqrep.tasks import standard, task
+    schema = params.config_schema()
+
+    def defaults(f):
+        return {k: p.default for k, p in inspect.signature(f).parameters.items() if p.default is not p.empty}
+
+    def schema_defaults(block):
+        return {k: p["default"] for k, p in block["properties"].items() if "default" in p}
+
+    directed = schema_defaults(schema["regimes"]["properties"]["directed"])
+    for f in (run, params.regime_params):
+        assert {k: defaults(f)[k] for k in ("explore", "teacher", "teacher_error")} == \
+            {k: directed[k] for k in ("explore", "teacher", "teacher_error")}
+    taught = defaults(teacher.teacher_actions)
+    assert (taught["teacher"], taught["error"]) == (directed["teacher"], directed["teacher_error"])
+    robot = schema_defaults(schema["task"])
+    built = defaults(task.robot_task)
+    assert {k: v for k, v in built.items() if k != "start"} == {k: robot[k] for k in built if k != "start"}
+    assert (built["start"], robot["start"]) == ("states", "ground")
+    assert {k: v for k, v in standard.ROBOT.items() if v is not None} == \
+        {k: robot[k] for k, v in standard.ROBOT.items() if v is not None}
+
+
 @pytest.mark.parametrize("given, message", [
     ({"beta": 0}, "beta: 0 is less than or equal to the minimum of 0"),
     ({"gamma": 1}, "gamma: 1 is greater than or equal to the maximum of 1"),

@@ -127,6 +127,23 @@ def test_an_ablation_draws_the_paper_s_runs_of_the_learners_it_varies(tiny):
         "title": "Ablation gammas: 7 variants, g1, g2 ... g7 beside the paper's settings"}
 
 
+def test_a_family_draws_the_schema_s_defaults_where_it_gives_none(tiny, readings):
+    """What a family leaves out it takes from the schema file's defaults of a
+    family block: the metrics it draws, and whether it lies outside the
+    paper's text; the reading search's families (made after validating) too."""
+    text = yaml.safe_load((ROOT / "src" / "pqrep" / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    block = text["properties"]["ablations"]["additionalProperties"]["properties"]
+    defaults = {k: p["default"] for k, p in block.items() if "default" in p}
+    assert set(defaults) == {"figures", "outside_text", "metrics", "compute_metric"}
+    spec = tiny.ablation_spec("gammas")
+    assert (spec["metrics"], spec["compute_metric"]) == (defaults["metrics"], defaults["compute_metric"])
+    searched = [f for f in readings.cfg["ablations"] if f.startswith("readings_")]
+    assert searched
+    for f in searched:
+        assert {k: readings.cfg["ablations"][f][k] for k in defaults} == {**defaults, "figures": False}
+    assert readings.diagnosis_spec()["outside"] == []
+
+
 def test_an_ablation_s_given_reference_keeps_the_paper_s_learners(tiny, test_run):
     assert tiny.ablation_spec("res") == {
         "family": "res", "curves": [("paper", "pq"), ("r1", "pq"), ("r2", "pq")], "regimes": ["directed"],

@@ -14,7 +14,7 @@ from pqrep.layout import PAPER  # noqa: F401  (the name the plan and the judges 
 from pqrep.learners import params
 from pqrep.learners.registry import family
 from pqrep.tasks import standard
-from pqrep.tasks.task import check_failure, make_grid
+from pqrep.tasks.task import check_failure, is_robot, make_grid
 from pqrep.workflow import schema
 from pqrep.workflow.config_files import (DEFAULT_FILE, STUDY_KEYS, ConfigError, merge, overrides, read,  # noqa: F401
                                          unite_studies, workflow_files)
@@ -95,7 +95,7 @@ def _check_claims(cfg, variants_):
     """Each claim that a study declares names variants of this config: a
     renamed variant stops here, with one line naming the claim."""
     from pqrep.judge import claims
-    tasks = [n for n, v in variants_.items() if v["task"].get("name", "robot") != "robot"]
+    tasks = [n for n, v in variants_.items() if not is_robot(v["task"])]
     for cid, names in cfg["claims"].items():
         where = f"claims.{cid}"
         if cid in claims.TASK_IDS:
@@ -186,16 +186,16 @@ def _add_reading_families(cfg):
         name = readings.FAMILY.format(algo=algo)
         if name in cfg["ablations"]:
             raise ConfigError(f"ablations.{name}: the name is the reading search's")
-        if variants_:
-            cfg["ablations"][name] = {"algos": [algo], "variants": variants_, "figures": False,
-                                      "study": cfg["readings"].get("study", "readings")}
+        if variants_:  # made after validating: the schema's defaults of a family filled in here
+            cfg["ablations"][name] = {**schema.family_defaults(), "algos": [algo], "variants": variants_,
+                                      "figures": False, "study": cfg["readings"].get("study", "readings")}
 
 
 def _check_variant(v, prefix=""):
     task = v["task"]
     try:
         make_grid(task["d_bin"], task["theta_bin"])
-        if task.get("name", "robot") != "robot":
+        if not is_robot(task):
             standard.check(task["name"], {k: x for k, x in task.items() if k != "name"})
         else:
             check_failure(task["failure"], task["dynamics"])

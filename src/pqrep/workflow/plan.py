@@ -18,7 +18,7 @@ from pqrep.judge.tasks import ROBOT
 from pqrep.layout import PAPER
 from pqrep.learners import registry
 from pqrep.learners.params import REGIMES, snapshot_episodes
-from pqrep.tasks.task import make_grid, n_states
+from pqrep.tasks.task import is_robot, make_grid, n_states
 from pqrep.workflow import code_versions, config
 from pqrep.workflow import readings as readings_spec
 from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths
@@ -38,7 +38,6 @@ MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
 MAP_ALGOS = registry.PAPER_ALGOS[::-1]  # figure 6's rows below the ground truth: Q(λ), then PQ
 LEARN_STAGE = "pqrep.workflow.stages.learn"  # the learn rule's stage
 SIZE_KEYS = ("task.d_bin", "task.theta_bin")  # a scale family's variants change these
-ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 ROBOT_TASKS = "tasks_robot"  # the tasks study's family of every learner on the paper's robot
 PAPER_ABLATIONS = ("beta", "switches")  # config/config.yaml's families, which the article reports
 
@@ -164,8 +163,7 @@ class Plan:
         curves = [(PAPER, a) for a in reference] + [(n, a) for n in fam.variants for a in run["algos"]]
         regimes = [r for r in run["regimes"] if r in self.paper_run["regimes"]]
         return {"family": name, "curves": curves, "regimes": regimes,
-                "metrics": spec.get("metrics", ABLATION_METRICS),
-                "compute_metric": spec.get("compute_metric", "value_error"),
+                "metrics": spec["metrics"], "compute_metric": spec["compute_metric"],  # the schema's defaults filled in
                 "title": f"Ablation {name}: {variant_list(fam.variants)}"
                          + (" beside the paper's settings" if reference else "")}
 
@@ -230,7 +228,7 @@ class Plan:
         """The variants whose task is not the robot's, and the robot's own
         variant of the tasks study (family ROBOT_TASKS: every learner on it)."""
         return [n for n, v in self.variants.items()
-                if v["task"].get("name", "robot") != "robot" or v["family"] == ROBOT_TASKS]
+                if not is_robot(v["task"]) or v["family"] == ROBOT_TASKS]
 
     def tasks_spec(self) -> list[dict]:
         """The tasks rule's variants, in the order of its truths: the paper's robot
@@ -263,7 +261,7 @@ class Plan:
         algos = [a for a in registry.PAPER_ALGOS if a in run["algos"]]
         runs = {f"{r}/{a}": [self.source[Run(PAPER, r, a, k)].path() for k in run["seeds"]]
                 for r in run["regimes"] for a in algos}
-        outside = [v for f, spec in self.cfg["ablations"].items() if spec.get("outside_text")
+        outside = [v for f, spec in self.cfg["ablations"].items() if spec["outside_text"]
                    for v in spec["variants"]]
         return {"runs": runs, "algos": algos, "regimes": list(run["regimes"]), "outside": outside,
                 "states": self.states[PAPER]}

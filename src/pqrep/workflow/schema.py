@@ -60,9 +60,16 @@ def schema() -> dict:
     return s
 
 
+def family_defaults() -> dict:
+    """The defaults the schema gives an ablation family's block (a family
+    the config makes after validating takes them from here)."""
+    block = schema()["properties"]["ablations"]["additionalProperties"]["properties"]
+    return {k: copy.deepcopy(p["default"]) for k, p in block.items() if "default" in p}
+
+
 def add_learner_files(cfg: dict) -> None:
     """Add the learners of cfg's `learner_files` to the registry."""
-    files = cfg.get("learner_files", [])
+    files = cfg.get("learner_files", [])  # read before validating (the schema needs the learners): no default yet
     if not isinstance(files, list) or not all(isinstance(f, str) for f in files):
         raise SchemaError("learner_files: must be a list of file paths")
     for k, path in enumerate(files):

@@ -194,14 +194,16 @@ properties:
           uniqueItems: true
           items: {$ref: "#/$defs/algo"}
         metrics:
-          description: "the metrics of the family's figure against episodes (default: pct_learned, value_error, acc_semi)"
+          description: "the metrics of the family's figure against episodes"
           type: array
           minItems: 1
           uniqueItems: true
           items: {$ref: "#/$defs/metric"}
+          default: [pct_learned, value_error, acc_semi]
         compute_metric:
-          description: "the metric of the family's figure against compute (default: value_error)"
+          description: "the metric of the family's figure against compute"
           $ref: "#/$defs/metric"
+          default: value_error
         variants:
           type: object
           minProperties: 1

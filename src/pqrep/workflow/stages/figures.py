@@ -67,7 +67,7 @@ def ablation(summary_path: str, metrics_path: str, spec: dict, out: SimpleNamesp
     with DRAWING:
         fig = curve_plots.ablation_figure(summary, long, curves_, spec["regimes"], spec["metrics"], spec["title"])
         save(fig, out.png, out.pdf)
-        metric = spec.get("compute_metric", "value_error")
+        metric = spec["compute_metric"]
         fig = curve_plots.compute_figure(summary, curves_, spec["regimes"], metric,
                                          f"{spec['family']}: {metric.replace('_', ' ')} per unit of compute")
         save(fig, out.compute_png, out.compute_pdf)
