@@ -221,8 +221,8 @@ def test_few_learned_is_below_min_learned(share, marked):
 
 def test_few_learned_marks_the_metrics_whose_record_says_over_learned_states():
     """Where too few states are learned, exactly the metrics whose record is
-    taken over the learned states (pqrep.measure.metrics.RECORDS) are marked."""
-    from pqrep.measure.metrics import RECORDS
+    taken over the learned states (pqrep.measure.metric_records) are marked."""
+    from pqrep.measure.metric_records import RECORDS
     rows = [("paper", "self", "pq", 10, m, 5, 0.0, 0.0, 0.0, 0.0, False) for m in RECORDS]
     summary = pd.DataFrame(rows, columns=list(aggregate.SUMMARY_COLUMNS))
     assert aggregate.few_learned(summary).tolist() == [m.over_learned for m in RECORDS.values()]

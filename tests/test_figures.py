@@ -290,8 +290,9 @@ def test_ablation_panels_are_titled_in_words():
 
 def test_a_metric_is_drawn_in_the_words_of_its_record():
     """Every metric's axis label, panel title, legend word and scale in the
-    figures are those its record gives (pqrep.measure.metrics.RECORDS)."""
-    from pqrep.measure.metrics import METRICS, RECORDS
+    figures are those its record gives (pqrep.measure.metric_records)."""
+    from pqrep.measure.metric_records import RECORDS
+    from pqrep.measure.metrics import METRICS
     from pqrep.plots.curves import ablation_figure, curves_figure
     s = paper_summary(METRICS)
     fig = ablation_figure(s, long_rows(s), [("paper", "pq")], ["self"], list(METRICS), "Ablation")

@@ -37,12 +37,13 @@ def test_metrics_hand_case():
     assert m["value_error_greedy"] == pytest.approx((0 / 50 + 50 / 200) / 2, abs=1e-15)
 
 
-def test_every_measure_computed_has_a_record_in_the_tables_order():
-    """The measures of a Q table are those the metric records name, in the
-    order of a run's table's columns (a measure without a record would be
-    computed and never written)."""
-    from pqrep.measure.metrics import METRICS, RECORDS
-    assert list(metrics(*hand_case())) == list(METRICS) == [m.name for m in RECORDS.values()]
+def test_every_measure_computed_is_written_and_has_a_record_in_the_tables_order():
+    """The measures of a Q table are the columns of a run's table (METRICS:
+    a measure not named there would be computed and never written), and each
+    has its record for the figures and the summary, in that order."""
+    from pqrep.measure.metric_records import RECORDS
+    from pqrep.measure.metrics import METRICS
+    assert list(metrics(*hand_case())) == list(METRICS) == list(RECORDS)
 
 
 def test_greedy_error_skips_a_greedy_action_whose_optimum_is_not_positive():

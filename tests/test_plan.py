@@ -94,6 +94,8 @@ def test_a_stage_s_closure_is_what_it_imports(test_plan):
     learn = names((plan.LEARN_STAGE, "pqrep.learners.pq"))
     assert {"learners/pq.py", "learners/common.py", "tasks/task.py", "measure/metrics.py"} <= learn
     assert not any(f.startswith(("plots/", "judge/")) or f == "learners/qlambda.py" for f in learn)
+    # the metrics' words are the figures', not the learners': rewording a figure reruns no learning run
+    assert "measure/metric_records.py" in figures and "measure/metric_records.py" not in learn
     assert "judge/claims.py" in names(("pqrep.workflow.stages.claims",))
     assert "judge/claims.py" not in names(("pqrep.workflow.stages.readings",))  # it judges by judge/paper
 

@@ -13,7 +13,7 @@ from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgem
 from pqrep.layout import PAPER
 from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import aggregate
-from pqrep.measure.metrics import RECORDS as METRIC_RECORDS
+from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 
 if TYPE_CHECKING:
     import pandas as pd

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 
 from pqrep.layout import RUN_COUNTERS
-from pqrep.measure.metrics import METRICS, RECORDS
+from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
+from pqrep.measure.metrics import METRICS
 
 COUNTER_COLUMNS = ("steps", "backups", "cpu_seconds", "memory_bytes")  # per run and checkpoint
 LONG_COLUMNS = ("variant", "regime", "algo", "seed", "episode", *COUNTER_COLUMNS, "metric", "value")
@@ -21,7 +22,7 @@ LONG_METRICS = (*METRICS, *COUNTED)  # the rows of metrics.csv
 # paper gives none): 1% is about 100 states of the paper's 10,000, where one
 # state moves an accuracy by one point.
 MIN_LEARNED = 0.01
-OVER_LEARNED = tuple(m.name for m in RECORDS.values() if m.over_learned)
+OVER_LEARNED = tuple(name for name, m in METRIC_RECORDS.items() if m.over_learned)
 SUMMARY_METRICS = (*LONG_METRICS, *COUNTER_COLUMNS)
 
 

@@ -1,47 +1,14 @@
 """The paper's measures of a learned Q table (docs/method.md, "Metrics")."""
-from dataclasses import dataclass
-
 import numpy as np
 
 from pqrep.layout import RUN_COUNTERS
 from pqrep.tasks.interface import read_only
 
+METRICS = ("pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi",
+           "value_error_v", "value_error_greedy", "return_gap", "acc_semi_at_least", "value_error_signed",
+           "above_optimum", "failed_positive", "failed_negative", "map_error")
 OPTIMAL_TOL = 1e-9
 SEMI_OPTIMAL = 0.9  # semi-optimal (paper): Q* of the chosen action "exceeded 90%" of V*
-
-
-@dataclass(frozen=True)
-class Metric:
-    """One measure: its name in the tables, its words in the figures, and how
-    the figures and the summary treat it."""
-    name: str
-    title: str  # a panel's title
-    label: str  # an axis' label
-    percent: bool = True  # a share or a relative error: drawn in percent, its axis from 0
-    over_learned: bool = False  # taken over the learned states (counted only where enough are: aggregate.MIN_LEARNED)
-    short: str | None = None  # its word beside another metric in a legend (None: its name)
-
-
-# every metric a run's table holds, in its columns' order: the one home of their names and words
-RECORDS = {m.name: m for m in (
-    Metric("pct_learned", "states learned", "states learned (%)"),
-    Metric("value_error", "value error", "averaged value error (%)", over_learned=True),
-    Metric("value_error_all", "value error, all states", "averaged value error, all states (%)"),
-    Metric("acc_optimal", "optimal accuracy", "prediction accuracy (%)", over_learned=True, short="optimal"),
-    Metric("acc_semi", "semi-optimal accuracy", "prediction accuracy (%)", over_learned=True, short="semi-optimal"),
-    # no axis label in words yet: the figures show the name
-    Metric("value_error_v", "value error of V", "value_error_v", over_learned=True),
-    Metric("value_error_greedy", "value error at the greedy action", "value_error_greedy", over_learned=True),
-    Metric("return_gap", "greedy return below the optimum", "greedy return below the optimum (%)"),
-    Metric("acc_semi_at_least", f"semi-optimal accuracy (≥ {SEMI_OPTIMAL:.0%})", "prediction accuracy (%)",
-           over_learned=True),
-    Metric("value_error_signed", "signed value error", "signed value error (%)", over_learned=True),
-    Metric("above_optimum", "pairs above their optimum", "pairs above their optimum (%)"),
-    Metric("failed_positive", "failing pairs promoted above 0", "failing pairs above 0 (%)"),
-    Metric("failed_negative", "failing pairs learned below 0", "failing pairs below 0 (%)"),
-    Metric("map_error", "map error (gray levels)", "map error (% of the gray levels)"),
-)}
-METRICS = tuple(RECORDS)
 
 
 def _means(samples):

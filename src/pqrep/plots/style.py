@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 
 from pqrep.artefacts import save_bytes
 from pqrep.learners import registry
-from pqrep.measure import metrics
+from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -38,11 +38,11 @@ def learner_colour(algo: str, fallback: str | None = None) -> str | None:
     return registry.colours().get(algo, fallback)
 
 
-# the metrics' words, as their records give them (pqrep.measure.metrics.RECORDS)
-METRIC_LABELS = {m.name: m.label for m in metrics.RECORDS.values()}
-METRIC_TITLES = {m.name: m.title for m in metrics.RECORDS.values()}  # a panel's title in words
-METRIC_WORDS = {m.name: m.short or m.name for m in metrics.RECORDS.values()}  # beside another metric in a legend
-PERCENT = {m.name for m in metrics.RECORDS.values() if m.percent}
+# the metrics' words, as their records give them (pqrep.measure.metric_records)
+METRIC_LABELS = {name: m.label for name, m in METRIC_RECORDS.items()}
+METRIC_TITLES = {name: m.title for name, m in METRIC_RECORDS.items()}  # a panel's title in words
+METRIC_WORDS = {name: m.short or name for name, m in METRIC_RECORDS.items()}  # beside another metric in a legend
+PERCENT = {name for name, m in METRIC_RECORDS.items() if m.percent}
 # a swept config key in words (a sweep figure's x axis)
 PARAMETERS = {"task.slip": "slip probability", "task.dynamics": "dynamics",
               "learners.psweep.n": "prioritized sweeping's backups per real step"}
