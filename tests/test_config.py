@@ -94,9 +94,9 @@ def test_validate_fills_the_schema_s_defaults_into_a_copy():
 
 
 def test_the_default_config_runs_the_paper_s_two_learners():
-    """run.algos' default (the schema file's) is the registry's PAPER_ALGOS."""
-    from pqrep.learners import registry
-    assert config.validate({})["run"]["algos"] == list(registry.PAPER_ALGOS)
+    """run.algos' default (the schema file's) is judge.paper's PAPER_ALGOS."""
+    from pqrep.judge import paper
+    assert config.validate({})["run"]["algos"] == list(paper.PAPER_ALGOS)
 
 
 def test_a_config_that_is_no_mapping_is_refused():

@@ -9,9 +9,8 @@ import math
 import numpy as np
 import pandas as pd
 
-from pqrep.judge.paper import checkpoints, pct, stat
+from pqrep.judge.paper import PAPER_ALGOS, checkpoints, pct, stat
 from pqrep.layout import PAPER
-from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import scale
 
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count

@@ -11,12 +11,16 @@ from typing import TYPE_CHECKING
 
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
-from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import aggregate
 from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 
 if TYPE_CHECKING:
     import pandas as pd
+
+# the paper's two learners: its PQ, and the Q(λ) it compares PQ with.  Here, not in
+# pqrep.learners.registry: the learn jobs import that, and their code version would follow it
+PAPER_ALGOS = ("pq", "qlambda")
+
 
 def stat(summary: pd.DataFrame, regime: str, algo: str, metric: str, episode: int,
          variant: str = PAPER, counted: bool = False) -> tuple[float, float, float, int] | None:

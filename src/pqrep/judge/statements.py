@@ -10,10 +10,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from pqrep.judge.paper import MOST, PQ_ERROR, checkpoints, first_at_least, pct, percent, stat
+from pqrep.judge.paper import MOST, PAPER_ALGOS, PQ_ERROR, checkpoints, first_at_least, pct, percent, stat
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
-from pqrep.learners.registry import PAPER_ALGOS
 
 if TYPE_CHECKING:
     import pandas as pd

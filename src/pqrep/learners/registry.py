@@ -25,9 +25,6 @@ HERE = Path(__file__).resolve().parent
 KEYS = {"family", "description", "params", "algos"}
 ALGO_KEYS = {"fixes", "label", "colour"}
 _IMPORTING = threading.Lock()  # the workflow's jobs are threads of one process
-# the paper's two learners: its PQ, and the Q(λ) it compares PQ with (the schema's
-# run.algos default repeats them: tests/test_config.py checks it against this)
-PAPER_ALGOS = ("pq", "qlambda")
 
 
 class RegistryError(Error, ValueError):

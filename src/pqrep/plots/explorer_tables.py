@@ -12,10 +12,9 @@ from pqrep import formats
 from pqrep.judge import paper
 from pqrep.judge import readings as readings_judge
 from pqrep.judge import targets
-from pqrep.learners import registry
 from pqrep.plots.style import METRIC_TITLES, REGIME_TITLES, learner_label
 
-ALGOS = registry.PAPER_ALGOS  # the learners the claims compare: both drawn in the learning curves
+ALGOS = paper.PAPER_ALGOS  # the learners the claims compare: both drawn in the learning curves
 # a claim's learning curves draw what its verdict reads (judge.paper.CLAIMS),
 # its decreases and backups as their ratio: decreases per backup
 SHARE = "decrease_share"

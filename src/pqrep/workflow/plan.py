@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 from pqrep import layout
 from pqrep.judge import targets as paper_targets
+from pqrep.judge.paper import PAPER_ALGOS
 from pqrep.judge.tasks import ROBOT
 from pqrep.layout import PAPER
 from pqrep.learners import registry
@@ -35,7 +36,7 @@ CURVES = {
 # ... and figure 6's value maps from the snapshots: rows ground truth, Q(lambda), PQ
 MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
               "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
-MAP_ALGOS = registry.PAPER_ALGOS[::-1]  # figure 6's rows below the ground truth: Q(λ), then PQ
+MAP_ALGOS = PAPER_ALGOS[::-1]  # figure 6's rows below the ground truth: Q(λ), then PQ
 LEARN_STAGE = "pqrep.workflow.stages.learn"  # the learn rule's stage
 SIZE_KEYS = ("task.d_bin", "task.theta_bin")  # a scale family's variants change these
 ROBOT_TASKS = "tasks_robot"  # the tasks study's family of every learner on the paper's robot
@@ -250,7 +251,7 @@ class Plan:
     def diagnosis_runs(self) -> list[Run]:
         """The paper variant's runs of PQ and Q(λ), every seed and regime."""
         run = self.paper_run
-        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in registry.PAPER_ALGOS if a in run["algos"]
+        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in PAPER_ALGOS if a in run["algos"]
                 for k in run["seeds"]]
 
     def diagnosis_spec(self) -> dict:
@@ -258,7 +259,7 @@ class Plan:
         of PQ and Q(λ) by (regime, algo), their seeds, the grid's states, and the
         variants of the families outside the paper's text."""
         run = self.paper_run
-        algos = [a for a in registry.PAPER_ALGOS if a in run["algos"]]
+        algos = [a for a in PAPER_ALGOS if a in run["algos"]]
         runs = {f"{r}/{a}": [self.source[Run(PAPER, r, a, k)].path() for k in run["seeds"]]
                 for r in run["regimes"] for a in algos}
         outside = [v for f, spec in self.cfg["ablations"].items() if spec["outside_text"]

@@ -30,7 +30,7 @@ from collections.abc import Callable
 
 from pqrep.errors import Error
 from pqrep.layout import PAPER
-from pqrep.learners.registry import PAPER_ALGOS
+from pqrep.judge.paper import PAPER_ALGOS
 
 READING_ALGOS = PAPER_ALGOS  # the two learners the paper's claims compare
 FAMILY = "readings_{algo}"  # the ablation family that holds a learner's run settings

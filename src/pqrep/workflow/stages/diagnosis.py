@@ -5,9 +5,8 @@ from types import SimpleNamespace
 import pandas as pd
 
 from pqrep import artefacts
-from pqrep.judge.paper import HALF_EPISODE, stat
+from pqrep.judge.paper import HALF_EPISODE, PAPER_ALGOS, stat
 from pqrep.layout import PAPER, RUN_KEYS, TRUTH_KEYS
-from pqrep.learners.registry import PAPER_ALGOS
 from pqrep.measure import aggregate
 from pqrep.measure import diagnosis as diag
 from pqrep.plots.diagnosis import diagnosis_figure

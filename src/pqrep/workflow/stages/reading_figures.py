@@ -46,10 +46,10 @@ def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: di
     name = ", ".join(f"{d} {o}" for d, o in reading.items())
     with DRAWING:
         for fig, (regime, metrics, title) in plan["curves"].items():
-            f = curve_plots.curves_figure(s, m, PAPER, regime, metrics, list(registry.PAPER_ALGOS),
+            f = curve_plots.curves_figure(s, m, PAPER, regime, metrics, list(paper.PAPER_ALGOS),
                                           "\n".join(textwrap.wrap(f"{title} (reading: {name})", 60)),
                                           plan["n_seeds"],
-                                          targets.marks(fig, regime, list(registry.PAPER_ALGOS), metrics,
+                                          targets.marks(fig, regime, list(paper.PAPER_ALGOS), metrics,
                                                         paper.checkpoints(s)))
             save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
         for fig, (regime, episode, title) in plan["maps"].items():
