@@ -26,9 +26,7 @@ OWN = {"frozenlake": {"slippery": False}, "cliffwalking": {}, "taxi": {},
        "mountaincar": {"position_bin": 0.02, "velocity_bin": 0.002}}
 # the robot's parameters: the config fills them in for every task; here they
 # must keep the robot's defaults (None: not read, whatever the value: the
-# grid's bins, and the start, since every task draws its own).  The defaults
-# are the config schema's, repeated: pqrep.tasks reads no config file
-# (tests/test_params.py checks them against the schema)
+# grid's bins, and the start, since every task draws its own)
 ROBOT = {"slip": 0, "dynamics": "discrete", "start": None, "failure": "end", "d_bin": None,
          "theta_bin": None}
 POSITION = (-1.2, 0.6)  # MountainCar-v0's range

@@ -132,15 +132,10 @@ def _standard_task(name, params):
     return standard.make(name, **json.loads(params))
 
 
-def is_robot(params: dict) -> bool:
-    """Whether a config's `task` block is the robot's (the task when it names none)."""
-    return params.get("name", "robot") == "robot"
-
-
 def n_states(params: dict) -> int:
-    """The number of states of the task a validated config's `task` block names, without building it."""
-    if is_robot(params):
-        return make_grid(params["d_bin"], params["theta_bin"]).n_states
+    """The number of states of the task `params` names, without building it."""
+    if params.get("name", "robot") == "robot":
+        return make_grid(params.get("d_bin", 5.0), params.get("theta_bin", 1.0)).n_states
     return standard.n_states(params)
 
 
@@ -152,11 +147,8 @@ def robot_task(d_bin: float = 5.0, theta_bin: float = 1.0, max_steps: int = 1000
     "continuous" the robot's true situation evolves by docs/method.md, "The task" from a
     point drawn uniformly in the start bin, and the learner sees only its bin;
     the transition table (and so the ground truth) stays the discrete one.
-    `start`: "states", uniform over the non-terminal states, or "ground", robot and goal
-    placed on the 5 m x 5 m ground (docs/method.md, "The task").  The defaults are the
-    config schema's task defaults (tests/test_params.py checks them) but `start`: the
-    config's is "ground"; the library keeps "states", which the learners' fingerprint
-    (benchmarks/fingerprint_learners.py) and the tests that build tasks by hand read.
+    `start`: "states", uniform over the non-terminal states (docs/method.md, "The task"), or
+    "ground", robot and goal placed on the 5 m x 5 m ground (docs/method.md, "Readings").
     `failure` "stay": a failing action leaves the robot in its state, the
     episode goes on (a diagnosis outside the paper; the discrete table only)."""
     if dynamics not in ("discrete", "continuous"):

@@ -14,13 +14,18 @@ from pqrep.layout import PAPER  # noqa: F401  (the name the plan and the judges 
 from pqrep.learners import params
 from pqrep.learners.registry import family
 from pqrep.tasks import standard
-from pqrep.tasks.task import check_failure, is_robot, make_grid
+from pqrep.tasks.task import check_failure, make_grid
 from pqrep.workflow import schema
 from pqrep.workflow.config_files import (DEFAULT_FILE, STUDY_KEYS, ConfigError, merge, overrides, read,  # noqa: F401
                                          unite_studies, workflow_files)
 
 SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path component
 VARIANT_KEYS = ("task", "ground_truth", "gamma", "learners", "regimes", "run")  # what ablations may override
+
+
+def is_robot(task: dict) -> bool:
+    """Whether a config's `task` block is the robot's (the task when it names none)."""
+    return task.get("name", "robot") == "robot"
 
 
 def _validate_schema(cfg, prefix=""):

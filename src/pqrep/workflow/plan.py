@@ -19,7 +19,7 @@ from pqrep.judge.tasks import ROBOT
 from pqrep.layout import PAPER
 from pqrep.learners import registry
 from pqrep.learners.params import REGIMES, snapshot_episodes
-from pqrep.tasks.task import is_robot, make_grid, n_states
+from pqrep.tasks.task import make_grid, n_states
 from pqrep.workflow import code_versions, config
 from pqrep.workflow import readings as readings_spec
 from pqrep.workflow.runs import Run, declared_runs, run_spec, shared_by_content, shared_truths
@@ -229,7 +229,7 @@ class Plan:
         """The variants whose task is not the robot's, and the robot's own
         variant of the tasks study (family ROBOT_TASKS: every learner on it)."""
         return [n for n, v in self.variants.items()
-                if not is_robot(v["task"]) or v["family"] == ROBOT_TASKS]
+                if not config.is_robot(v["task"]) or v["family"] == ROBOT_TASKS]
 
     def tasks_spec(self) -> list[dict]:
         """The tasks rule's variants, in the order of its truths: the paper's robot
