@@ -77,7 +77,8 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {$ref: "#/$defs/algo"}
-        default: [pq, qlambda]  # the paper's two learners, pqrep.judge.paper.PAPER_ALGOS (tests/test_config.py checks them)
+        # the paper's two learners, pqrep.judge.paper.PAPER_ALGOS (tests/test_config.py checks them)
+        default: [pq, qlambda]
       regimes:
         type: array
         minItems: 1
