@@ -93,6 +93,12 @@ def test_validate_fills_the_schema_s_defaults_into_a_copy():
     assert cfg["ablations"] == {} and cfg["claims"] == {} and "readings" not in cfg
 
 
+def test_the_default_config_runs_the_paper_s_two_learners():
+    """run.algos' default (the schema file's) is judge.paper's PAPER_ALGOS."""
+    from pqrep.judge import paper
+    assert config.validate({})["run"]["algos"] == list(paper.PAPER_ALGOS)
+
+
 def test_a_config_that_is_no_mapping_is_refused():
     assert problem([1, 2]) == "config: must be a mapping of keys to values"
 
@@ -201,7 +207,10 @@ def test_each_learner_s_run_settings_become_a_family_of_its_own():
     beta 0.1): 2 settings besides the paper's; gamma x trace for Q(lambda): 3."""
     cfg = config.validate(tiny_search())
     _, _, families = config.reading_plan(cfg)
-    assert cfg["ablations"] == {f"readings_{algo}": {"algos": [algo], "variants": families[algo],
+    # and the schema's defaults of a family block, as a declared family has them
+    defaults = {"outside_text": False, "metrics": ["pct_learned", "value_error", "acc_semi"],
+                "compute_metric": "value_error"}
+    assert cfg["ablations"] == {f"readings_{algo}": {**defaults, "algos": [algo], "variants": families[algo],
                                                      "figures": False, "study": "readings"}
                                 for algo in ("pq", "qlambda")}
     assert sorted(v["learners.pq.beta"] for v in families["pq"].values()) == [0.1, 0.2]
@@ -366,6 +375,15 @@ def test_the_tasks_study_names_its_learners_once():
         assert f["algos"] == ["pq", "qlambda", "q", "dyna_q", "psweep"] and f["reference"] == []
         assert f["metrics"] == ["pct_learned", "value_error", "acc_semi", "return_gap"]
         assert f["compute_metric"] == "return_gap"
+
+
+def test_the_schema_names_the_claims_a_config_may_declare():
+    """The `claims:` description's ranges of ids are the claims the records
+    let a config declare (judge.claims: those told variants, and the tasks')."""
+    from pqrep.judge import claims
+    text = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    ranges = re.findall(r"(\d+) to (\d+)", text["properties"]["claims"]["description"])
+    assert {k for a, b in ranges for k in range(int(a), int(b) + 1)} == set(claims.TOLD) | claims.TASK_IDS
 
 
 def test_the_schema_names_modules_that_exist():

@@ -37,6 +37,15 @@ def test_metrics_hand_case():
     assert m["value_error_greedy"] == pytest.approx((0 / 50 + 50 / 200) / 2, abs=1e-15)
 
 
+def test_every_measure_computed_is_written_and_has_a_record_in_the_tables_order():
+    """The measures of a Q table are the columns of a run's table (METRICS:
+    a measure not named there would be computed and never written), and each
+    has its record for the figures and the summary, in that order."""
+    from pqrep.measure.metric_records import RECORDS
+    from pqrep.measure.metrics import METRICS
+    assert list(metrics(*hand_case())) == list(METRICS) == list(RECORDS)
+
+
 def test_greedy_error_skips_a_greedy_action_whose_optimum_is_not_positive():
     Qh, Q_true, V_true, terminal = hand_case()
     Qh[1] = [0.0, 0.0, 0.0, 7.0]  # greedy right: Q* = -1000, left out of value_error_greedy

@@ -12,9 +12,15 @@ from typing import TYPE_CHECKING
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED, Claim, Judgement, count
 from pqrep.layout import PAPER
 from pqrep.measure import aggregate
+from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 
 if TYPE_CHECKING:
     import pandas as pd
+
+# the paper's two learners: its PQ, and the Q(λ) it compares PQ with.  Here, not in
+# pqrep.learners.registry: the learn jobs import that, and their code version would follow it
+PAPER_ALGOS = ("pq", "qlambda")
+
 
 def stat(summary: pd.DataFrame, regime: str, algo: str, metric: str, episode: int,
          variant: str = PAPER, counted: bool = False) -> tuple[float, float, float, int] | None:
@@ -162,7 +168,7 @@ def statistic_3(summary: pd.DataFrame, episode: int) -> tuple[float, float, floa
     return _mean(stat(summary, "self", "pq", "value_error", episode))
 
 
-ACCURACIES = {"acc_optimal": "optimal", "acc_semi": "semi-optimal"}
+ACCURACIES = {m: METRIC_RECORDS[m].short for m in ("acc_optimal", "acc_semi")}  # claim 4's, in words
 
 
 def counted_checkpoints(summary: pd.DataFrame, regime: str, algos: tuple[str, ...]) -> list[int]:
@@ -295,7 +301,7 @@ CLAIMS = {c.id: c for c in [
           f"{percent(HALF_PARTLY[0])}-{percent(HALF_PARTLY[1])}; else does not hold",
           judge=claim_2, statistic=statistic_2, experience=("self", "qlambda")),
     Claim(3, "fig5", "Self-learning, 5000 episodes: PQ value error below 8%, Q(λ) around 40%",
-          ("pq", "qlambda"), ("self",), ("value_error",), (PQ_ERROR,), statistic_label="PQ's value error (%)",
+          PAPER_ALGOS, ("self",), ("value_error",), (PQ_ERROR,), statistic_label="PQ's value error (%)",
           sentence="\"In 5000 episodes, the value functions had almost (less than 8% in error) converged to the "
           "ground truth while the error of Q(λ)-learning was around 40%\" (section 3.2)",
           fair=f"8% and 40% are the paper's numbers; 'around' 40% is a band of {percent(QLAMBDA_ERROR[1] - 0.4)} "
@@ -306,7 +312,7 @@ CLAIMS = {c.id: c for c in [
           "partly if one of the two; else does not hold", judge=claim_3, statistic=statistic_3,
           experience=("self", "pq")),
     Claim(4, "fig7", "Self-learning: PQ beats Q(λ) on optimal and on semi-optimal accuracy",
-          ("pq", "qlambda"), ("self",), ("acc_optimal", "acc_semi", "pct_learned"), (0.0,),
+          PAPER_ALGOS, ("self",), ("acc_optimal", "acc_semi", "pct_learned"), (0.0,),
           statistic_label="PQ's optimal accuracy\nless Q(λ)'s (points of %)",
           sentence="\"Although the PQ-learning had to make more predictions (because more states were learned), "
           "it still outperformed the Q(λ)-learning in terms of both accuracies.\" (section 3.2, figure 7)",

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 
 from pqrep.artefacts import save_bytes
 from pqrep.learners import registry
+from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -37,31 +38,11 @@ def learner_colour(algo: str, fallback: str | None = None) -> str | None:
     return registry.colours().get(algo, fallback)
 
 
-METRIC_LABELS = {
-    "pct_learned": "states learned (%)",
-    "value_error": "averaged value error (%)",
-    "value_error_all": "averaged value error, all states (%)",
-    "acc_optimal": "prediction accuracy (%)",
-    "acc_semi": "prediction accuracy (%)",
-    "return_gap": "greedy return below the optimum (%)",
-    "acc_semi_at_least": "prediction accuracy (%)",
-    "value_error_signed": "signed value error (%)",
-    "above_optimum": "pairs above their optimum (%)",
-    "failed_positive": "failing pairs above 0 (%)",
-    "failed_negative": "failing pairs below 0 (%)",
-    "map_error": "map error (% of the gray levels)",
-}
-PERCENT = {"pct_learned", "value_error", "value_error_all", "acc_optimal", "acc_semi", "return_gap",
-           "value_error_v", "value_error_greedy", "acc_semi_at_least", "value_error_signed", "above_optimum",
-           "failed_positive", "failed_negative", "map_error"}
-# a panel's title in words
-METRIC_TITLES = {"pct_learned": "states learned", "value_error": "value error",
-                 "value_error_all": "value error, all states", "value_error_v": "value error of V",
-                 "value_error_greedy": "value error at the greedy action", "acc_optimal": "optimal accuracy",
-                 "acc_semi": "semi-optimal accuracy", "return_gap": "greedy return below the optimum",
-                 "acc_semi_at_least": "semi-optimal accuracy (≥ 90%)", "value_error_signed": "signed value error",
-                 "above_optimum": "pairs above their optimum", "failed_positive": "failing pairs promoted above 0",
-                 "failed_negative": "failing pairs learned below 0", "map_error": "map error (gray levels)"}
+# the metrics' words, as their records give them (pqrep.measure.metric_records)
+METRIC_LABELS = {name: m.label for name, m in METRIC_RECORDS.items()}
+METRIC_TITLES = {name: m.title for name, m in METRIC_RECORDS.items()}  # a panel's title in words
+METRIC_WORDS = {name: m.short or name for name, m in METRIC_RECORDS.items()}  # beside another metric in a legend
+PERCENT = {name for name, m in METRIC_RECORDS.items() if m.percent}
 # a swept config key in words (a sweep figure's x axis)
 PARAMETERS = {"task.slip": "slip probability", "task.dynamics": "dynamics",
               "learners.psweep.n": "prioritized sweeping's backups per real step"}

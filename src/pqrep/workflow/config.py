@@ -23,6 +23,11 @@ SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")  # a safe path componen
 VARIANT_KEYS = ("task", "ground_truth", "gamma", "learners", "regimes", "run")  # what ablations may override
 
 
+def is_robot(task: dict) -> bool:
+    """Whether a config's `task` block is the robot's (the task when it names none)."""
+    return task.get("name", "robot") == "robot"
+
+
 def _validate_schema(cfg, prefix=""):
     try:
         schema.validate(cfg)
@@ -95,7 +100,7 @@ def _check_claims(cfg, variants_):
     """Each claim that a study declares names variants of this config: a
     renamed variant stops here, with one line naming the claim."""
     from pqrep.judge import claims
-    tasks = [n for n, v in variants_.items() if v["task"].get("name", "robot") != "robot"]
+    tasks = [n for n, v in variants_.items() if not is_robot(v["task"])]
     for cid, names in cfg["claims"].items():
         where = f"claims.{cid}"
         if cid in claims.TASK_IDS:
@@ -103,8 +108,8 @@ def _check_claims(cfg, variants_):
                 raise ConfigError(f"{where}: judges the standard tasks, and the config runs none")
             continue
         if cid not in claims.TOLD:
-            told = ", ".join(map(str, sorted(claims.TOLD)))
-            raise ConfigError(f"{where}: no claim {cid} that compares variants (they are {told}, 12 and 13)")
+            told = ", ".join(map(str, sorted(claims.TOLD))) + ", " + " and ".join(map(str, sorted(claims.TASK_IDS)))
+            raise ConfigError(f"{where}: no claim {cid} that compares variants (they are {told})")
         key = claims.TOLD[cid]
         given = names.get(key)
         if given is None:
@@ -186,16 +191,16 @@ def _add_reading_families(cfg):
         name = readings.FAMILY.format(algo=algo)
         if name in cfg["ablations"]:
             raise ConfigError(f"ablations.{name}: the name is the reading search's")
-        if variants_:
-            cfg["ablations"][name] = {"algos": [algo], "variants": variants_, "figures": False,
-                                      "study": cfg["readings"].get("study", "readings")}
+        if variants_:  # made after validating: the schema's defaults of a family filled in here
+            cfg["ablations"][name] = {**schema.family_defaults(), "algos": [algo], "variants": variants_,
+                                      "figures": False, "study": cfg["readings"].get("study", "readings")}
 
 
 def _check_variant(v, prefix=""):
     task = v["task"]
     try:
         make_grid(task["d_bin"], task["theta_bin"])
-        if task.get("name", "robot") != "robot":
+        if not is_robot(task):
             standard.check(task["name"], {k: x for k, x in task.items() if k != "name"})
         else:
             check_failure(task["failure"], task["dynamics"])

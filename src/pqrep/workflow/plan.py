@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 from pqrep import layout
 from pqrep.judge import targets as paper_targets
+from pqrep.judge.paper import PAPER_ALGOS
 from pqrep.judge.tasks import ROBOT
 from pqrep.layout import PAPER
 from pqrep.learners import registry
@@ -35,10 +36,9 @@ CURVES = {
 # ... and figure 6's value maps from the snapshots: rows ground truth, Q(lambda), PQ
 MAP_TITLES = {"fig6a": ("self", "Figure 6(a). Self-learning"),
               "fig6b": ("directed", "Figure 6(b). Teacher-directed learning")}
-MAP_ALGOS = ("qlambda", "pq")
+MAP_ALGOS = PAPER_ALGOS[::-1]  # figure 6's rows below the ground truth: Q(λ), then PQ
 LEARN_STAGE = "pqrep.workflow.stages.learn"  # the learn rule's stage
 SIZE_KEYS = ("task.d_bin", "task.theta_bin")  # a scale family's variants change these
-ABLATION_METRICS = ["pct_learned", "value_error", "acc_semi"]
 ROBOT_TASKS = "tasks_robot"  # the tasks study's family of every learner on the paper's robot
 PAPER_ABLATIONS = ("beta", "switches")  # config/config.yaml's families, which the article reports
 
@@ -200,8 +200,7 @@ class Plan:
         curves = [(PAPER, a) for a in reference] + [(n, a) for n in fam.variants for a in run["algos"]]
         regimes = [r for r in run["regimes"] if r in self.paper_run["regimes"]]
         return {"family": name, "curves": curves, "regimes": regimes,
-                "metrics": spec.get("metrics", ABLATION_METRICS),
-                "compute_metric": spec.get("compute_metric", "value_error"),
+                "metrics": spec["metrics"], "compute_metric": spec["compute_metric"],  # the schema's defaults filled in
                 "title": f"Ablation {name}: {variant_list(fam.variants)}"
                          + (" beside the paper's settings" if reference else "")}
 
@@ -266,7 +265,7 @@ class Plan:
         """The variants whose task is not the robot's, and the robot's own
         variant of the tasks study (family ROBOT_TASKS: every learner on it)."""
         return [n for n, v in self.variants.items()
-                if v["task"].get("name", "robot") != "robot" or v["family"] == ROBOT_TASKS]
+                if not config.is_robot(v["task"]) or v["family"] == ROBOT_TASKS]
 
     def tasks_spec(self) -> list[dict]:
         """The tasks rule's variants, in the order of its truths: the paper's robot
@@ -288,7 +287,7 @@ class Plan:
     def diagnosis_runs(self) -> list[Run]:
         """The paper variant's runs of PQ and Q(λ), every seed and regime."""
         run = self.paper_run
-        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in ("pq", "qlambda") if a in run["algos"]
+        return [Run(PAPER, r, a, k) for r in run["regimes"] for a in PAPER_ALGOS if a in run["algos"]
                 for k in run["seeds"]]
 
     def diagnosis_spec(self) -> dict:
@@ -296,10 +295,10 @@ class Plan:
         of PQ and Q(λ) by (regime, algo), their seeds, the grid's states, and the
         variants of the families outside the paper's text."""
         run = self.paper_run
-        algos = [a for a in ("pq", "qlambda") if a in run["algos"]]
+        algos = [a for a in PAPER_ALGOS if a in run["algos"]]
         runs = {f"{r}/{a}": [self.source[Run(PAPER, r, a, k)].path() for k in run["seeds"]]
                 for r in run["regimes"] for a in algos}
-        outside = [v for f, spec in self.cfg["ablations"].items() if spec.get("outside_text")
+        outside = [v for f, spec in self.cfg["ablations"].items() if spec["outside_text"]
                    for v in spec["variants"]]
         return {"runs": runs, "algos": algos, "regimes": list(run["regimes"]), "outside": outside,
                 "states": self.states[PAPER]}
@@ -322,7 +321,7 @@ class Plan:
         plan, seed = self.reading_plan, self.cfg["maps"]["seed"]
         runs = {f"{r.variant}/{r.regime}/{r.algo}": self.source[r].path() for r in self._reading_candidates()}
         truths = {v: self.truth_path(v) for chosen in plan["assignment"] for v in chosen.values()}
-        return {**plan, "curves": self.curves, "maps": self.maps, "seed": seed,
+        return {**plan, "curves": self.curves, "maps": self.maps, "map_algos": list(MAP_ALGOS), "seed": seed,
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
                 "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
 

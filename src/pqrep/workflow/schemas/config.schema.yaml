@@ -77,6 +77,7 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {$ref: "#/$defs/algo"}
+        # the paper's two learners, pqrep.judge.paper.PAPER_ALGOS (tests/test_config.py checks them)
         default: [pq, qlambda]
       regimes:
         type: array
@@ -139,6 +140,7 @@ properties:
         type: object
         additionalProperties: {type: array, minItems: 1, items: {type: string}}
   claims:
+    # the ids in words (this file cannot read judge.claims: tests/test_config.py checks them against it)
     description: "the claims that compare variants of the config's studies (7 to 13 beyond the paper, 15 to 17 of the paper's other statements), each with the variants it compares"
     type: object
     default: {}
@@ -193,14 +195,16 @@ properties:
           uniqueItems: true
           items: {$ref: "#/$defs/algo"}
         metrics:
-          description: "the metrics of the family's figure against episodes (default: pct_learned, value_error, acc_semi)"
+          description: "the metrics of the family's figure against episodes"
           type: array
           minItems: 1
           uniqueItems: true
           items: {$ref: "#/$defs/metric"}
+          default: [pct_learned, value_error, acc_semi]
         compute_metric:
-          description: "the metric of the family's figure against compute (default: value_error)"
+          description: "the metric of the family's figure against compute"
           $ref: "#/$defs/metric"
+          default: value_error
         variants:
           type: object
           minProperties: 1
