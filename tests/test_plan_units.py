@@ -285,7 +285,10 @@ def test_the_best_reading_reads_every_assigned_run_at_the_maps_seed(readings):
     assert (spec["seed"], spec["n_seeds"], spec["grid"]) == (0, 2, [20, 20])
     assert list(spec["curves"]) == ["fig4", "fig5", "fig7", "fig8", "fig9", "fig10"]
     assert spec["maps"]["fig6b"] == ("directed", 20, "Figure 6(b). Teacher-directed learning")
-    assert len(spec["readings"]) == 12 and spec["run_decisions"] == ["gamma", "beta", "trace"]  # 16 less 4
+    assert len(spec["readings"]) == 12 and len(spec["assignment"]) == 12  # 16 less 4
+    # what the job reads of the reading plan, nothing more (its params rerun it)
+    assert set(spec) == {"readings", "assignment", "decisions", "measures", "curves", "maps", "map_algos", "seed",
+                         "n_seeds", "grid", "runs", "truths"}
 
 
 def test_the_article_reads_the_tables_of_the_studies_it_has(test_run, readings, tasks):

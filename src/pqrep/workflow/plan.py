@@ -317,11 +317,13 @@ class Plan:
                 "default": {d: options[0] for d, options in readings_spec.options(spec).items()}}
 
     def best_reading_spec(self) -> dict:
-        """The reading plan, with what best_reading draws and the paths it reads."""
+        """What best_reading reads: every reading and its settings (the best is
+        known only once the readings are judged), what it draws and the paths
+        of the runs and ground truths it may draw from."""
         plan, seed = self.reading_plan, self.cfg["maps"]["seed"]
         runs = {f"{r.variant}/{r.regime}/{r.algo}": self.source[r].path() for r in self._reading_candidates()}
         truths = {v: self.truth_path(v) for chosen in plan["assignment"] for v in chosen.values()}
-        return {**plan, "curves": self.curves, "maps": self.maps, "map_algos": list(MAP_ALGOS), "seed": seed,
+        return {**{k: plan[k] for k in ("readings", "assignment", "decisions", "measures")}, "curves": self.curves, "maps": self.maps, "map_algos": list(MAP_ALGOS), "seed": seed,
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
                 "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
 
