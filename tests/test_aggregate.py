@@ -208,10 +208,10 @@ def test_a_measure_over_learned_states_is_marked_where_too_few_were_learned():
     assert row["mean"] == pytest.approx(0.005) and not row.few_learned
 
 
-@pytest.mark.parametrize("share, marked", [
-    (aggregate.MIN_LEARNED, False), (float(np.nextafter(aggregate.MIN_LEARNED, 0)), True), (0.0, True)])
+@pytest.mark.parametrize("share, marked", [(0.01, False), (float(np.nextafter(0.01, 0)), True), (0.0, True)])
 def test_few_learned_is_below_min_learned(share, marked):
-    """On a summary built by hand: 1% exactly counts, the float below it does not."""
+    """On a summary built by hand: 1% exactly counts, the float below it does
+    not (docs/method.md: "below `MIN_LEARNED = 1%`")."""
     rows = [("paper", "self", "pq", 10, m, 5, mean, 0.0, mean, mean, False)
             for m, mean in (("pct_learned", share), ("value_error", 0.25), ("value_error_v", 0.5),
                             ("acc_semi_at_least", 0.75), ("steps", 100.0))]

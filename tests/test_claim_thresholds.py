@@ -1,16 +1,25 @@
 """Each paper claim judged just below, at and just above every threshold it
-turns on (the numbers read from pqrep.judge.paper), and at exactly the
-checkpoint it is read at: a `>=` made `>` or a threshold moved changes a
-verdict here."""
+turns on, and at exactly the checkpoint it is read at: a `>=` made `>` or a
+threshold moved changes a verdict here.  The numbers are written out from
+the rules of docs/method.md ("The paper's claims, 1 to 6"), never read from
+pqrep.judge.paper: a change of one of its constants fails a test."""
 import pytest
 
 from claim_frames import above, below, summary
 from pqrep.judge import paper
 from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY, UNMEASURED
 
-# the episodes the claims are read at, from their records' module
-AFTER_100, AFTER_1000, AFTER_5000, TENS = (paper.MOST_EPISODE, paper.HALF_EPISODE, paper.ERROR_EPISODE,
-                                           paper.TENS_EPISODE)
+# the episodes the claims are read at: the paper's "after 100 episodes", "in 1000 episodes",
+# "In 5000 episodes", and "in tens of learning episodes" read as at most 100
+AFTER_100, AFTER_1000, AFTER_5000, TENS = 100, 1000, 5000, 100
+MOST = 0.5  # claim 1: "more than 50% (`> 0.5`: "most" read as more than half)"
+LATER = 4  # claim 1: "partly if it is more than 50% at a later checkpoint `x` with `e < x <= 4e`"
+LOW, HIGH = 0.35, 0.65  # claim 2: "holds if Q(λ)'s mean `pct_learned` lies in [35%, 65%]"
+PARTLY_LOW, PARTLY_HIGH = 0.2, 0.8  # claim 2: "partly if in [20%, 80%]"
+PQ_ERROR = 0.08  # claim 3: "PQ's mean `value_error` < 8%"
+QL_LOW, QL_HIGH = 0.3, 0.5  # claim 3: "and Q(λ)'s in [30%, 50%]"
+MIN = 0.01  # claims 3 to 5: "`MIN_LEARNED = 1%`"
+ACC, ERR = 0.9, 0.2  # claim 5: "PQ's mean `acc_semi` >= 90% and its mean `value_error` <= 20%"
 
 
 def judged(claim, values):
@@ -21,7 +30,7 @@ def judged(claim, values):
 # --- claim 1: PQ's share of learned states > MOST at the first checkpoint >= 100 ---------
 
 @pytest.mark.parametrize("share, expected", [
-    (below(paper.MOST), FAILS), (paper.MOST, FAILS), (above(paper.MOST), HOLDS)])
+    (below(MOST), FAILS), (MOST, FAILS), (above(MOST), HOLDS)])
 def test_claim_1_at_its_threshold(share, expected):
     """'Most' is more than half: exactly half is not most."""
     # a checkpoint at exactly 100 episodes, and one past 4 x 100 that would hold
@@ -39,22 +48,19 @@ def test_claim_1_is_read_at_the_first_checkpoint_from_100_on():
 
 
 @pytest.mark.parametrize("later, share, expected", [
-    (paper.LATER * AFTER_100, above(paper.MOST), PARTLY),  # reached by 4x the episodes, exactly
-    (paper.LATER * AFTER_100, paper.MOST, FAILS),  # half, not more
-    (paper.LATER * AFTER_100 + 1, above(paper.MOST), FAILS),  # reached, but past 4x
-    (AFTER_100 + 1, above(paper.MOST), PARTLY),
+    (LATER * AFTER_100, above(MOST), PARTLY),  # reached by 4x the episodes, exactly
+    (LATER * AFTER_100, MOST, FAILS),  # half, not more
+    (LATER * AFTER_100 + 1, above(MOST), FAILS),  # reached, but past 4x
+    (AFTER_100 + 1, above(MOST), PARTLY),
 ])
 def test_claim_1_partly_when_reached_by_four_times_the_episodes(later, share, expected):
-    values = {("self", "pq", "pct_learned"): {AFTER_100: below(paper.MOST), later: share}}
+    values = {("self", "pq", "pct_learned"): {AFTER_100: below(MOST), later: share}}
     episode, measured, verdict, _ = paper.claim_1(summary(values), 10_000, {})
     assert (episode, verdict) == (AFTER_100, expected)
-    assert measured.endswith(f"; more than {paper.percent(paper.MOST)} at {later}") == (expected == PARTLY)
+    assert measured.endswith(f"; more than 50% at {later}") == (expected == PARTLY)
 
 
-# --- claim 2: Q(λ)'s share within HALF (holds) or HALF_PARTLY (partly) at >= 1000 ------
-
-LOW, HIGH = paper.HALF
-PARTLY_LOW, PARTLY_HIGH = paper.HALF_PARTLY
+# --- claim 2: Q(λ)'s share within 35-65% (holds) or 20-80% (partly) at >= 1000 ---------
 
 
 @pytest.mark.parametrize("share, expected", [
@@ -68,19 +74,17 @@ def test_claim_2_at_its_thresholds(share, expected):
     assert judged(paper.claim_2, values) == (AFTER_1000, expected)
 
 
-# --- claim 3: PQ's value error < PQ_ERROR and Q(λ)'s within QLAMBDA_ERROR at >= 5000 ---
+# --- claim 3: PQ's value error < 8% and Q(λ)'s within 30-50% at >= 5000 ----------------
 
-QL_LOW, QL_HIGH = paper.QLAMBDA_ERROR
-QL_INSIDE = (QL_LOW + QL_HIGH) / 2
-MIN = paper.MIN_LEARNED
+QL_INSIDE = 0.4
 
 
 @pytest.mark.parametrize("pq, ql, expected", [
-    (below(paper.PQ_ERROR), QL_INSIDE, HOLDS), (paper.PQ_ERROR, QL_INSIDE, PARTLY),
-    (above(paper.PQ_ERROR), QL_INSIDE, PARTLY),
+    (below(PQ_ERROR), QL_INSIDE, HOLDS), (PQ_ERROR, QL_INSIDE, PARTLY),
+    (above(PQ_ERROR), QL_INSIDE, PARTLY),
     (0.0, below(QL_LOW), PARTLY), (0.0, QL_LOW, HOLDS), (0.0, above(QL_LOW), HOLDS),
     (0.0, below(QL_HIGH), HOLDS), (0.0, QL_HIGH, HOLDS), (0.0, above(QL_HIGH), PARTLY),
-    (paper.PQ_ERROR, below(QL_LOW), FAILS), (paper.PQ_ERROR, above(QL_HIGH), FAILS),
+    (PQ_ERROR, below(QL_LOW), FAILS), (PQ_ERROR, above(QL_HIGH), FAILS),
 ])
 def test_claim_3_at_its_thresholds(pq, ql, expected):
     values = {("self", "pq", "value_error"): {AFTER_5000 - 1: 0.0, AFTER_5000: pq, 2 * AFTER_5000: 0.0},
@@ -197,9 +201,7 @@ def test_claim_4_unmeasured_without_a_counted_checkpoint():
     assert judged(paper.claim_4, values) == (None, UNMEASURED)
 
 
-# --- claim 5: directed, last checkpoint <= 100: accuracy >= DIRECTED_ACCURACY, error <= DIRECTED_ERROR
-
-ACC, ERR = paper.DIRECTED_ACCURACY, paper.DIRECTED_ERROR
+# --- claim 5: directed, last checkpoint <= 100: accuracy >= 90%, error <= 20% ---------
 
 
 @pytest.mark.parametrize("acc, err, expected", [
@@ -344,15 +346,20 @@ def test_what_each_claim_reports(cid):
     assert claim(summary(values), 10_000, {})[1] == text
 
 
-# the numbers each rule's prose must state, as it writes them (judge.paper.percent)
-STATED = {1: [f"more than {paper.percent(paper.MOST)}", f">= {AFTER_100} episodes", f"{paper.LATER}x"],
-          2: [f"{paper.percent(LOW)}-{paper.percent(HIGH)}", f"{paper.percent(PARTLY_LOW)}-{paper.percent(PARTLY_HIGH)}",
-              f">= {AFTER_1000} episodes"],
-          3: [f"< {paper.percent(paper.PQ_ERROR)}", f"{paper.percent(QL_LOW)}-{paper.percent(QL_HIGH)}",
-              f">= {AFTER_5000} episodes"],
-          4: ["95% CI lies above", f">= {paper.percent(MIN)} of the states", "at least two count"],
-          5: [f">= {paper.percent(ACC)}", f"<= {paper.percent(ERR)}", f"<= {TENS} episodes"],
+# the numbers each rule's prose must state, as docs/method.md's rules give them
+STATED = {1: ["more than 50%", ">= 100 episodes", "4x"],
+          2: ["35%-65%", "20%-80%", ">= 1000 episodes"],
+          3: ["< 8%", "30%-50%", ">= 5000 episodes"],
+          4: ["95% CI lies above", ">= 1% of the states", "at least two count"],
+          5: [">= 90%", "<= 20%", "<= 100 episodes"],
           6: ["no write lowered a value with Q* > 0", "none lifted one above its optimum", "partly if one of the two"]}
+
+
+def test_each_claim_s_thresholds_in_its_record():
+    """What the reading search and the figures read from a claim's record
+    (docs/method.md, "Readings": "the mean of the claim's thresholds ...: 50%
+    for claims 1 and 2, 8% for 3, 0 for 4, 20% for 5, 1% for 6")."""
+    assert paper.THRESHOLDS == {1: [0.5], 2: [0.35, 0.65], 3: [0.08], 4: [0.0], 5: [0.2], 6: [0.01]}
 
 
 def test_percent():

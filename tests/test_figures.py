@@ -219,7 +219,6 @@ MOST_LABEL = "the paper: PQ, 'most states' after 100 episodes (more than 50%: th
 
 
 def test_figure_4_marks_the_paper_s_words_at_100_and_1000_episodes_and_the_rules_where_they_read():
-    from pqrep.judge import paper
     summary, long = distinct_summary()
     fig = paper_figure("fig4", summary, long)
     said, rules = marks(fig)
@@ -232,8 +231,9 @@ def test_figure_4_marks_the_paper_s_words_at_100_and_1000_episodes_and_the_rules
     assert sorted(rules) == ["this replication's rule (claim 1): PQ > 50% at 160 episodes",
                              "this replication's rule (claim 2): Q(λ) within 35% to 65% at 1,280 episodes"]
     one, two = (box(rules[k]) for k in sorted(rules))
-    assert one == pytest.approx((160, 100 * paper.MOST, 100))
-    assert two == pytest.approx((1280, 100 * paper.HALF[0], 100 * paper.HALF[1]))
+    # docs/method.md: claim 1 "more than 50%", claim 2 "in [35%, 65%]"
+    assert one == pytest.approx((160, 50, 100))
+    assert two == pytest.approx((1280, 35, 65))
     # every mark is named in the legend below the axes, every curve beside it
     below = [t.get_text() for t in fig.legends[0].get_texts()]
     assert sorted(below) == sorted([*said, *rules])
@@ -243,7 +243,6 @@ def test_figure_4_marks_the_paper_s_words_at_100_and_1000_episodes_and_the_rules
 
 
 def test_figure_5_marks_8_and_40_percent_at_5000_episodes_alone():
-    from pqrep.judge import paper
     summary, long = distinct_summary()
     said, rules = marks(paper_figure("fig5", summary, long))
     # "In 5000 episodes ... (less than 8% in error) ... Q(λ)-learning was around 40%"
@@ -251,22 +250,22 @@ def test_figure_5_marks_8_and_40_percent_at_5000_episodes_alone():
     assert below.get_xdata().tolist() == [5000, 5000] and below.get_ydata().tolist() == [0, 8]
     assert around.get_xdata().tolist() == [5000] and around.get_ydata().tolist() == [40]
     assert len(said) == 2  # drawn at 5000 episodes, not across the axis
-    assert sorted(tuple(np.round(box(p), 9)) for p in rules.values()) == [
-        (5120, 0, 100 * paper.PQ_ERROR), (5120, 100 * paper.QLAMBDA_ERROR[0], 100 * paper.QLAMBDA_ERROR[1])]
+    # claim 3's rule (docs/method.md): PQ's "< 8%" and Q(λ)'s "in [30%, 50%]"
+    assert sorted(tuple(np.round(box(p), 9)) for p in rules.values()) == [(5120, 0, 8), (5120, 30, 50)]
 
 
 @pytest.mark.parametrize("fig", ["fig7", "fig8", "fig9", "fig10"])
 def test_figures_without_a_number_of_the_paper_draw_none(fig):
     """Directed learning (figures 8 to 10): words alone ("remarkable accuracies
     ... in tens of learning episodes"); figure 7: "outperformed"."""
-    from pqrep.judge import paper
     summary, long = distinct_summary()
     f = paper_figure(fig, summary, long)
     said, rules = marks(f)
     texts = [t.get_text() for t in f.texts] + [t.get_text() for lg in f.legends for t in lg.get_texts()]
     assert said == {} and not any("paper" in t for t in texts)
-    # claim 5's rule, at the last checkpoint at or before 100 episodes (80)
-    expected = {"fig9": [(80, 0, 100 * paper.DIRECTED_ERROR)], "fig10": [(80, 100 * paper.DIRECTED_ACCURACY, 100)]}
+    # claim 5's rule, at the last checkpoint at or before 100 episodes (80): "`value_error` <= 20%"
+    # and "`acc_semi` >= 90%" (docs/method.md)
+    expected = {"fig9": [(80, 0, 20)], "fig10": [(80, 90, 100)]}
     assert [tuple(np.round(box(p), 9)) for p in rules.values()] == expected.get(fig, [])
 
 
@@ -305,10 +304,15 @@ def readings_table():
     return pd.DataFrame(rows)
 
 
+# each claim's thresholds in percent, as docs/method.md's rules state them: claim 1 "more than
+# 50%", claim 2 "in [35%, 65%]", claim 3 PQ's "< 8%"
+RULE_LINES = {1: [50], 2: [35, 65], 3: [8]}
+
+
 def test_specification_curves_draw_each_claim_s_own_readings_and_decisions(tmp_path):
     from pqrep import artefacts
     from pqrep.judge import targets
-    from pqrep.judge.paper import CLAIMS, THRESHOLDS
+    from pqrep.judge.paper import CLAIMS
     from pqrep.judge.verdicts import FAILS, HOLDS, PARTLY
     from pqrep.plots.readings import COLUMNS, DEFAULT, specification_figure
     artefacts.save_csv(tmp_path / "readings.csv", readings_table())
@@ -334,9 +338,9 @@ def test_specification_curves_draw_each_claim_s_own_readings_and_decisions(tmp_p
         assert star.get_ydata().tolist() == [100 * default]
         # this replication's thresholds, dotted and named as its rule's, never the paper's
         rules = [ln for ln in top.lines if ln.get_linestyle() == ":"]
-        assert sorted(ln.get_ydata()[0] for ln in rules) == pytest.approx([100 * y for y in THRESHOLDS[cid]])
+        assert sorted(ln.get_ydata()[0] for ln in rules) == pytest.approx(RULE_LINES[cid])
         texts = [tx.get_text() for tx in top.texts]
-        assert sorted(tx for tx in texts if tx.startswith("rule")) == sorted(f"rule: {100 * y:g}%" for y in THRESHOLDS[cid])
+        assert sorted(tx for tx in texts if tx.startswith("rule")) == [f"rule: {y}%" for y in RULE_LINES[cid]]
         assert [tx for tx in texts if "paper" in tx] == [targets.STATISTIC_TARGETS[cid].label]
         # the matrix: the options of the claim's own decisions alone
         labels = [tx.get_text() for tx in matrix.get_yticklabels()]

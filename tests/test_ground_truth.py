@@ -106,9 +106,10 @@ def test_outcomes_decide_the_policy():
 
 
 def test_improvement_keeps_the_current_action_among_the_best():
-    from pqrep.tasks.ground_truth import TIE_TOL, policy_improvement
-    Q = np.array([[1.0, 1.0 - TIE_TOL, 0.0, 0.0], [1.0, 1.0 - 2 * TIE_TOL, 0.0, 0.0], [0.0, 0.0, 3.0, 3.0]])
-    # state 0: fwd60 within TIE_TOL of the best, kept; state 1: not within, fwd30; state 2: the lowest of a tie
+    from pqrep.tasks.ground_truth import policy_improvement
+    Q = np.array([[1.0, 1.0 - 1e-9, 0.0, 0.0], [1.0, 1.0 - 2e-9, 0.0, 0.0], [0.0, 0.0, 3.0, 3.0]])
+    # docs/method.md: the best actions are those "within 1e-9 of the best"; state 0: fwd60
+    # within 1e-9 of the best, kept; state 1: not within, fwd30; state 2: the lowest of a tie
     assert policy_improvement(np.array([1, 1, 0]), Q).tolist() == [1, 0, 2]
     assert policy_improvement(np.array([0, 0, 3]), Q).tolist() == [0, 0, 3]
 

@@ -46,10 +46,9 @@ def test_greedy_error_skips_a_greedy_action_whose_optimum_is_not_positive():
 
 
 def test_optimal_within_its_tolerance():
-    """A greedy action whose Q* lies OPTIMAL_TOL below V*, exactly, counts as
-    optimal; one further below does not."""
-    from pqrep.measure.metrics import OPTIMAL_TOL
-    Q_true = np.array([[1.0, 1.0 - OPTIMAL_TOL, 0.0, 0.0], [1.0, 1.0 - 2 * OPTIMAL_TOL, 0.0, 0.0]])
+    """A greedy action whose Q* lies 1e-9 below V*, exactly, counts as optimal
+    (docs/method.md: `Q*(s, a_hat) >= V*(s) - 1e-9`); one further below does not."""
+    Q_true = np.array([[1.0, 1.0 - 1e-9, 0.0, 0.0], [1.0, 1.0 - 2e-9, 0.0, 0.0]])
     Qh = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]])  # greedy: fwd60 in both
     m = metrics(Qh, Q_true, Q_true.max(axis=1), np.zeros(2, dtype=bool))
     assert m["acc_optimal"] == 0.5 and m["acc_semi"] == 1.0 and m["acc_semi_at_least"] == 1.0

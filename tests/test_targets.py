@@ -1,9 +1,10 @@
 """What a figure draws of the paper's numbers and of this replication's rules
 (judge.targets.marks), as plain values: the expected marks are written out
-from the paper's words (section 3) and judge.paper's thresholds."""
+from the paper's words (section 3) and the rules of docs/method.md ("The
+paper's claims, 1 to 6"), never read from judge.paper."""
 import pytest
 
-from pqrep.judge import paper, targets
+from pqrep.judge import targets
 
 BOTH = ["pq", "qlambda"]
 # the paper's words, on figure 4: "most states were learned after 100 episodes
@@ -27,8 +28,8 @@ def test_figure_4_gets_the_paper_s_two_numbers_and_claims_1_and_2_at_the_checkpo
     checkpoints = [10, 20, 40, 80, 160, 320, 640, 1280]
     assert targets.marks("fig4", "self", BOTH, ["pct_learned"], checkpoints) == [
         MOST, HALF,
-        rule("pq", "pct_learned", 160, (paper.MOST, 1.0), "PQ > 50%", 1),
-        rule("qlambda", "pct_learned", 1280, paper.HALF, "Q(λ) within 35% to 65%", 2)]
+        rule("pq", "pct_learned", 160, (0.5, 1.0), "PQ > 50%", 1),
+        rule("qlambda", "pct_learned", 1280, (0.35, 0.65), "Q(λ) within 35% to 65%", 2)]
 
 
 def test_figure_5_gets_8_and_40_percent_at_5000_episodes_and_claim_3_s_two_parts():
@@ -39,8 +40,8 @@ def test_figure_5_gets_8_and_40_percent_at_5000_episodes_and_claim_3_s_two_parts
          "label": "the paper: PQ, less than 8% in 5,000 episodes"},
         {"kind": "paper", "learner": "qlambda", "metric": "value_error", "episode": 5000, "band": [0.4, 0.4],
          "label": "the paper: Q(λ), around 40% in 5,000 episodes"},
-        rule("pq", "value_error", 5000, (0.0, paper.PQ_ERROR), "PQ < 8%", 3),
-        rule("qlambda", "value_error", 5000, paper.QLAMBDA_ERROR, "Q(λ) within 30% to 50%", 3)]
+        rule("pq", "value_error", 5000, (0.0, 0.08), "PQ < 8%", 3),
+        rule("qlambda", "value_error", 5000, (0.3, 0.5), "Q(λ) within 30% to 50%", 3)]
 
 
 @pytest.mark.parametrize("checkpoints, episode", [
@@ -49,9 +50,9 @@ def test_claim_5_is_marked_at_the_last_checkpoint_at_or_before_100_episodes(chec
     """"in tens of learning episodes": the last checkpoint at or before 100,
     whatever order the checkpoints come in; the paper gives no number here."""
     assert targets.marks("fig9", "directed", BOTH, ["value_error"], checkpoints) == [
-        rule("pq", "value_error", episode, (0.0, paper.DIRECTED_ERROR), "PQ ≤ 20%", 5)]
+        rule("pq", "value_error", episode, (0.0, 0.2), "PQ ≤ 20%", 5)]
     assert targets.marks("fig10", "directed", BOTH, ["acc_semi"], checkpoints) == [
-        rule("pq", "acc_semi", episode, (paper.DIRECTED_ACCURACY, 1.0), "PQ's semi-optimal accuracy ≥ 90%", 5)]
+        rule("pq", "acc_semi", episode, (0.9, 1.0), "PQ's semi-optimal accuracy ≥ 90%", 5)]
 
 
 def test_claim_1_and_2_are_read_at_the_first_checkpoint_in_any_order():
