@@ -256,8 +256,7 @@ def test_every_link_of_the_readme_resolves():
         if name:
             headings = re.findall(r"^#+ (.+)$", file.read_text(), re.M)
             assert name in {anchor(h) for h in headings}, target
-    tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True).stdout.split()
-    tops = {f.split("/")[0] for f in tracked} - {"results"}
+    tops = {p.name for p in ROOT.iterdir()} - {"results"}
     named = [p for p in re.findall(r"`([\w.\-/]+)`", text) if "/" in p and p.split("/")[0] in tops]
     assert len(named) >= 10 and [p for p in named if not (ROOT / p).exists()] == []
 
