@@ -11,9 +11,10 @@
 # scratch copy of the committed tree (`git archive`) with the module's section
 # appended: its tests, less those that run Snakemake or the whole workflow
 # (seconds to minutes a mutant), which faster tests of the same functions
-# replace.  The copy's conftest skips the kernels' pre-compilation (two spawned
-# processes per pytest session, so per mutant): none of these tests runs a
-# learner.  Prints the score; every mutant and its status is in results.txt,
+# replace.  None of these tests runs a learner, so no mutant's session compiles
+# a kernel (a conftest older than the `kernels` fixture compiled every kernel at
+# the start of each session: the copy's is made to skip it).  Prints the score;
+# every mutant and its status is in results.txt,
 # and `mutmut show NAME` (run in the copy) prints one mutant's change.
 set -euo pipefail
 module=${1:?usage: dev/mutation.sh MODULE (a path under src/pqrep, e.g. judge/readings.py)}

@@ -1,7 +1,8 @@
-"""Every learner's kernel compiled into numba's cache before the tests start,
-two processes at a time.  Without it, from a cold cache (a fresh clone, or
-after an edit of a learner), both pytest-xdist workers and the workflows the
-tests run compile the same kernels side by side, each about 5 to 20 s."""
+"""Every learner's kernel compiled into numba's cache, two processes at a
+time, before the first test that runs a learner (the `kernels` fixture of
+tests/conftest.py).  Without it, from a cold cache (a fresh clone, or after
+an edit of a learner), both pytest-xdist workers and the workflows the tests
+run compile the same kernels side by side, each about 5 to 20 s."""
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path

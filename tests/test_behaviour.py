@@ -168,6 +168,7 @@ def test_ground_starts_are_valid_and_follow_the_two_points_in_a_square_law(groun
     assert stats.chisquare(observed, uniform).pvalue < 1e-6
 
 
+@pytest.mark.usefixtures("kernels")
 @pytest.mark.parametrize("algo", ["pq", "qlambda", "dyna_q", "psweep"])
 @pytest.mark.parametrize("dynamics", ["discrete", "continuous"])
 def test_every_learner_runs_from_ground_starts_and_explores_any(small_truth, algo, dynamics):

@@ -10,6 +10,8 @@ from pqrep.tasks.task import FAILURE, make_task
 from test_learners_vs_twins import chain
 from twins.scripts import run_script, scripted_experience
 
+pytestmark = pytest.mark.usefixtures("kernels")  # every test runs a learner
+
 SHIPPED = ["pq", "pq_sp", "pq_tp", "qlambda", "q", "dyna_q", "psweep"]
 
 

@@ -16,6 +16,8 @@ from twins.psweep import psweep_twin
 from twins.qlambda import qlambda_twin
 from twins.scripts import run_script, scripted_experience
 
+pytestmark = pytest.mark.usefixtures("kernels")  # every test runs a learner
+
 PQ_CASES = [
     ("pq", {}), ("pq", {"beta": 0.5}), ("pq", {"beta": 0.1, "alpha": 1.0}),
     ("pq", {"beta": 0.02}),  # a radius of 20 bins: the scan by tiles

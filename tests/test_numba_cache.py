@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+import pytest
 
 from pqrep import numba_cache
 from pqrep.learners import common  # noqa: F401  (keys the cache on import)
@@ -53,6 +54,7 @@ def test_key_covers_the_inlined_helpers(tmp_path):
     assert numba_cache.key(files) != k1
 
 
+@pytest.mark.usefixtures("kernels")
 def test_every_caller_reaches_one_compiled_signature(paper_task, paper_truth):
     """The task's tables, its outcomes and the teacher reach a kernel read-only
     whoever calls (learners.common.task_inputs): a writable array where a

@@ -154,6 +154,7 @@ def chain(task, truth):
     return A, B, C
 
 
+@pytest.mark.usefixtures("kernels")
 def test_temporal_propagation_chain(paper_task, paper_truth):
     A, B, C = chain(paper_task, paper_truth)
     # one episode A -> B -> C -> success, temporal propagation only
@@ -182,6 +183,7 @@ def overshoot_case(task, truth, beta=0.2):
     raise AssertionError("no overshoot case")
 
 
+@pytest.mark.usefixtures("kernels")
 def test_spatial_overshoot_comes_down_and_is_counted(paper_task, paper_truth):
     u, n, rho = overshoot_case(paper_task, paper_truth)
     q_star = paper_truth["Q"][n, 0]
@@ -201,6 +203,7 @@ def test_spatial_overshoot_comes_down_and_is_counted(paper_task, paper_truth):
     assert counters[DECREASES] == 1
 
 
+@pytest.mark.usefixtures("kernels")
 @pytest.mark.parametrize("algo, regime, eps", [("pq", "self", 0.8), ("pq", "directed", 0.4),
                                                ("qlambda", "self", 0.8), ("pq_sp", "directed", 0.4)])
 def test_values_stay_in_range_and_negatives_stay_negative(small_task, small_truth, algo, regime, eps):
@@ -213,6 +216,7 @@ def test_values_stay_in_range_and_negatives_stay_negative(small_task, small_trut
     assert out["backups"][-1] >= out["steps"][-1] > 0
 
 
+@pytest.mark.usefixtures("kernels")
 def test_same_seed_same_bytes(small_task, small_truth):
     a = run(small_task, small_truth, "pq", {}, "self", 0.8, 3, [20, 40])
     b = run(small_task, small_truth, "pq", {}, "self", 0.8, 3, [20, 40])
@@ -222,6 +226,7 @@ def test_same_seed_same_bytes(small_task, small_truth):
     assert a["Q"].tobytes() != c["Q"].tobytes()
 
 
+@pytest.mark.usefixtures("kernels")
 def test_chunking_does_not_change_the_run(small_task, small_truth, monkeypatch):
     import pqrep.learners.run as R
     a = run(small_task, small_truth, "qlambda", {}, "directed", 0.4, 1, [300])
@@ -234,6 +239,7 @@ def test_chunking_does_not_change_the_run(small_task, small_truth, monkeypatch):
     assert seen[:3] == [7, 14, 21] and seen[-1] == 300
 
 
+@pytest.mark.usefixtures("kernels")
 def test_a_full_queue_raises_rather_than_loses_work(paper_task, paper_truth):
     learner = make_learner("pq", paper_task, learner_params("pq", {}))
     learner.queue = np.zeros((4, 3), dtype=np.int64)  # room for 4 pairs
@@ -244,6 +250,7 @@ def test_a_full_queue_raises_rather_than_loses_work(paper_task, paper_truth):
                          no_script())
 
 
+@pytest.mark.usefixtures("kernels")
 @pytest.mark.parametrize("beta", [0.2, 0.02])
 def test_the_promotable_table_follows_q_through_a_run(paper_task, paper_truth, beta):
     """The table and (at beta 0.02, a radius of 50 bins) its segment and tile

@@ -76,7 +76,7 @@ def test_a_bad_declaration_stops_with_one_line(tmp_path, capsys, change, words):
 
 
 @pytest.fixture(scope="session")
-def searched(tmp_path_factory, worker_id):
+def searched(tmp_path_factory, worker_id, kernels):
     with shared(tmp_path_factory, worker_id, "readings") as (work, made):
         if not made:
             # the search alone on the test grid: test.yaml's own families and claims set aside

@@ -270,6 +270,7 @@ def test_nan_in_a_snapshot_fails_loudly(small_task, small_truth, tmp_path):
     assert not (tmp_path / "out.csv").exists()
 
 
+@pytest.mark.usefixtures("kernels")
 def test_a_learner_that_produces_infinity_stops_the_run(small_task, small_truth, monkeypatch):
     from pqrep.learners.qlambda import Learner
     real = Learner.episodes
@@ -327,6 +328,7 @@ def test_two_fresh_clones_give_the_same_results(tmp_path):
     assert prints[0] == prints[1]
 
 
+@pytest.mark.usefixtures("kernels")
 def test_snapshots_are_stored_compressed_and_lossless(tmp_path, small_task, small_truth):
     out = run(small_task, small_truth, "pq", {}, "directed", 0.4, 0, [10, 20, 40])
     a, b = tmp_path / "a.npz", tmp_path / "b.npz"

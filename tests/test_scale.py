@@ -107,6 +107,7 @@ def test_memory_of_the_model_learners_is_at_most_what_they_allocate(small_task, 
     assert S * A < learner.memory_bytes() < allocated
 
 
+@pytest.mark.usefixtures("kernels")
 def test_memory_of_pq_counts_what_it_stored(small_task, small_truth):
     # one scripted step that earns nothing: one experience stored, one queue slot used
     learner = make_learner("pq", small_task, params.learner_params("pq", {}))

@@ -132,6 +132,7 @@ CASES = [(algo, twin) for algo, twin in [("pq", pq_twin), ("qlambda", qlambda_tw
                                           ("dyna_q", dyna_q_twin), ("psweep", psweep_twin)]]
 
 
+@pytest.mark.usefixtures("kernels")
 @pytest.mark.parametrize("key", list(TASKS))
 @pytest.mark.parametrize("algo, twin", CASES)
 def test_kernels_equal_twins_on_every_task(tasks, truths, key, algo, twin):

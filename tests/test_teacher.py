@@ -3,6 +3,7 @@ error; wrong, at every non-terminal state, with error 1; wrong at about half
 of them with error 0.5; each action a quarter of the time when it knows
 nothing; the same array from the same seed."""
 import numpy as np
+import pytest
 
 from pqrep.learners.teacher import teacher_actions
 
@@ -62,6 +63,7 @@ def test_a_wrong_action_is_one_of_the_three_others_by_k_plus_k_at_least_pi_star(
     assert teacher_actions(pi, terminal, 5, "optimal", 1.0).tolist() == want
 
 
+@pytest.mark.usefixtures("kernels")
 def test_a_run_follows_its_teacher_and_self_learning_ignores_it(small_task, small_truth):
     """The defaults are the paper's runs, bit for bit; a teacher wrong
     everywhere directs other episodes; self-learning reads no teacher."""

@@ -40,6 +40,7 @@ def test_the_toy_learner_is_unknown_until_a_config_names_its_file():
         params.learner_params("sarsa", {})
 
 
+@pytest.mark.usefixtures("kernels")
 def test_the_toy_kernel_equals_its_twin(toy, small_task, small_truth):
     from learners.sarsa_twin import sarsa_twin
     starts, actions = scripted_experience(small_task, small_truth, 40, 30, seed=1)
