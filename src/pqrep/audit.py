@@ -199,7 +199,9 @@ def check_rendered(docs: Path, readme: Path, the_plan: plan.Plan, audit: Audit) 
 def _first_difference(made, shown):
     for k, (a, b) in enumerate(zip(made.splitlines(), shown.splitlines()), 1):
         if a != b:
-            return f"line {k} differs from the rendering: {b[:60]!r} where it gives {a[:60]!r}"
+            at = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+            start = max(0, at - 20)
+            return f"line {k} differs from the rendering: {b[start:at + 20]!r} where it gives {a[start:at + 20]!r}"
     return "differs in its length from the rendering"
 
 
