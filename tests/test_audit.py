@@ -303,9 +303,10 @@ def test_the_published_record_is_checked_from_its_own_files(published):
     assert found.startswith(f"{article}: line ") and "differs from the rendering" in found
 
 
-def test_a_tree_against_the_published_fingerprints(copy, published):
+def test_a_tree_against_the_published_fingerprints(copy, published, monkeypatch):
     """A tree of other config files than the published ones is compared on
-    what a variant's settings alone make; a differing run is one line."""
+    what a variant's settings alone make, one of the same on every published
+    fingerprint; a differing run is one line."""
     manifest = json.loads((copy / "results" / "manifest.json").read_text())
     from pqrep.audit import Audit, check_fingerprints
     audit = Audit()
@@ -314,6 +315,13 @@ def test_a_tree_against_the_published_fingerprints(copy, published):
     assert name == "this tree vs published fingerprints (what a variant makes)" and found == []
     assert n == sum(p.startswith(("results/runs/", "results/ground_truth/", "results/tables/variants/",
                                   "results/figures/")) for p in manifest["artefacts"])
+    from pqrep import docs
+    monkeypatch.setattr(docs, "SHIPPED", docs.config_files(manifest))  # as if the test config were shipped
+    audit = Audit()
+    check_fingerprints(copy, manifest, published, audit)
+    ((name, n, found),) = audit.checks
+    rows = (published / "results" / "fingerprints.csv").read_text().splitlines()[1:]
+    assert name == "this tree vs published fingerprints" and found == [] and n == len(rows) > 100
     run = "results/runs/paper/self/pq/seed0.npz"
     manifest["artefacts"][run]["fingerprint"] = "0" * 64
     audit = Audit()

@@ -131,13 +131,13 @@ def check_fingerprints(root: Path, manifest: dict, docs: Path, audit: Audit) -> 
     the docs do not run is not compared).  A tree of other config files than
     the published ones (`make replicate`'s) is compared on what its own
     settings alone make: runs, ground truths, each variant's tables, figures."""
-    from pqrep.docs import SHIPPED
+    from pqrep.docs import SHIPPED, config_files
     name = "this tree vs published fingerprints"
     wanted = published_fingerprints(docs, audit, name)
     if wanted is None:
         return
     have = manifest["artefacts"]
-    if manifest.get("config_files") != SHIPPED or manifest.get("config_overrides"):
+    if config_files(manifest) != SHIPPED or manifest.get("config_overrides"):
         name += " (what a variant makes)"
         wanted = {p: f for p, f in wanted.items() if p in have and p.startswith(VARIANT_MADE)}
     failures = [f"{path}: missing from this tree" if path not in have else f"{path}: differs from its published fingerprint"
