@@ -38,10 +38,10 @@ TOL = 1e-12
 PROGRESS_EVERY = 250  # runs between progress lines
 Progress = Callable[[str], None] | None  # told what the audit is doing, a line at a time
 NOT_ARTEFACTS = (layout.MANIFEST, layout.REPORT)  # made outside the DAG's records
-NOT_CHECKED = (f"{layout.BENCHMARKS}/",)
+NOT_CHECKED = (f"{layout.BENCHMARKS}/",)  # Snakemake's benchmarks: times, which differ from run to run
 # what a variant's settings alone make, the same whichever other families a config runs
 VARIANT_MADE = (f"{layout.RESULTS}/runs/", f"{layout.RESULTS}/ground_truth/", f"{layout.RESULTS}/tables/variants/",
-                f"{layout.FIGURES}/")  # Snakemake's benchmarks: times, which differ from run to run
+                f"{layout.FIGURES}/")
 
 
 class Audit:
@@ -186,9 +186,9 @@ def check_rendered(docs: Path, readme: Path, the_plan: plan.Plan, audit: Audit) 
             docs / "replication.md": writeup.render(templates, "replication.md", ctx)}
     made = {path: published_docs.without_measured(text) for path, text in made.items()}
     shown = {path: published_docs.without_measured(path.read_text()) if path.is_file() else None for path in made}
-    text = readme.read_text() if readme.is_file() else ""
-    blocks = [published_docs.between(text), published_docs.between(text, published_docs.FIGURES_START,
-                                                                 published_docs.FIGURES_END)]
+    guide = readme.read_text() if readme.is_file() else ""
+    blocks = [published_docs.between(guide), published_docs.between(guide, published_docs.FIGURES_START,
+                                                                  published_docs.FIGURES_END)]
     shown[readme] = None if None in blocks else "".join(blocks)
     made[readme] = writeup.render(templates, "readme.md", ctx) + writeup.render(templates, "readme_figures.md", ctx)
     failures = [f"{path}: missing" if shown[path] is None else f"{path}: {_first_difference(text, shown[path])}"
@@ -378,18 +378,19 @@ def check_summary(root: Path, long: pd.DataFrame, the_plan: plan.Plan, audit: Au
 def check_variant_tables(root: Path, the_plan: plan.Plan, audit: Audit) -> None:
     """Each variant's own tables, which its figures read, are its rows of
     metrics.csv and summary.csv: the two tables are theirs one after another."""
+    from pqrep.measure.aggregate import LONG_COLUMNS, SUMMARY_COLUMNS
+    from pqrep.workflow.stages.tables import joined_text
     failures = []
-    for name in ("metrics.csv", "summary.csv"):
+    for name, columns in (("metrics.csv", LONG_COLUMNS), ("summary.csv", SUMMARY_COLUMNS)):
         whole = root / layout.table_path(name)
-        parts = [root / layout.table_path(f"variants/{v}/{name}") for v in the_plan.tabled]
         try:
-            texts = [p.read_text() for p in [whole, *parts]]
-        except FileNotFoundError as e:
-            failures.append(f"{Path(e.filename).relative_to(root)}: missing")
-            continue
-        header = texts[0].split("\n", 1)[0] + "\n"
-        if texts[0] != header + "".join(t.removeprefix(header) for t in texts[1:]):
-            failures.append(f"{whole.relative_to(root)}: not the variants' tables one after another")
+            joined = joined_text([root / layout.table_path(f"variants/{v}/{name}") for v in the_plan.tabled], columns)
+            if whole.read_text() != joined:
+                failures.append(f"{layout.table_path(name)}: not the variants' tables one after another")
+        except FileNotFoundError:
+            failures.append(f"{layout.table_path(name)}: missing")
+        except artefacts.ArtefactError as e:
+            failures.append(str(e))
     audit.add("each variant's tables vs the whole", 2 * len(the_plan.tabled), failures)
 
 
@@ -450,7 +451,8 @@ def run_audit(results: str | Path, config_path: str | Path | None = None, rerun:
         say(f"{rerun + len(runs)} runs recomputed from scratch")
         check_reruns(root, the_plan, expected, rerun, runs, seed, audit)
     if published is not None:
-        say(f"the figures and tables {published} publishes, against this tree, and its claims judged again")
+        say(f"the figures, tables and fingerprints {published} publishes, against this tree, and its record "
+            "from its own files")
         check_published(root, Path(published), audit)
         check_fingerprints(root, manifest, Path(published), audit)
         check_published_record(Path(published), the_plan, audit)
@@ -458,9 +460,9 @@ def run_audit(results: str | Path, config_path: str | Path | None = None, rerun:
 
 
 def audit_docs(docs: str | Path) -> Audit:
-    """A clone's published record alone, without a results/ tree: the claims
-    judged again from docs/results and the README's findings against them,
-    under the config files `make all` runs (pqrep.docs.SHIPPED)."""
+    """A clone's published record alone, without a results/ tree (see
+    check_published_record), under the config files `make all` runs
+    (pqrep.docs.SHIPPED)."""
     from pqrep.docs import SHIPPED
     docs = Path(docs).resolve()
     cfg = config.load(config.workflow_files([config_files.from_checkout(f) for f in SHIPPED]))

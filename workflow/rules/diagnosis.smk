@@ -41,7 +41,7 @@ if PLAN.more_seeds:
         # light: on a cluster it runs on the submitting node
         localrule: True
         input:
-            summary=expand(rules.variant_tables.output.summary, variant=sorted({PAPER, PLAN.more_seeds})),
+            summary=expand(rules.variant_tables.output.summary, variant=PLAN.more_seeds_read),
             claims=rules.claims.output.csv,
         output:
             csv="results/tables/claims_seeds.csv",

@@ -7,6 +7,7 @@
 
 
 rule variant_tables:
+    # light: on a cluster it runs on the submitting node
     localrule: True
     input:
         runs=lambda w: expand(rules.learn.output.table, zip, **PLAN.computing(PLAN.runs_of(w.variant))),

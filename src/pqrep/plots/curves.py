@@ -227,7 +227,8 @@ def sweep_figure(summary: pd.DataFrame, points: list[tuple], regimes: list[str],
     fig, axes = subplots(len(metrics), len(regimes), figsize=(4.5 * len(regimes), 3 * len(metrics)),
                          squeeze=False)
     # the last checkpoint of the swept runs (another variant's, a longer run's, is not theirs)
-    mine = summary[[pair in {(v, a) for _, v, a in points} for pair in zip(summary.variant, summary.algo)]]
+    swept = {(v, a) for _, v, a in points}
+    mine = summary[[pair in swept for pair in zip(summary.variant, summary.algo)]]
     episode = mine.episode.max()
     last = mine[mine.episode == episode]
     # (variant, regime, algo, metric) -> (mean, ci_low, ci_high) at the last checkpoint

@@ -138,6 +138,10 @@ class Plan:
     def diagnosis_read(self) -> list[str]:
         return sorted({PAPER, *self.diagnosis_spec()["outside"]})
 
+    @property
+    def more_seeds_read(self) -> list[str]:
+        return sorted({PAPER, self.more_seeds})
+
     # --- the paper's figures ----------------------------------------------
     @property
     def paper_run(self) -> dict:
@@ -323,7 +327,8 @@ class Plan:
         plan, seed = self.reading_plan, self.cfg["maps"]["seed"]
         runs = {f"{r.variant}/{r.regime}/{r.algo}": self.source[r].path() for r in self._reading_candidates()}
         truths = {v: self.truth_path(v) for chosen in plan["assignment"] for v in chosen.values()}
-        return {**{k: plan[k] for k in ("readings", "assignment", "decisions", "measures")}, "curves": self.curves, "maps": self.maps, "map_algos": list(MAP_ALGOS), "seed": seed,
+        read = {k: plan[k] for k in ("readings", "assignment", "decisions", "measures")}
+        return {**read, "curves": self.curves, "maps": self.maps, "map_algos": list(MAP_ALGOS), "seed": seed,
                 "n_seeds": len(self.paper_run["seeds"]), "grid": list(self.grid),
                 "runs": dict(sorted(runs.items())), "truths": dict(sorted(truths.items()))}
 

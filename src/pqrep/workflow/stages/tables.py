@@ -78,11 +78,12 @@ def joined_tables(metrics_paths: list[str], summary_paths: list[str], out_metric
     (rule variant_tables, in the order of their names) one after another.
     Each is sorted by variant first, so the result is the table computed over
     every run at once, byte for byte."""
-    artefacts.save_text(out_metrics, _joined(metrics_paths, aggregate.LONG_COLUMNS))
-    artefacts.save_text(out_summary, _joined(summary_paths, aggregate.SUMMARY_COLUMNS))
+    artefacts.save_text(out_metrics, joined_text(metrics_paths, aggregate.LONG_COLUMNS))
+    artefacts.save_text(out_summary, joined_text(summary_paths, aggregate.SUMMARY_COLUMNS))
 
 
-def _joined(paths, columns):
+def joined_text(paths: list, columns: tuple[str, ...]) -> str:
+    """The CSV tables `paths`, each of the columns `columns`, as one."""
     header = ",".join(columns) + "\n"
     bodies = []
     for path in paths:
@@ -94,6 +95,8 @@ def _joined(paths, columns):
 
 
 def _read_text(path):
+    # not in pqrep.artefacts: every run's code version reads that module, and an
+    # edit there would recompute every run
     try:
         return Path(path).read_text()
     except FileNotFoundError:
