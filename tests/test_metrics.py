@@ -195,7 +195,7 @@ def test_nothing_learned_gives_nan_not_zero():
 def test_ground_truth_scores_perfectly(paper_task, paper_truth):
     from pqrep.measure.metrics import return_table
     from pqrep.workflow.stages.truth import task_arrays
-    table = return_table({**task_arrays(paper_task), **paper_truth}, 0.0, 0.9, paper_task.max_steps)
+    table = return_table({**task_arrays(paper_task), **paper_truth}, paper_task.starts, 0.0, 0.9, paper_task.max_steps)
     m = metrics(paper_truth["Q"], paper_truth["Q"], paper_truth["V"], paper_task.terminal, table)
     assert m == {"pct_learned": 1.0, "value_error": 0.0, "value_error_all": 0.0,
                  "acc_optimal": 1.0, "acc_semi": 1.0, "value_error_v": 0.0, "value_error_greedy": 0.0,
@@ -336,7 +336,7 @@ def test_run_rows_one_per_checkpoint_counters_then_metrics():
     from pqrep.measure.metrics import return_table
     two = {"episodes": np.array([10]), "Q": np.array([[[1.0, 0, 0, 0], [0, 1.0, 0, 0]]]),
            **{c: np.zeros(1, dtype=np.int64) for c in COUNTERS}}
-    table = return_table(two_state_truth(), 0.0, 0.9, 1000)
+    table = return_table(two_state_truth(), BOTH, 0.0, 0.9, 1000)
     row = run_rows(two, np.zeros((2, 4)), np.zeros(2), np.zeros(2, dtype=bool), table)[0]
     # J = (0.9 x -1000 - 1000) / 2 = -950: a gap of (950 + 950) / 950
     assert row[RUN_COLUMNS.index("return_gap")] == pytest.approx(2.0, abs=1e-12)
@@ -349,7 +349,10 @@ def two_state_truth():
     reward = np.array([[0.0, -1000.0, -1000.0, -1000.0], [1000.0, -1000.0, -1000.0, -1000.0]])
     empty = np.zeros((0, 0, 0))
     return {"next": nxt, "reward": reward, "outcome_next": empty.astype(np.int64), "outcome_reward": empty,
-            "outcome_prob": empty, "starts": np.array([0, 1]), "V": np.array([900.0, 1000.0])}
+            "outcome_prob": empty, "V": np.array([900.0, 1000.0])}
+
+
+BOTH = np.array([0, 1])  # two_state_truth's start states
 
 
 @pytest.mark.parametrize("slip, horizon, policy, J", [
@@ -364,7 +367,7 @@ def two_state_truth():
 ])
 def test_return_gap_by_hand(slip, horizon, policy, J):
     from pqrep.measure.metrics import greedy_return, return_gap, return_table
-    table = return_table(two_state_truth(), slip, 0.9, horizon)
+    table = return_table(two_state_truth(), BOTH, slip, 0.9, horizon)
     assert table["optimum"] == 950.0
     assert greedy_return(np.array(policy), table) == pytest.approx(J, abs=1e-9)
     assert return_gap(np.array(policy), table) == pytest.approx((950.0 - J) / 950.0, abs=1e-12)
@@ -386,7 +389,7 @@ def test_return_gap_of_a_stochastic_table_by_hand():
     oprob[0, 0] = [0.5, 0.5]
     oprob[:, 1:, 0] = oprob[1, 0, 0] = 1.0
     table = return_table({**truth, "outcome_next": onext, "outcome_reward": oreward, "outcome_prob": oprob},
-                         0.0, 0.9, 2)
+                         BOTH, 0.0, 0.9, 2)
     assert return_gap(np.array([0, 0]), table) == pytest.approx((950.0 - 475.0) / 950.0, abs=1e-12)
     # J* 0: no gap defined
     assert math.isnan(return_gap(np.array([0, 0]), {**table, "optimum": 0.0}))
@@ -403,8 +406,8 @@ def test_return_of_a_loop_from_one_start():
     oreward = np.where(onext == -1, -1000.0, 0.0)
     oreward[1, 0, 0] = 10.0
     truth = {"next": onext[:, :, 0], "reward": oreward[:, :, 0], "outcome_next": onext, "outcome_reward": oreward,
-             "outcome_prob": np.ones((S, A, 1)), "starts": np.array([0]), "V": np.array([100.0, 0.0, 0.0])}
-    table = return_table(truth, 0.0, 0.9, 4)
+             "outcome_prob": np.ones((S, A, 1)), "V": np.array([100.0, 0.0, 0.0])}
+    table = return_table(truth, np.array([0]), 0.0, 0.9, 4)
     assert table["optimum"] == 100.0
     assert greedy_return(np.zeros(S, dtype=np.int64), table) == pytest.approx(16.29, abs=1e-12)
 

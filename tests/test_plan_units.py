@@ -374,6 +374,19 @@ def test_a_teacher_or_failure_variant_is_not_the_paper_s_runs():
     assert p.truth_of["wrong"] == "paper" and p.truth_of["stay"] == "stay"
 
 
+def test_variants_that_differ_only_in_their_start_states_share_one_ground_truth():
+    """Where an episode starts changes no value of V* (issue 40): the ground
+    start of uniform states reads the paper's ground truth (whose episodes start
+    on the ground); a task that differs in more has its own."""
+    cfg = config.validate({"ablations": {"start": {"algos": ["pq"], "variants": {
+        "states": {"task.start": "states"}, "states_stay": {"task.start": "states", "task.failure": "stay"}}}}})
+    p = plan.build(cfg)
+    assert p.variants["paper"]["task"]["start"] == "ground"
+    assert p.truth_of["states"] == "paper" and p.truth_of["states_stay"] == "states_stay"
+    assert sorted(p.truths) == ["paper", "states_stay"]
+    assert p.run_spec(Run("states", "self", "pq", 0))["task"]["start"] == "states"
+
+
 def test_every_variant_keeps_snapshots_at_its_checkpoints_and_last_episode(tiny, test_run):
     assert tiny.episodes["paper"] == [10, 1280, 1500] and tiny.episodes["g7"] == [10, 1280, 1500]
     # the test config's last episode, 80, is a checkpoint already

@@ -29,7 +29,7 @@ import numpy as np
 from pqrep import artefacts, layout
 from pqrep.provenance import fingerprint, sha256
 from pqrep.workflow import config, config_files, plan
-from pqrep.workflow.runs import Run
+from pqrep.workflow.runs import Run, truth_task
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -284,7 +284,7 @@ def check_params(root: Path, the_plan: plan.Plan, audit: Audit) -> list[Run]:
         path = root / layout.truth_path(name)
         if path.is_file():
             n += 1
-            failures += _stale(root, path, {"task": v["task"], "gamma": v["gamma"]}, keys=("task", "gamma"))
+            failures += _stale(root, path, {"task": truth_task(v["task"]), "gamma": v["gamma"]}, keys=("task", "gamma"))
     expected = set(the_plan.computed)
     for run in sorted(expected):
         rel = run.path()
@@ -311,10 +311,11 @@ def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progr
     from pqrep.layout import RUN_KEYS, TRUTH_KEYS
     from pqrep.measure.aggregate import COUNTED, COUNTER_COLUMNS, LONG_COLUMNS
     from pqrep.measure.metrics import snapshot_metrics
+    from pqrep.tasks.task import make_task
     from pqrep.workflow.stages.learn import return_table
     long = artefacts.load_csv(root / layout.table_path("metrics.csv"), LONG_COLUMNS)
     failures, n = [], 0
-    truths = {}
+    truths, tasks = {}, {}
     groups = long.groupby(["variant", "regime", "algo", "seed"])
     for done, ((variant, regime, algo, seed), rows) in enumerate(groups, 1):
         if progress and (done % PROGRESS_EVERY == 0 or done == groups.ngroups):
@@ -331,7 +332,9 @@ def check_metrics(root: Path, the_plan: plan.Plan, audit: Audit, progress: Progr
             failures.append(str(e).replace(str(root) + "/", ""))
             continue
         t = truths[source.variant]
-        table = return_table(t, spec["task"], spec["gamma"])
+        if source.variant not in tasks:
+            tasks[source.variant] = make_task(**spec["task"])
+        table = return_table(t, tasks[source.variant], spec["task"], spec["gamma"])
         every = snapshot_metrics(run["Q"], t["Q"], t["V"], t["terminal"], table)
         every.update({name: run[name].tolist() for name in COUNTED})
         k_of = {int(e): k for k, e in enumerate(run["episodes"])}

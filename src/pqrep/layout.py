@@ -24,7 +24,7 @@ REPORT = f"{RESULTS}/report.html"  # snakemake --report, made outside the DAG
 EXPLORER = f"{RESULTS}/explorer.html"  # the reading search in a browser, one self-contained page
 AUDIT = f"{LOGS}/audit.txt"  # what `snakemake audit` found
 
-TRUTH_KEYS = ("next", "reward", "terminal", "starts", "coords", "outcome_next", "outcome_reward",
+TRUTH_KEYS = ("next", "reward", "terminal", "coords", "outcome_next", "outcome_reward",
               "outcome_prob", "V", "Q", "policy")
 # a run's cumulative counts, int64 [K] each (docs/method.md, "Learners"): the
 # kernels' counters array holds them in this order (pqrep.learners.common)

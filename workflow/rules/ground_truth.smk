@@ -3,13 +3,14 @@
 # (`--cache`, SNAKEMAKE_OUTPUT_CACHE): the key is the task, gamma and code,
 # not the variant's name.  Its .npz carries its own parameters, so it needs no
 # separate provenance record, and, cached, no benchmark file (its log has its time).
+from pqrep.workflow.runs import truth_task
 
 
 rule ground_truth:
     output:
         truth="results/ground_truth/{variant}.npz",
     params:
-        task=lambda w: PLAN.variants[w.variant]["task"],
+        task=lambda w: truth_task(PLAN.variants[w.variant]["task"]),
         gamma=lambda w: PLAN.variants[w.variant]["gamma"],
         require_positive=lambda w: PLAN.variants[w.variant]["ground_truth"]["require_positive"],
         code=code("truth"),

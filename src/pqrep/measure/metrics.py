@@ -83,12 +83,14 @@ def map_error(Q: np.ndarray, Q_true: np.ndarray) -> list[float]:
 
 # --- the greedy policy's return ------------------------------------
 
-def return_table(truth: dict[str, np.ndarray], slip: float, gamma: float, horizon: int) -> dict:
-    """What return_gap needs, from a ground truth's arrays (stages.TRUTH_KEYS)."""
+def return_table(truth: dict[str, np.ndarray], starts: np.ndarray, slip: float, gamma: float,
+                 horizon: int) -> dict:
+    """What return_gap needs, from a ground truth's arrays (layout.TRUTH_KEYS)
+    and the task's start states (the run's own: variants that differ only in
+    where episodes start share one ground truth)."""
     outcomes = None
     if truth["outcome_prob"].size:
         outcomes = (truth["outcome_next"], truth["outcome_reward"], truth["outcome_prob"])
-    starts = truth["starts"]
     return {"next": read_only(truth["next"]), "reward": read_only(truth["reward"]), "outcomes": outcomes,
             "slip": slip, "starts": read_only(starts), "gamma": gamma, "horizon": int(horizon),
             "optimum": float(np.mean(truth["V"][starts]))}

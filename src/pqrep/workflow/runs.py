@@ -66,11 +66,17 @@ def shared_by_content(variants: dict[str, dict], runs: list[Run]) -> dict[Run, R
     return source
 
 
+def truth_task(task: dict) -> dict:
+    """What of a task its ground truth depends on: all but its start states."""
+    return {k: v for k, v in task.items() if k != "start"}
+
+
 def shared_truths(variants: dict[str, dict]) -> dict[str, str]:
-    """Each variant -> the first variant with the same ground truth (task,
-    gamma and the V* > 0 check: what the ground truth depends on)."""
+    """Each variant -> the first variant with the same ground truth (task
+    without its start states, gamma and the V* > 0 check: what the ground
+    truth depends on; where an episode starts changes no value)."""
     first, out = {}, {}
     for name, v in variants.items():
-        key = json.dumps([v["task"], v["gamma"], v["ground_truth"]["require_positive"]], sort_keys=True)
+        key = json.dumps([truth_task(v["task"]), v["gamma"], v["ground_truth"]["require_positive"]], sort_keys=True)
         out[name] = first.setdefault(key, name)
     return out

@@ -12,15 +12,16 @@ from pqrep.learners import family
 from pqrep.learners.params import snapshot_episodes
 from pqrep.measure.metrics import RUN_COLUMNS, run_rows
 from pqrep.measure.metrics import return_table as metric_table
+from pqrep.tasks.task import Task, make_task
 from pqrep.workflow.runs import TEACHER
 from pqrep.workflow.stages.jobs import params_array
 from pqrep.workflow.stages.truth import load_truth
 
 
-def return_table(truth: dict[str, np.ndarray], task_params: dict, gamma: float) -> dict:
-    """What the return_gap metric needs: the truth's arrays, the task's slip
-    and episode cap (a validated task has both), gamma."""
-    return metric_table(truth, task_params["slip"], gamma, task_params["max_steps"])
+def return_table(truth: dict[str, np.ndarray], task: Task, task_params: dict, gamma: float) -> dict:
+    """What the return_gap metric needs: the truth's arrays, the task's start
+    states, slip and episode cap (a validated task has all three), gamma."""
+    return metric_table(truth, task.starts, task_params["slip"], gamma, task_params["max_steps"])
 
 
 def learn(truth_path: str, out: SimpleNamespace, spec: dict, log: str | None = None, threads: int = 1,
@@ -53,7 +54,7 @@ def learn(truth_path: str, out: SimpleNamespace, spec: dict, log: str | None = N
     provenance.save_npz(out, {**result, "params": params_array(spec)})
     if table is not None:
         artefacts.save_rows(table, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
-                                                  return_table(truth, spec["task"], spec["gamma"])))
+                                                  return_table(truth, task, spec["task"], spec["gamma"])))
 
 
 def run_metrics(run_path: str, truth_path: str, out: str) -> None:
@@ -67,5 +68,5 @@ def run_metrics(run_path: str, truth_path: str, out: str) -> None:
     if not np.isfinite(result["Q"]).all():
         raise artefacts.ArtefactError(f"{run_path}: Q holds NaN or infinity")
     spec = artefacts.read_params(run_path)
-    artefacts.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"],
-                                            return_table(truth, spec["task"], spec["gamma"])))
+    table = return_table(truth, make_task(**spec["task"]), spec["task"], spec["gamma"])
+    artefacts.save_rows(out, RUN_COLUMNS, run_rows(result, truth["Q"], truth["V"], truth["terminal"], table))

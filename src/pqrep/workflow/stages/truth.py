@@ -14,22 +14,23 @@ from pqrep.workflow.stages.jobs import params_array
 
 
 def ground_truth(out: SimpleNamespace, task_params: dict, gamma: float, require_positive: bool, code: str) -> None:
-    """The ground truth of a task; `code`, the hash of the code that made it,
-    is kept with the task, gamma and the V* > 0 check in the .npz's params."""
+    """The ground truth of a task (its parameters without its start states:
+    where episodes start changes no value, so variants that differ only there
+    share one file, pqrep.workflow.runs.truth_task); `code`, the hash of the
+    code that made it, is kept with the task, gamma and the V* > 0 check in
+    the .npz's params."""
     params = {"task": task_params, "gamma": gamma, "require_positive": require_positive, "code": code}
     task = make_task(**task_params)
-    # the robot's start distribution changes no value: one solve for both
-    same = {k: v for k, v in task_params.items() if k != "start"}
-    truth = _solved(json.dumps([same, gamma, require_positive], sort_keys=True))
+    truth = _solved(json.dumps([task_params, gamma, require_positive], sort_keys=True))
     provenance.save_npz(out, {**task_arrays(task), **truth, "params": params_array(params)})
 
 
 def task_arrays(task: Task) -> dict[str, np.ndarray]:
     """The task's table as a ground truth file keeps it (a deterministic
-    table's outcome arrays are empty)."""
+    table's outcome arrays are empty; the start states are the runs')."""
     onext, oreward, oprob = task.outcome_arrays()
     return {"next": task.next, "reward": task.reward, "terminal": task.terminal,
-            "starts": task.starts, "coords": task.coords, "outcome_next": onext,
+            "coords": task.coords, "outcome_next": onext,
             "outcome_reward": oreward, "outcome_prob": oprob}
 
 
