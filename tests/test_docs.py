@@ -13,7 +13,6 @@ import subprocess
 from pathlib import Path
 
 import pandas as pd
-import yaml
 import pytest
 
 from pqrep import artefacts, references, writeup
@@ -328,18 +327,6 @@ def test_the_readme_s_example_study_validates(tmp_path, capsys):
     truths aside: they are the paper's)."""
     from pqrep.cli import main
     assert main(["validate", "--no-truths", str(readme_study(tmp_path))]) == 0, capsys.readouterr().err
-
-
-def test_the_conda_environment_pins_what_pyproject_pins():
-    """workflow/envs/pqrep.yaml (for `--sdm conda`) mirrors pyproject.toml's
-    pins: a version changed in one must change in the other."""
-    import tomllib
-    pins = dict(d.split("==") for d in tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"])
-    env = yaml.safe_load((ROOT / "workflow" / "envs" / "pqrep.yaml").read_text())["dependencies"]
-    conda = dict(d.split("=") for d in env if isinstance(d, str) and "=" in d)
-    conda["matplotlib"] = conda.pop("matplotlib-base")
-    assert conda.pop("python") == "3.11"
-    assert conda and all(pins[name] == version for name, version in conda.items()), (conda, pins)
 
 
 def test_pqrep_timed_measures_the_command_and_renders_its_cost(tmp_path):

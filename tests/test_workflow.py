@@ -156,9 +156,25 @@ def test_nothing_to_do_after_a_run(done):
     assert "Nothing to be done" in p.stdout + p.stderr
 
 
-def test_lint_is_clean():
+def test_lint_finds_only_the_missing_conda_environments_of_the_script_rules():
+    """`snakemake --lint` asks every script: rule for a conda environment or a
+    container; the workflow ships none (the pinned .venv is its one supported
+    environment, docs/design.md, "Jobs share a few worker processes"), and
+    that is all it may find."""
+    import re
     p = snakemake(ROOT, "--lint", check=False)
-    assert p.returncode == 0, p.stdout + p.stderr
+    out = p.stdout + p.stderr
+    linted = re.findall(r"^Lints for rule (\w+) ", out, flags=re.M)
+    titles = set(re.findall(r"^    \* (.+?):?$", out, flags=re.M))
+    scripts = {re.match(r"\s*rule (\w+):", block).group(1)
+               for f in (ROOT / "workflow" / "rules").glob("*.smk")
+               for block in re.split(r"\n(?=\s*rule \w+:)", f.read_text())
+               if re.match(r"\s*rule \w+:", block) and "script:" in block}
+    assert titles == {"Specify a conda environment or container for each rule."}, out
+    assert linted and set(linted) <= scripts, out  # the config's rules (test.yaml declares no search, no tasks)
+    assert {"ground_truth", "claims", "article", "audit"} <= set(linted), out
+    assert not {"learn", "variant_tables", "manifest"} & set(linted), out
+    assert "Lints for snakefile" not in out, out
 
 
 def test_every_computing_job_leaves_a_benchmark_outside_the_manifest(done, cfg):

@@ -29,9 +29,8 @@ rule ablation:
         "logs/figures/ablation_{family}.log",
     benchmark:
         "results/benchmarks/ablation/{family}.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("figures", "ablation"),
-                  input.summary, input.metrics, params.spec, output)
+    script:
+        "../scripts/ablation.py"
 
 made(rules.ablation, family=PLAN.drawn)
 
@@ -54,9 +53,8 @@ rule sweep:
         "logs/figures/sweep_{family}.log",
     benchmark:
         "results/benchmarks/sweep/{family}.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("figures", "sweep"), input.summary,
-                  params.spec, output.png, output.pdf)
+    script:
+        "../scripts/sweep.py"
 
 made(rules.sweep, family=PLAN.sweeps)
 
@@ -80,8 +78,7 @@ rule scale:
         "logs/figures/scale_{family}.log",
     benchmark:
         "results/benchmarks/scale/{family}.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("figures", "scale"), input.summary,
-                  params.spec, output)
+    script:
+        "../scripts/scale.py"
 
 made(rules.scale, family=PLAN.scales)

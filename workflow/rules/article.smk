@@ -40,9 +40,8 @@ rule article:
         "logs/article.log",
     benchmark:
         "results/benchmarks/article/article.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("article", "article"), list(input.tables),
-                  list(input.figures), params.cfg, str(TEMPLATES), output)
+    script:
+        "../scripts/article.py"
 
 
 made(rules.article)
@@ -63,9 +62,8 @@ rule article_pdf:
         "logs/article_pdf.log",
     benchmark:
         "results/benchmarks/article_pdf/article_pdf.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("article", "article_pdf"), input.markdown,
-                  list(input.figures), output)
+    script:
+        "../scripts/article_pdf.py"
 
 
 made(rules.article_pdf)

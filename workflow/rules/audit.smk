@@ -39,7 +39,5 @@ rule audit:
         "logs/audit.log",
     benchmark:
         "results/benchmarks/audit/audit.tsv"
-    conda:
-        "../envs/pqrep.yaml"
     script:
         "../scripts/audit.py"

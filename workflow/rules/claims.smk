@@ -26,9 +26,8 @@ rule claims:
         "logs/claims.log",
     benchmark:
         "results/benchmarks/claims/claims.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("claims", "claims"), input.summary,
-                  params.states, params.declared, output, input.tasks, input.readings)
+    script:
+        "../scripts/claims.py"
 
 
 made(rules.claims)

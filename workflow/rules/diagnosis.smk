@@ -27,9 +27,8 @@ rule diagnosis:
         "logs/figures/diagnosis.log",
     benchmark:
         "results/benchmarks/diagnosis/diagnosis.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("diagnosis", "diagnosis"), input.summary,
-                  input.truth, params.spec, output)
+    script:
+        "../scripts/diagnosis.py"
 
 
 made(rules.diagnosis)
@@ -55,8 +54,7 @@ if PLAN.more_seeds:
             "logs/claims_seeds.log",
         benchmark:
             "results/benchmarks/claims_seeds/claims_seeds.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("claims", "more_seeds"), input.summary,
-                      input.claims, params.variant, params.states, output)
+        script:
+            "../scripts/claims_seeds.py"
 
     made(rules.claims_seeds)

@@ -25,8 +25,7 @@ if PLAN.reading_plan:
             "logs/explorer.log",
         benchmark:
             "results/benchmarks/explorer/explorer.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("explorer", "explorer_page"),
-                      dict(input.items()), params.plan, output.page)
+        script:
+            "../scripts/explorer.py"
 
     made(rules.explorer)

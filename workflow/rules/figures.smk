@@ -22,9 +22,8 @@ rule curve_figure:
         "logs/figures/{fig}.log",
     benchmark:
         "results/benchmarks/curve_figure/{fig}.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("figures", "curves"), input.summary,
-                  input.metrics, params.spec, output.png, output.pdf)
+    script:
+        "../scripts/curve_figure.py"
 
 made(rules.curve_figure, fig=list(PLAN.curves))
 
@@ -48,8 +47,7 @@ rule map_figure:
         "logs/figures/{fig}.log",
     benchmark:
         "results/benchmarks/map_figure/{fig}.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("figures", "maps"), input.truth,
-                  input.runs, params.spec, output.png, output.pdf)
+    script:
+        "../scripts/map_figure.py"
 
 made(rules.map_figure, fig=list(PLAN.maps))

@@ -20,6 +20,5 @@ rule ground_truth:
     # no benchmark: Snakemake refuses one for a rule cached between workflows
     log:
         "logs/ground_truth/{variant}.log",
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("truth", "ground_truth"), output.truth,
-                  params.task, params.gamma, params.require_positive, params.code)
+    script:
+        "../scripts/ground_truth.py"

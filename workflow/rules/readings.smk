@@ -34,9 +34,8 @@ if PLAN.reading_plan:
             "logs/readings.log",
         benchmark:
             "results/benchmarks/readings/readings.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("readings", "readings"), input.summary,
-                      params.plan, output)
+        script:
+            "../scripts/readings.py"
 
     made(rules.readings)
 
@@ -57,9 +56,8 @@ if PLAN.reading_plan:
             "logs/figures/readings.log",
         benchmark:
             "results/benchmarks/readings_figure/readings_figure.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("reading_figures", "readings"),
-                      input.table, params.plan, output.png, output.pdf)
+        script:
+            "../scripts/readings_figure.py"
 
     made(rules.readings_figure)
 
@@ -87,8 +85,7 @@ if PLAN.reading_plan:
             "logs/best_reading.log",
         benchmark:
             "results/benchmarks/best_reading/best_reading.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("reading_figures", "best_reading"),
-                      input.summary, input.metrics, input.table, params.plan, str(Path(output.name).parent))
+        script:
+            "../scripts/best_reading.py"
 
     made(rules.best_reading)

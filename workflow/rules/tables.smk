@@ -50,9 +50,8 @@ rule aggregate:
         "logs/aggregate.log",
     benchmark:
         "results/benchmarks/aggregate/aggregate.tsv"
-    run:
-        run_stage(rule, input, output, params, wildcards, log, stage("tables", "joined_tables"),
-                  input.metrics, input.summary, output.metrics, output.summary)
+    script:
+        "../scripts/aggregate.py"
 
 
 made(rules.aggregate)

@@ -24,9 +24,8 @@ if PLAN.task_variants:
             "logs/tasks.log",
         benchmark:
             "results/benchmarks/tasks/tasks.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("tasks", "tasks"), input.summary,
-                      input.truths, params.spec, output)
+        script:
+            "../scripts/tasks.py"
 
     made(rules.tasks)
 
@@ -52,8 +51,7 @@ if PLAN.task_variants:
             "logs/figures/tasks.log",
         benchmark:
             "results/benchmarks/tasks_figures/tasks_figures.tsv"
-        run:
-            run_stage(rule, input, output, params, wildcards, log, stage("task_figures", "tasks"),
-                      input.summary, input.table, input.claims, output)
+        script:
+            "../scripts/tasks_figures.py"
 
     made(rules.tasks_figures)

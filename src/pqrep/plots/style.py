@@ -5,7 +5,6 @@ from __future__ import annotations
 import io
 import math
 import textwrap
-import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -21,10 +20,8 @@ from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-# Figures are built without pyplot (no global figure registry) and the
-# workflow's figure jobs share one process, so one job draws at a time:
-# `with DRAWING:` around building and saving a figure.
-DRAWING = threading.Lock()
+# Figures are built without pyplot (no global figure registry): each figure
+# job is a process of its own (a workflow script), and a test may draw several.
 TITLE_CHARS_PER_INCH = 13  # characters of a 10-point title that fit an inch of figure
 
 

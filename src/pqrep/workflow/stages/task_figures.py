@@ -4,7 +4,7 @@ from types import SimpleNamespace
 from pqrep import artefacts
 from pqrep.judge import tasks as task_judge
 from pqrep.plots import tasks as task_plots
-from pqrep.plots.style import DRAWING, save
+from pqrep.plots.style import save
 from pqrep.workflow.stages.tables import load_summary
 
 
@@ -15,6 +15,5 @@ def tasks(summary_path: str, table_path: str, claims_path: str, out: SimpleNames
     summary = load_summary(summary_path)
     frame = artefacts.load_csv(table_path, task_judge.COLUMNS)
     verdicts = artefacts.load_csv(claims_path, task_judge.CLAIM_COLUMNS)
-    with DRAWING:
-        save(task_plots.tasks_figure(summary, frame), out.png, out.pdf)
-        save(task_plots.tasks_why_figure(frame, verdicts), out.why_png, out.why_pdf)
+    save(task_plots.tasks_figure(summary, frame), out.png, out.pdf)
+    save(task_plots.tasks_why_figure(frame, verdicts), out.why_png, out.why_pdf)
