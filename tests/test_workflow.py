@@ -172,8 +172,8 @@ def test_lint_finds_only_the_missing_conda_environments_of_the_script_rules():
                if re.match(r"\s*rule \w+:", block) and "script:" in block}
     assert titles == {"Specify a conda environment or container for each rule."}, out
     assert linted and set(linted) <= scripts, out  # the config's rules (test.yaml declares no search, no tasks)
-    assert {"ground_truth", "claims", "article", "audit"} <= set(linted), out
-    assert not {"learn", "variant_tables", "manifest"} & set(linted), out
+    assert {"ground_truth", "audit"} <= set(linted), out
+    assert not {"learn", "variant_tables", "curve_figure", "claims", "article", "manifest"} & set(linted), out
     assert "Lints for snakefile" not in out, out
 
 

@@ -29,8 +29,9 @@ rule ablation:
         "logs/figures/ablation_{family}.log",
     benchmark:
         "results/benchmarks/ablation/{family}.tsv"
-    script:
-        "../scripts/ablation.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("figures", "ablation"),
+                  input.summary, input.metrics, params.spec, output)
 
 made(rules.ablation, family=PLAN.drawn)
 
@@ -53,8 +54,9 @@ rule sweep:
         "logs/figures/sweep_{family}.log",
     benchmark:
         "results/benchmarks/sweep/{family}.tsv"
-    script:
-        "../scripts/sweep.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("figures", "sweep"), input.summary,
+                  params.spec, output.png, output.pdf)
 
 made(rules.sweep, family=PLAN.sweeps)
 
@@ -78,7 +80,8 @@ rule scale:
         "logs/figures/scale_{family}.log",
     benchmark:
         "results/benchmarks/scale/{family}.tsv"
-    script:
-        "../scripts/scale.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("figures", "scale"), input.summary,
+                  params.spec, output)
 
 made(rules.scale, family=PLAN.scales)

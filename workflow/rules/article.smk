@@ -40,8 +40,9 @@ rule article:
         "logs/article.log",
     benchmark:
         "results/benchmarks/article/article.tsv"
-    script:
-        "../scripts/article.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("article", "article"), list(input.tables),
+                  list(input.figures), params.cfg, str(TEMPLATES), output)
 
 
 made(rules.article)
@@ -62,8 +63,9 @@ rule article_pdf:
         "logs/article_pdf.log",
     benchmark:
         "results/benchmarks/article_pdf/article_pdf.tsv"
-    script:
-        "../scripts/article_pdf.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("article", "article_pdf"), input.markdown,
+                  list(input.figures), output)
 
 
 made(rules.article_pdf)

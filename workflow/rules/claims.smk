@@ -26,8 +26,9 @@ rule claims:
         "logs/claims.log",
     benchmark:
         "results/benchmarks/claims/claims.tsv"
-    script:
-        "../scripts/claims.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("claims", "claims"), input.summary,
+                  params.states, params.declared, output, input.tasks, input.readings)
 
 
 made(rules.claims)

@@ -27,8 +27,9 @@ rule diagnosis:
         "logs/figures/diagnosis.log",
     benchmark:
         "results/benchmarks/diagnosis/diagnosis.tsv"
-    script:
-        "../scripts/diagnosis.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("diagnosis", "diagnosis"), input.summary,
+                  input.truth, params.spec, output)
 
 
 made(rules.diagnosis)

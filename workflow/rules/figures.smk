@@ -22,8 +22,9 @@ rule curve_figure:
         "logs/figures/{fig}.log",
     benchmark:
         "results/benchmarks/curve_figure/{fig}.tsv"
-    script:
-        "../scripts/curve_figure.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("figures", "curves"), input.summary,
+                  input.metrics, params.spec, output.png, output.pdf)
 
 made(rules.curve_figure, fig=list(PLAN.curves))
 
@@ -47,7 +48,8 @@ rule map_figure:
         "logs/figures/{fig}.log",
     benchmark:
         "results/benchmarks/map_figure/{fig}.tsv"
-    script:
-        "../scripts/map_figure.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("figures", "maps"), input.truth,
+                  input.runs, params.spec, output.png, output.pdf)
 
 made(rules.map_figure, fig=list(PLAN.maps))

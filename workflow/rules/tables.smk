@@ -50,8 +50,9 @@ rule aggregate:
         "logs/aggregate.log",
     benchmark:
         "results/benchmarks/aggregate/aggregate.tsv"
-    script:
-        "../scripts/aggregate.py"
+    run:
+        run_stage(rule, input, output, params, wildcards, log, stage("tables", "joined_tables"),
+                  input.metrics, input.summary, output.metrics, output.summary)
 
 
 made(rules.aggregate)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import math
 import textwrap
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -20,8 +21,12 @@ from pqrep.measure.metric_records import RECORDS as METRIC_RECORDS
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-# Figures are built without pyplot (no global figure registry): each figure
-# job is a process of its own (a workflow script), and a test may draw several.
+# Figures are built without pyplot (no global figure registry).  The figure
+# jobs of the worker pool (pqrep.workflow.stages.workers) run one at a time in
+# each worker, but with PQREP_WORKERS=0 they are threads of one process, so
+# one job draws at a time: `with DRAWING:` around building and saving a
+# figure.  A workflow script's figure is drawn in a process of its own.
+DRAWING = threading.Lock()
 TITLE_CHARS_PER_INCH = 13  # characters of a 10-point title that fit an inch of figure
 
 

@@ -9,7 +9,7 @@ from pqrep.judge.paper import HALF_EPISODE, PAPER_ALGOS, stat
 from pqrep.layout import PAPER, RUN_KEYS, TRUTH_KEYS
 from pqrep.measure import diagnosis as diag
 from pqrep.plots.diagnosis import diagnosis_figure
-from pqrep.plots.style import save
+from pqrep.plots.style import DRAWING, save
 from pqrep.workflow.stages.tables import load_summary
 
 
@@ -29,8 +29,9 @@ def diagnosis(summary_path: str, truth_path: str, spec: dict, out: SimpleNamespa
     artefacts.save_csv(out.both, both)
     artefacts.save_csv(out.outside, outside)
     artefacts.save_text(out.md, markdown(table, both, outside))
-    save(diagnosis_figure(table, "How the paper's learners explore: episodes, outcomes, states visited"),
-         out.png, out.pdf)
+    with DRAWING:
+        save(diagnosis_figure(table, "How the paper's learners explore: episodes, outcomes, states visited"),
+             out.png, out.pdf)
 
 
 def both_table(summary: pd.DataFrame, truth: dict, spec: dict) -> pd.DataFrame:

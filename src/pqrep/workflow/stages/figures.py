@@ -13,7 +13,7 @@ from pqrep.measure import scale as cost_scale
 from pqrep.plots import curves as curve_plots
 from pqrep.plots import maps as map_plots
 from pqrep.plots import scale as scale_plots
-from pqrep.plots.style import parameter_label, save
+from pqrep.plots.style import DRAWING, parameter_label, save
 from pqrep.workflow.stages.tables import load_summary, load_tables
 
 if TYPE_CHECKING:
@@ -25,7 +25,8 @@ def curves(summary_path: str, metrics_path: str, spec: dict, png: str, pdf: str)
     """Figures 4, 5, 7-10: `spec` names variant, regime, metrics, algos, title, n_seeds and the
     marks of the paper's numbers and this replication's rules (judge.targets.marks)."""
     summary, long = load_tables(summary_path, metrics_path)
-    save(draw_curves(summary, long, spec), png, pdf)
+    with DRAWING:
+        save(draw_curves(summary, long, spec), png, pdf)
 
 
 def draw_curves(summary: pd.DataFrame, long: pd.DataFrame, spec: dict) -> Figure:
@@ -45,7 +46,8 @@ def snapshot(path: str, episode: int) -> np.ndarray:
 def maps(truth_path: str, run_paths: list[str], spec: dict, png: str, pdf: str) -> None:
     """Figure 6: the ground truth and the snapshot at spec["episode"] of each
     run, one row each, labelled by spec["labels"]."""
-    save(draw_maps(truth_path, run_paths, spec), png, pdf, palette=False)
+    with DRAWING:
+        save(draw_maps(truth_path, run_paths, spec), png, pdf, palette=False)
 
 
 def draw_maps(truth_path: str, run_paths: list[str], spec: dict) -> Figure:
@@ -61,12 +63,13 @@ def ablation(summary_path: str, metrics_path: str, spec: dict, out: SimpleNamesp
     `out.pdf`, `out.compute_png`, `out.compute_pdf`, `out.table`."""
     summary, long = load_tables(summary_path, metrics_path)
     curves_ = [tuple(c) for c in spec["curves"]]
-    fig = curve_plots.ablation_figure(summary, long, curves_, spec["regimes"], spec["metrics"], spec["title"])
-    save(fig, out.png, out.pdf)
-    metric = spec["compute_metric"]
-    fig = curve_plots.compute_figure(summary, curves_, spec["regimes"], metric,
-                                     f"{spec['family']}: {metric.replace('_', ' ')} per unit of compute")
-    save(fig, out.compute_png, out.compute_pdf)
+    with DRAWING:
+        fig = curve_plots.ablation_figure(summary, long, curves_, spec["regimes"], spec["metrics"], spec["title"])
+        save(fig, out.png, out.pdf)
+        metric = spec["compute_metric"]
+        fig = curve_plots.compute_figure(summary, curves_, spec["regimes"], metric,
+                                         f"{spec['family']}: {metric.replace('_', ' ')} per unit of compute")
+        save(fig, out.compute_png, out.compute_pdf)
     wanted = set(curves_)
     last = summary[[pair in wanted for pair in zip(summary.variant, summary.algo)]]
     last = last[last.episode == last.episode.max()]
@@ -76,7 +79,8 @@ def ablation(summary_path: str, metrics_path: str, spec: dict, out: SimpleNamesp
 def sweep(summary_path: str, spec: dict, png: str, pdf: str) -> None:
     """A family that sweeps one parameter: final metrics against its value."""
     summary = load_summary(summary_path)
-    save(draw_sweep(summary, spec), png, pdf)
+    with DRAWING:
+        save(draw_sweep(summary, spec), png, pdf)
 
 
 def draw_sweep(summary: pd.DataFrame, spec: dict) -> Figure:
@@ -92,8 +96,9 @@ def scale(summary_path: str, spec: dict, out: SimpleNamespace) -> None:
     summary = load_summary(summary_path)
     table = cost_scale.table(summary, [tuple(p) for p in spec["points"]], spec["regimes"])
     artefacts.save_csv(out.table, table)
-    fig = scale_plots.scale_figure(table, scale_title(spec))
-    save(fig, out.png, out.pdf)
+    with DRAWING:
+        fig = scale_plots.scale_figure(table, scale_title(spec))
+        save(fig, out.png, out.pdf)
 
 
 def scale_title(spec: dict) -> str:
