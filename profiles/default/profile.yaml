@@ -4,10 +4,12 @@ rerun-incomplete: true
 printshellcmds: true
 show-failed-logs: true
 keep-going: false
-# the rules (run: blocks) run in threads of Snakemake's own process, which
-# hand the computing and drawing stages to as many worker processes as cores
-# (pqrep.workflow.stages.workers): numba and the kernels load once a worker,
-# and no job's Python waits on another's or on Snakemake's
+# the rules with run: blocks (the learning runs, the tables, the paper's and
+# the families' figures, the claims, the article) run in threads of
+# Snakemake's own process, which hand their stages to as many worker
+# processes as cores (pqrep.workflow.stages.workers): numba and the kernels
+# load once a worker, and no job's Python waits on another's or on
+# Snakemake's; the script: rules are processes of their own
 force-use-threads: true
 # the ILP scheduler solves a PuLP/CBC problem at every round: seconds lost per
 # hundred jobs here; on a 2-core machine the greedy choice is as good

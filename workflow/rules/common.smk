@@ -4,7 +4,7 @@ import re
 
 from pqrep.workflow import code_versions
 from pqrep.workflow.stages import stage_function
-from pqrep.workflow.stages.jobs import run_stage  # noqa: F401  (every rule's run: block)
+from pqrep.workflow.stages.jobs import run_stage  # noqa: F401  (the rules' run: blocks)
 
 PAPER_FIGURES = "Figures of the paper"
 

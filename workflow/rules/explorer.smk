@@ -25,7 +25,8 @@ if PLAN.reading_plan:
             "logs/explorer.log",
         benchmark:
             "results/benchmarks/explorer/explorer.tsv"
-        script:
-            "../scripts/explorer.py"
+        run:
+            run_stage(rule, input, output, params, wildcards, log, stage("explorer", "explorer_page"),
+                      dict(input.items()), params.plan, output.page)
 
     made(rules.explorer)

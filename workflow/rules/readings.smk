@@ -85,7 +85,8 @@ if PLAN.reading_plan:
             "logs/best_reading.log",
         benchmark:
             "results/benchmarks/best_reading/best_reading.tsv"
-        script:
-            "../scripts/best_reading.py"
+        run:
+            run_stage(rule, input, output, params, wildcards, log, stage("reading_figures", "best_reading"),
+                      input.summary, input.metrics, input.table, params.plan, str(Path(output.name).parent))
 
     made(rules.best_reading)

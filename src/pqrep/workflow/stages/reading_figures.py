@@ -12,7 +12,7 @@ from pqrep.learners import registry
 from pqrep.plots import curves as curve_plots
 from pqrep.plots import maps as map_plots
 from pqrep.plots import readings as reading_plots
-from pqrep.plots.style import save
+from pqrep.plots.style import DRAWING, save
 from pqrep.workflow.stages.figures import snapshot
 from pqrep.workflow.stages.tables import load_tables
 
@@ -20,9 +20,10 @@ from pqrep.workflow.stages.tables import load_tables
 def readings(table_path: str, plan: dict, png: str, pdf: str) -> None:
     """The specification curves of a reading search, from readings.csv."""
     table = artefacts.load_csv(table_path, text=plan["decisions"])
-    fig = reading_plots.specification_figure(table, plan["decisions"], readings_judge.CLAIMS,
-                                             targets.STATISTIC_TARGETS)
-    save(fig, png, pdf)
+    with DRAWING:
+        fig = reading_plots.specification_figure(table, plan["decisions"], readings_judge.CLAIMS,
+                                                 targets.STATISTIC_TARGETS)
+        save(fig, png, pdf)
 
 
 def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: dict, out_dir: str) -> None:
@@ -43,19 +44,20 @@ def best_reading(summary_path: str, metrics_path: str, table_path: str, plan: di
     m = readings_judge.reading_summary(readings_judge.by_setting(long), chosen, metric)
     out_dir = Path(out_dir)
     name = ", ".join(f"{d} {o}" for d, o in reading.items())
-    for fig, (regime, metrics, title) in plan["curves"].items():
-        f = curve_plots.curves_figure(s, m, PAPER, regime, metrics, list(paper.PAPER_ALGOS),
-                                      "\n".join(textwrap.wrap(f"{title} (reading: {name})", 60)),
-                                      plan["n_seeds"],
-                                      targets.marks(fig, regime, list(paper.PAPER_ALGOS), metrics,
-                                                    paper.checkpoints(s)))
-        save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
-    for fig, (regime, episode, title) in plan["maps"].items():
-        truth = artefacts.load_npz(plan["truths"][chosen["pq"]], TRUTH_KEYS)
-        rows = [("ground truth", truth["Q"])]
-        for algo in plan["map_algos"]:
-            rows.append((registry.labels()[algo], snapshot(plan["runs"][f"{chosen[algo]}/{regime}/{algo}"], episode)))
-        f = map_plots.maps_figure(rows, *plan["grid"], "\n".join(
-            textwrap.wrap(f"{title} in {episode:,} episodes (reading: {name})", 90)))
-        save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf", palette=False)
+    with DRAWING:
+        for fig, (regime, metrics, title) in plan["curves"].items():
+            f = curve_plots.curves_figure(s, m, PAPER, regime, metrics, list(paper.PAPER_ALGOS),
+                                          "\n".join(textwrap.wrap(f"{title} (reading: {name})", 60)),
+                                          plan["n_seeds"],
+                                          targets.marks(fig, regime, list(paper.PAPER_ALGOS), metrics,
+                                                        paper.checkpoints(s)))
+            save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf")
+        for fig, (regime, episode, title) in plan["maps"].items():
+            truth = artefacts.load_npz(plan["truths"][chosen["pq"]], TRUTH_KEYS)
+            rows = [("ground truth", truth["Q"])]
+            for algo in plan["map_algos"]:
+                rows.append((registry.labels()[algo], snapshot(plan["runs"][f"{chosen[algo]}/{regime}/{algo}"], episode)))
+            f = map_plots.maps_figure(rows, *plan["grid"], "\n".join(
+                textwrap.wrap(f"{title} in {episode:,} episodes (reading: {name})", 90)))
+            save(f, out_dir / f"{fig}.png", out_dir / f"{fig}.pdf", palette=False)
     artefacts.save_text(out_dir / "reading.txt", f"reading {k}: {name}; holds {int(held[k])} of 6 claims\n")
