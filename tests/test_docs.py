@@ -418,3 +418,12 @@ def test_the_docs_copy_shows_the_figures_drawn_against_cpu_seconds():
     from pqrep.docs import with_cpu_figures
     text = f"a\n\n{writeup.CPU_FIGURE} [Claim 8: cost.](figures/compute_baselines.png)\n\n![b](figures/fig4.png)\n"
     assert with_cpu_figures(text) == "a\n\n![Claim 8: cost.](figures/compute_baselines.png)\n\n![b](figures/fig4.png)\n"
+
+
+@pytest.mark.parametrize("s, shown", [
+    (12.34, "12.3 s"), (59.94, "59.9 s"), (59.96, "1 min 00 s"), (572.0, "9 min 32 s"),
+    (1499.6, "25 min 00 s"),  # rounded to the second before it is split, never "24 min 60 s"
+    (3599.4, "59 min 59 s"), (3599.6, "1 h 00 min"), (3720.0, "1 h 02 min"), (7170.0, "2 h 00 min")])
+def test_a_duration_is_rounded_to_its_unit_before_it_is_split(s, shown):
+    from pqrep.formats import seconds
+    assert seconds(s) == shown

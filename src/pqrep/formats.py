@@ -27,11 +27,13 @@ def mb(megabytes: float | str, digits: int = 1) -> str:
 def seconds(s: float | str) -> str:
     """A duration: 12.3 s, 9 min 32 s, 1 h 02 min."""
     s = float(s)
-    if s < 60:
+    if round(s, 1) < 60:
         return f"{s:.1f} s"
-    if s < 3600:
-        return f"{int(s // 60)} min {int(round(s % 60)):02d} s"
-    return f"{int(s // 3600)} h {int(round(s % 3600 / 60)):02d} min"
+    if round(s) < 3600:  # rounded to the second first: 1,499.6 s is 25 min 00 s, not 24 min 60 s
+        minutes, rest = divmod(round(s), 60)
+        return f"{minutes} min {rest:02d} s"
+    hours, minutes = divmod(round(s / 60), 60)
+    return f"{hours} h {minutes:02d} min"
 
 
 def episodes(x: float | None) -> str:

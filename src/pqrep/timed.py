@@ -40,13 +40,19 @@ def measure(name: str, command: list[str], root: Path = Path(".")) -> dict:
 def timed(name: str, command: list[str], templates: Path, root: Path = Path(".")) -> int:
     row = measure(name, command, root)
     if row["exit"] == 0:
-        benchmarks = root / layout.BENCHMARKS
         save_command_cost(root / layout.command_cost_path(name), row)
-        ctx = {**cost_context(benchmarks), "machine": machine()}
-        (benchmarks / "cost.md").write_text(writeup.render(templates, "cost.md", ctx))
-        # the same figures as a paragraph of the article (make docs puts it there)
-        (benchmarks / "cost_inline.md").write_text(writeup.render(templates, "cost_inline.md", ctx))
+        render_cost(root, templates)
     return row["exit"]
+
+
+def render_cost(root: Path, templates: Path) -> None:
+    """results/benchmarks/cost.md from the commands' and the jobs' benchmark
+    files, and the same figures as a paragraph of the article
+    (cost_inline.md, which make docs puts there)."""
+    benchmarks = root / layout.BENCHMARKS
+    ctx = {**cost_context(benchmarks), "machine": machine()}
+    (benchmarks / "cost.md").write_text(writeup.render(templates, "cost.md", ctx))
+    (benchmarks / "cost_inline.md").write_text(writeup.render(templates, "cost_inline.md", ctx))
 
 
 def machine() -> dict:
