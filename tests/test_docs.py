@@ -329,6 +329,23 @@ def test_the_readme_s_example_study_validates(tmp_path, capsys):
     assert main(["validate", "--no-truths", str(readme_study(tmp_path))]) == 0, capsys.readouterr().err
 
 
+def test_the_conda_environment_pins_what_pyproject_pins():
+    """workflow/envs/pqrep.yaml (the script rules' `conda:`, for `--sdm
+    conda`) holds every run-time pin of pyproject.toml at the same version,
+    but snakemake, which runs the scripts, and pqrep, imported from the
+    checkout: a version changed in one must change in the other."""
+    import tomllib
+
+    import yaml
+    pins = dict(d.split("==") for d in tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"])
+    env = yaml.safe_load((ROOT / "workflow" / "envs" / "pqrep.yaml").read_text())["dependencies"]
+    conda = dict(d.split("=") for d in env)
+    conda["matplotlib"] = conda.pop("matplotlib-base")
+    assert conda.pop("python") == "3.11"
+    pins.pop("snakemake")
+    assert conda == pins
+
+
 def test_pqrep_timed_measures_the_command_and_renders_its_cost(tmp_path):
     """A command that holds 200 MiB and writes 3 MiB into results/: its row
     of command_NAME.tsv and of cost.md say so."""

@@ -156,25 +156,9 @@ def test_nothing_to_do_after_a_run(done):
     assert "Nothing to be done" in p.stdout + p.stderr
 
 
-def test_lint_finds_only_the_missing_conda_environments_of_the_script_rules():
-    """`snakemake --lint` asks every script: rule for a conda environment or a
-    container; the workflow ships none (the pinned .venv is its one supported
-    environment, docs/design.md, "Jobs share a few worker processes"), and
-    that is all it may find."""
-    import re
+def test_lint_is_clean():
     p = snakemake(ROOT, "--lint", check=False)
-    out = p.stdout + p.stderr
-    linted = re.findall(r"^Lints for rule (\w+) ", out, flags=re.M)
-    titles = set(re.findall(r"^    \* (.+?):?$", out, flags=re.M))
-    scripts = {re.match(r"\s*rule (\w+):", block).group(1)
-               for f in (ROOT / "workflow" / "rules").glob("*.smk")
-               for block in re.split(r"\n(?=\s*rule \w+:)", f.read_text())
-               if re.match(r"\s*rule \w+:", block) and "script:" in block}
-    assert titles == {"Specify a conda environment or container for each rule."}, out
-    assert linted and set(linted) <= scripts, out  # the config's rules (test.yaml declares no search, no tasks)
-    assert {"ground_truth", "audit"} <= set(linted), out
-    assert not {"learn", "variant_tables", "curve_figure", "claims", "article", "manifest"} & set(linted), out
-    assert "Lints for snakefile" not in out, out
+    assert p.returncode == 0 and "in a good condition" in p.stdout + p.stderr, p.stdout + p.stderr
 
 
 def test_every_computing_job_leaves_a_benchmark_outside_the_manifest(done, cfg):

@@ -39,5 +39,7 @@ rule audit:
         "logs/audit.log",
     benchmark:
         "results/benchmarks/audit/audit.tsv"
+    conda:
+        "../envs/pqrep.yaml"
     script:
         "../scripts/audit.py"

@@ -55,6 +55,8 @@ if PLAN.more_seeds:
             "logs/claims_seeds.log",
         benchmark:
             "results/benchmarks/claims_seeds/claims_seeds.tsv"
+        conda:
+            "../envs/pqrep.yaml"
         script:
             "../scripts/claims_seeds.py"
 

@@ -20,5 +20,7 @@ rule ground_truth:
     # no benchmark: Snakemake refuses one for a rule cached between workflows
     log:
         "logs/ground_truth/{variant}.log",
+    conda:
+        "../envs/pqrep.yaml"
     script:
         "../scripts/ground_truth.py"

@@ -34,6 +34,8 @@ if PLAN.reading_plan:
             "logs/readings.log",
         benchmark:
             "results/benchmarks/readings/readings.tsv"
+        conda:
+            "../envs/pqrep.yaml"
         script:
             "../scripts/readings.py"
 
@@ -56,6 +58,8 @@ if PLAN.reading_plan:
             "logs/figures/readings.log",
         benchmark:
             "results/benchmarks/readings_figure/readings_figure.tsv"
+        conda:
+            "../envs/pqrep.yaml"
         script:
             "../scripts/readings_figure.py"
 

@@ -24,6 +24,8 @@ if PLAN.task_variants:
             "logs/tasks.log",
         benchmark:
             "results/benchmarks/tasks/tasks.tsv"
+        conda:
+            "../envs/pqrep.yaml"
         script:
             "../scripts/tasks.py"
 
@@ -51,6 +53,8 @@ if PLAN.task_variants:
             "logs/figures/tasks.log",
         benchmark:
             "results/benchmarks/tasks_figures/tasks_figures.tsv"
+        conda:
+            "../envs/pqrep.yaml"
         script:
             "../scripts/tasks_figures.py"
 
